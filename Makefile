@@ -1,0 +1,39 @@
+# Thin wrapper over CMake. The README's two commands:
+#   make demo   installs what is missing (apt), builds, renders the bundled demo scene
+#   make test   builds and runs the whole test suite (CTest)
+BUILD ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: all deps configure build demo test test-asan bench studio-shot clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+configure: $(BUILD)/CMakeCache.txt
+
+build: deps configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@$(BUILD)/mock3d demo -o $(BUILD)/demo.png --data $(BUILD)/data
+
+test: build
+	cd $(BUILD) && OMP_WAIT_POLICY=passive ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# The suite again with AddressSanitizer + UndefinedBehaviorSanitizer, in its own build folder.
+test-asan: deps
+	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCK3D_SANITIZE=ON -DMOCK3D_BUILD_BENCH=OFF
+	cmake --build $(BUILD)-asan -j $(JOBS)
+	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=0 OMP_WAIT_POLICY=passive ctest --output-on-failure -j $(JOBS) --timeout 1200
+
+bench: build
+	@$(BUILD)/mock3d-bench --out docs
+
+clean:
+	rm -rf $(BUILD) $(BUILD)-asan

@@ -1,0 +1,164 @@
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "commands.h"
+#include "mock3d/core/error.h"
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/scene_assets.h"
+#include "mock3d/core/scene_file.h"
+#include "mock3d/data/examples.h"
+#include "mock3d/render/renderer.h"
+
+namespace mock3d::app {
+
+void parse_vec3(const std::string& text, const std::string& option, double out[3]) {
+  std::stringstream s(text);
+  std::string part;
+  int i = 0;
+  while (std::getline(s, part, ',')) {
+    if (i >= 3) fail(option, "\"" + text + "\" has more than three numbers (expected x,y,z)");
+    try {
+      std::size_t used = 0;
+      out[i] = std::stod(part, &used);
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      fail(option, "\"" + part + "\" is not a number (expected x,y,z)");
+    }
+    ++i;
+  }
+  if (i != 3) fail(option, "\"" + text + "\" needs three numbers x,y,z");
+}
+
+void parse_size(const std::string& text, const std::string& option, int& w, int& h) {
+  const auto x = text.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(text);
+    std::size_t a = 0, b = 0;
+    w = std::stoi(text.substr(0, x), &a);
+    h = std::stoi(text.substr(x + 1), &b);
+    if (a != x || b != text.size() - x - 1) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    fail(option, "\"" + text + "\" is not a size like 512x512");
+  }
+  if (w < 1 || h < 1 || w > 16384 || h > 16384) fail(option, "sizes are 1 to 16384 pixels per side");
+}
+
+namespace {
+
+struct RenderArgs {
+  std::string scene, output = "render.png", light, light_dir, size, view = "composite";
+  bool stats = false;
+};
+
+render::View parse_view(const std::string& v) {
+  if (v == "composite") return render::View::Composite;
+  if (v == "shading") return render::View::Shading;
+  if (v == "normal") return render::View::Normal;
+  if (v == "coverage") return render::View::Coverage;
+  fail("--view", "\"" + v + "\" is not one of composite, shading, normal, coverage");
+}
+
+}  // namespace
+
+/// Renders `scene_path` to `output`; prints the path written and, with `stats`, the pass times.
+void run_render(const RenderArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene scene = load_scene(a.scene);
+  render::RenderOptions opt;
+  if (!a.size.empty()) parse_size(a.size, "--size", opt.width, opt.height);
+  if (!a.light.empty() && !a.light_dir.empty()) fail("--light", "give --light or --light-dir, not both");
+  if (!a.light.empty() || !a.light_dir.empty()) {
+    double v[3];
+    Light l;
+    if (!a.light.empty()) {
+      parse_vec3(a.light, "--light", v);
+      l.type = LightType::Point;
+      l.position = {v[0], v[1], v[2]};
+    } else {
+      parse_vec3(a.light_dir, "--light-dir", v);
+      if (v[0] == 0 && v[1] == 0 && v[2] == 0) fail("--light-dir", "must not be the zero vector");
+      l.type = LightType::Directional;
+      l.direction = {v[0], v[1], v[2]};
+    }
+    std::vector<Light> lights = scene.lights;
+    lights[0] = l;
+    opt.lights = lights;
+  }
+  opt.view = parse_view(a.view);
+  const SceneAssets assets = load_scene_assets(scene);
+  for (std::size_t i = 0; i < assets.layers.size(); ++i) {
+    const ShapeMap& s = assets.layers[i].shape;
+    if (s.nonfinite_pixels > 0)
+      std::fprintf(stderr, "mock3d: warning: %s: layers[%zu].shape: %zu pixel(s) with NaN/Inf (first at %d,%d) treated as outside the shape\n",
+                   a.scene.c_str(), i, s.nonfinite_pixels, s.first_nonfinite_u, s.first_nonfinite_v);
+  }
+  const auto t_loaded = std::chrono::steady_clock::now();
+  auto context = render::create_headless_context();
+  render::Renderer renderer(*context);
+  renderer.set_scene(scene, assets);
+  const auto t_ready = std::chrono::steady_clock::now();
+  const Image img = renderer.render(opt);
+  const auto t_rendered = std::chrono::steady_clock::now();
+  write_image(a.output, img);
+  const auto t_written = std::chrono::steady_clock::now();
+  auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
+  std::printf("%s\n", a.output.c_str());
+  if (a.stats) {
+    const render::RenderStats& st = renderer.stats();
+    std::fprintf(stderr, "device: %s\n", context->description().c_str());
+    std::fprintf(stderr, "output: %dx%d\n", img.width, img.height);
+    std::fprintf(stderr, "load images      %9.2f ms\n", ms(t_loaded - t0));
+    std::fprintf(stderr, "context+programs %9.2f ms\n", ms(t_ready - t_loaded) - st.upload_ms);
+    std::fprintf(stderr, "upload           %9.2f ms\n", st.upload_ms);
+    for (const auto& p : st.passes) std::fprintf(stderr, "  pass %-10s %9.2f ms (%d run%s)\n", p.name.c_str(), p.gpu_ms, p.runs, p.runs == 1 ? "" : "s");
+    std::fprintf(stderr, "readback         %9.2f ms\n", st.readback_ms);
+    std::fprintf(stderr, "render total     %9.2f ms\n", ms(t_rendered - t_ready));
+    std::fprintf(stderr, "write output     %9.2f ms\n", ms(t_written - t_rendered));
+    std::fprintf(stderr, "whole command    %9.2f ms\n", ms(t_written - t0));
+  }
+}
+
+void register_render(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene file to an image");
+  cmd->add_option("scene", args->scene, "Scene file (mock3d-scene/1 JSON)")->required();
+  cmd->add_option("-o,--output", args->output, "Output image (.png, .tif, .exr); written via a temporary file")->capture_default_str();
+  cmd->add_option("--light", args->light, "Replace the first light by a point light at x,y,z (scene units, y up)");
+  cmd->add_option("--light-dir", args->light_dir, "Replace the first light by a directional light toward x,y,z");
+  cmd->add_option("--size", args->size, "Output size WxH (default: the scene's size)");
+  cmd->add_option("--view", args->view, "composite | shading | normal | coverage (intermediate passes)")->capture_default_str();
+  cmd->add_flag("--stats", args->stats, "Print the device and the time of each step and pass");
+  cmd->callback([args] { run_render(*args); });
+}
+
+void register_demo(CLI::App& app) {
+  auto out = std::make_shared<std::string>("build/demo.png");
+  auto dir = std::make_shared<std::string>("build/data");
+  auto stats = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("demo", "Generate the bundled example scenes (if missing) and render the demo");
+  cmd->add_option("-o,--output", *out, "Output image")->capture_default_str();
+  cmd->add_option("--data", *dir, "Folder of the generated examples")->capture_default_str();
+  cmd->add_flag("--stats", *stats, "Print timings");
+  cmd->callback([out, dir, stats] {
+    const std::string scene = data::demo_scene_path(*dir);
+    if (!std::filesystem::exists(scene)) data::write_examples(*dir);
+    RenderArgs a;
+    a.scene = scene;
+    a.output = *out;
+    a.stats = *stats;
+    run_render(a);
+  });
+}
+
+void register_make_examples(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("make-examples", "Write the example scenes (generated by code) into a folder");
+  cmd->add_option("dir", *dir, "Target folder (created)")->required();
+  cmd->callback([dir] {
+    for (const std::string& s : data::write_examples(*dir)) std::printf("%s\n", s.c_str());
+  });
+}
+
+}  // namespace mock3d::app

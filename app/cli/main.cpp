@@ -1,0 +1,27 @@
+// mock3d — relight mock-3D shape maps with qualitative global illumination.
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "mock3d/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mock3d: author shape maps and relight them with qualitative global illumination"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "mock3d 0.1.0");
+  mock3d::app::register_render(app);
+  mock3d::app::register_demo(app);
+  mock3d::app::register_make_examples(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const mock3d::Error& e) {
+    std::fprintf(stderr, "mock3d: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mock3d: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,49 @@
+# Every external dependency, found once, each with a fix-it message naming the Debian package.
+# `scripts/install-deps.sh` installs all of them.
+function(mock3d_require found what package)
+  if(NOT ${found})
+    message(FATAL_ERROR "mock3d: ${what} not found. Try: sudo apt-get install ${package}  "
+                        "(or run scripts/install-deps.sh, which installs everything mock3d needs)")
+  endif()
+endfunction()
+
+find_package(PkgConfig QUIET)
+mock3d_require(PKG_CONFIG_FOUND "pkg-config" "pkg-config")
+
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+mock3d_require(Eigen3_FOUND "Eigen 3" "libeigen3-dev")
+
+find_package(OpenCV QUIET COMPONENTS core imgproc)
+mock3d_require(OpenCV_FOUND "OpenCV (core, imgproc)" "libopencv-dev")
+
+find_package(OpenImageIO QUIET CONFIG)
+mock3d_require(OpenImageIO_FOUND "OpenImageIO" "libopenimageio-dev")
+
+find_package(Ceres QUIET)
+mock3d_require(Ceres_FOUND "Ceres Solver" "libceres-dev")
+
+find_package(nlohmann_json 3 QUIET)
+mock3d_require(nlohmann_json_FOUND "nlohmann-json" "nlohmann-json3-dev")
+
+find_package(CLI11 QUIET CONFIG)
+mock3d_require(CLI11_FOUND "CLI11" "libcli11-dev")
+
+find_package(glm QUIET CONFIG)
+mock3d_require(glm_FOUND "GLM" "libglm-dev")
+
+pkg_check_modules(EPOXY QUIET IMPORTED_TARGET epoxy)
+mock3d_require(EPOXY_FOUND "libepoxy (OpenGL/EGL dispatch)" "libepoxy-dev")
+
+find_package(glfw3 3.3 QUIET)
+mock3d_require(glfw3_FOUND "GLFW 3" "libglfw3-dev")
+
+pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+mock3d_require(IMGUI_FOUND "Dear ImGui" "libimgui-dev")
+
+pkg_check_modules(FFTW QUIET IMPORTED_TARGET fftw3)
+mock3d_require(FFTW_FOUND "FFTW 3" "libfftw3-dev")
+
+find_program(MOCK3D_GLSLANG glslangValidator)
+mock3d_require(MOCK3D_GLSLANG "glslangValidator (build-time shader validation)" "glslang-tools")
+
+find_package(Threads REQUIRED)

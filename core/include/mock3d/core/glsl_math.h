@@ -1,0 +1,24 @@
+#pragma once
+// C++ side of the math shared with the GPU shaders (STYLE.md item 6: one source, two targets).
+// The .glsl files under mock3d/core/glsl/ are compiled here as C++ with GLM standing in for the
+// GLSL built-ins, in double precision, inside mock3d::glsl. The GPU compiles the very same text
+// in float. Tests compare the two; the CPU reference renderer calls these functions.
+#include <cmath>
+#include <glm/glm.hpp>
+
+namespace mock3d::glsl {
+using namespace glm;
+using real = double;
+using vec2 = glm::dvec2;
+using vec3 = glm::dvec3;
+using vec4 = glm::dvec4;
+using std::sqrt;
+using glm::max;
+using glm::min;
+#define INOUT(T) T&
+#define OUT(T) T&
+#include "mock3d/core/glsl/shape.glsl"
+#include "mock3d/core/glsl/shading.glsl"
+#undef INOUT
+#undef OUT
+}  // namespace mock3d::glsl

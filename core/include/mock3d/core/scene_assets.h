@@ -1,0 +1,31 @@
+#pragma once
+// Loading what a scene refers to: decoded shape maps and colour images, with the size rules of
+// SPEC §2/§12 (maps of one layer must agree in size unless the layer says `resample`).
+#include <vector>
+
+#include "mock3d/core/image.h"
+#include "mock3d/core/scene.h"
+#include "mock3d/core/shape_map.h"
+
+namespace mock3d {
+
+struct LayerAssets {
+  Image shape_encoded;          ///< as read (Data), non-finite pixels made outside-D
+  ShapeMap shape;               ///< decoded on the CPU (the reference; the GPU decodes again)
+  std::vector<Image> controls;  ///< RGBA, Encoding::SRGB (or Linear), all of the shape's size
+};
+
+struct SceneAssets {
+  std::vector<LayerAssets> layers;
+  Image background;   ///< RGBA
+  Image environment;  ///< RGBA
+  int width = 0, height = 0;  ///< the scene's own size (first layer's shape map, or scene.size)
+};
+
+/// Loads and checks every image of `scene`. Errors name the scene key and the file.
+SceneAssets load_scene_assets(const Scene& scene);
+
+/// A constant colour as a 1x1 RGBA image (sRGB-encoded).
+Image constant_image(const glm::dvec4& rgba);
+
+}  // namespace mock3d

@@ -1,0 +1,158 @@
+#include "mock3d/core/image_io.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+#include <OpenImageIO/imageio.h>
+
+#include "mock3d/core/error.h"
+
+namespace fs = std::filesystem;
+
+namespace mock3d {
+namespace {
+
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s.empty() ? "unknown error" : s;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) fail(path, "no such file");
+  if (fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) fail(path, "cannot read image: " + one_line(OIIO::geterror()));
+  return in;
+}
+
+ImageHeader header_of(const OIIO::ImageInput& in) {
+  const OIIO::ImageSpec& spec = in.spec();
+  ImageHeader h;
+  h.width = spec.width;
+  h.height = spec.height;
+  h.channels = spec.nchannels;
+  h.format = in.format_name();
+  h.bits = int(spec.format.size() * 8);
+  h.is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF ||
+               spec.format.basetype == OIIO::TypeDesc::DOUBLE;
+  h.has_alpha = spec.alpha_channel >= 0 || spec.nchannels == 4 || spec.nchannels == 2;
+  h.colour_space = spec.get_string_attribute("oiio:ColorSpace");
+  return h;
+}
+
+void check_limits(const std::string& path, const ImageHeader& h, const ImageLimits& limits) {
+  if (h.width <= 0 || h.height <= 0) fail(path, "image has no pixels (" + std::to_string(h.width) + "x" + std::to_string(h.height) + ")");
+  if (h.channels <= 0 || h.channels > limits.max_channels)
+    fail(path, std::to_string(h.channels) + " channels; at most " + std::to_string(limits.max_channels) + " are read");
+  if (h.width > limits.max_side || h.height > limits.max_side)
+    fail(path, std::to_string(h.width) + "x" + std::to_string(h.height) + " exceeds the limit of " +
+                   std::to_string(limits.max_side) + " pixels per side; refused before reading (scale it down first)");
+  const std::uint64_t n = std::uint64_t(h.width) * std::uint64_t(h.height);
+  if (n > limits.max_pixels)
+    fail(path, std::to_string(h.width) + "x" + std::to_string(h.height) + " is " + std::to_string(n / 1000000) +
+                   " megapixels, over the limit of " + std::to_string(limits.max_pixels / 1000000) +
+                   "; refused before reading (scale it down first)");
+}
+
+}  // namespace
+
+ImageHeader probe_image(const std::string& path) {
+  auto in = open_input(path);
+  ImageHeader h = header_of(*in);
+  in->close();
+  return h;
+}
+
+Image read_image(const std::string& path, const ReadOptions& options) {
+  auto in = open_input(path);
+  const ImageHeader h = header_of(*in);
+  check_limits(path, h, options.limits);  // before any allocation of pixels
+
+  Image image;
+  image.width = h.width;
+  image.height = h.height;
+  image.channels = h.channels;
+  image.pixels.resize(std::size_t(h.width) * std::size_t(h.height) * std::size_t(h.channels));
+  if (!in->read_image(0, 0, 0, h.channels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
+    const std::string why = one_line(in->geterror());
+    fail(path, "cannot read pixels (truncated or corrupt file?): " + why);
+  }
+  in->close();
+
+  if (options.role == ImageRole::Data) {
+    image.encoding = Encoding::Data;
+  } else {
+    std::string cs = h.colour_space;
+    std::transform(cs.begin(), cs.end(), cs.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const bool linear = cs == "linear" || cs == "scene_linear" || cs == "lin_srgb" ||
+                        (h.is_float && cs != "srgb");
+    image.encoding = linear ? Encoding::Linear : Encoding::SRGB;
+  }
+  return image;
+}
+
+void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
+  if (image.empty()) fail(path, "refusing to write an empty image");
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) fail(path, "directory " + dir.string() + " does not exist");
+
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) fail(path, "cannot write this format: " + one_line(OIIO::geterror()));
+  const std::string fmt = out->format_name();
+  const bool is_exr = fmt == "openexr";
+  const bool is_8bit_only = fmt == "jpeg" || fmt == "bmp" || fmt == "targa";
+
+  OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
+  switch (options.format) {
+    case SampleFormat::Auto:
+      if (is_exr) type = OIIO::TypeDesc::HALF;
+      else if (image.encoding == Encoding::Data && !is_8bit_only) type = OIIO::TypeDesc::UINT16;
+      else type = OIIO::TypeDesc::UINT8;
+      break;
+    case SampleFormat::U8: type = OIIO::TypeDesc::UINT8; break;
+    case SampleFormat::U16: type = OIIO::TypeDesc::UINT16; break;
+    case SampleFormat::Half: type = OIIO::TypeDesc::HALF; break;
+    case SampleFormat::Float: type = OIIO::TypeDesc::FLOAT; break;
+  }
+  const bool integer = type == OIIO::TypeDesc::UINT8 || type == OIIO::TypeDesc::UINT16;
+
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
+  if (image.channels == 4 || image.channels == 2) spec.alpha_channel = image.channels - 1;
+  if (image.encoding == Encoding::Data) {
+    spec.erase_attribute("oiio:ColorSpace");  // data maps carry no colour chunk (no gAMA/sRGB)
+  } else {
+    spec.attribute("oiio:ColorSpace", image.encoding == Encoding::Linear ? "Linear" : "sRGB");
+  }
+  if (fmt == "png") spec.attribute("png:compressionLevel", 6);
+
+  std::vector<float> samples(image.pixels);
+  for (float& x : samples) {
+    if (!std::isfinite(x)) x = 0.0f;
+    if (integer) x = std::clamp(x, 0.0f, 1.0f);
+  }
+
+  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  if (!out->open(tmp.string(), spec)) fail(path, "cannot open for writing: " + one_line(out->geterror()));
+  const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, samples.data());
+  const std::string write_error = ok ? std::string() : one_line(out->geterror());
+  const bool closed = out->close();
+  if (!ok || !closed) {
+    fs::remove(tmp, ec);
+    fail(path, "write failed: " + (ok ? one_line(out->geterror()) : write_error));
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    fail(path, "cannot replace the file: " + ec.message());
+  }
+}
+
+}  // namespace mock3d

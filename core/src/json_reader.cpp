@@ -1,0 +1,130 @@
+#include "json_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "mock3d/core/error.h"
+
+namespace mock3d::detail {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+namespace {
+std::string type_name(const json& j) {
+  if (j.is_number()) return "a number";
+  if (j.is_string()) return "a string";
+  if (j.is_boolean()) return "a boolean";
+  if (j.is_array()) return "an array";
+  if (j.is_object()) return "an object";
+  return "null";
+}
+std::string fmt(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+}  // namespace
+
+void require_object(const json& j, const std::string& file, const std::string& path) {
+  if (!j.is_object()) fail(file, (path.empty() ? std::string("the document") : path) + ": must be an object, not " + type_name(j));
+}
+
+ObjectReader::ObjectReader(const json& object, std::string file, std::string path)
+    : object_(object), file_(std::move(file)), path_(std::move(path)) {
+  require_object(object_, file_, path_);
+}
+
+std::string ObjectReader::where(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+void ObjectReader::error(const std::string& key, const std::string& what) const { fail(file_, where(key) + ": " + what); }
+
+bool ObjectReader::has(const std::string& key) {
+  known_.insert(key);
+  return object_.contains(key);
+}
+
+const json* ObjectReader::raw(const std::string& key) {
+  known_.insert(key);
+  auto it = object_.find(key);
+  return it == object_.end() ? nullptr : &*it;
+}
+
+double ObjectReader::number(const std::string& key, double fallback, double lo, double hi) {
+  const json* j = raw(key);
+  if (!j) return fallback;
+  if (!j->is_number()) error(key, "must be a number, not " + type_name(*j));
+  const double x = j->get<double>();
+  if (!std::isfinite(x) || x < lo || x > hi) error(key, fmt(x) + " is out of range [" + fmt(lo) + ", " + fmt(hi) + "]");
+  return x;
+}
+
+int ObjectReader::integer(const std::string& key, int fallback, int lo, int hi) {
+  const json* j = raw(key);
+  if (!j) return fallback;
+  if (!j->is_number_integer()) error(key, "must be an integer, not " + (j->is_number() ? std::string("a fraction") : type_name(*j)));
+  const long long x = j->get<long long>();
+  if (x < lo || x > hi) error(key, std::to_string(x) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return int(x);
+}
+
+bool ObjectReader::boolean(const std::string& key, bool fallback) {
+  const json* j = raw(key);
+  if (!j) return fallback;
+  if (!j->is_boolean()) error(key, "must be true or false, not " + type_name(*j));
+  return j->get<bool>();
+}
+
+std::string ObjectReader::string(const std::string& key, const std::string& fallback) {
+  const json* j = raw(key);
+  if (!j) return fallback;
+  if (!j->is_string()) error(key, "must be a string, not " + type_name(*j));
+  return j->get<std::string>();
+}
+
+std::string ObjectReader::choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices) {
+  const std::string s = string(key, fallback);
+  if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
+  error(key, "\"" + s + "\" is not one of " + list);
+}
+
+void ObjectReader::numbers(const std::string& key, double* out, int n, double lo, double hi) {
+  const json* j = raw(key);
+  if (!j) return;
+  if (!j->is_array() || int(j->size()) != n) error(key, "must be an array of " + std::to_string(n) + " numbers");
+  for (int i = 0; i < n; ++i) {
+    const json& e = (*j)[std::size_t(i)];
+    if (!e.is_number()) error(key, "element " + std::to_string(i) + " must be a number, not " + type_name(e));
+    const double x = e.get<double>();
+    if (!std::isfinite(x) || x < lo || x > hi)
+      error(key, "element " + std::to_string(i) + " = " + fmt(x) + " is out of range [" + fmt(lo) + ", " + fmt(hi) + "]");
+    out[i] = x;
+  }
+}
+
+void ObjectReader::finish() const {
+  for (auto it = object_.begin(); it != object_.end(); ++it) {
+    if (known_.count(it.key())) continue;
+    std::string best;
+    std::size_t best_d = 3;  // suggest only close matches
+    for (const auto& k : known_) {
+      const std::size_t d = edit_distance(it.key(), k);
+      if (d < best_d) { best_d = d; best = k; }
+    }
+    fail(file_, where(it.key()) + ": unknown key" + (best.empty() ? std::string() : " (did you mean \"" + best + "\"?)"));
+  }
+}
+
+}  // namespace mock3d::detail

@@ -1,0 +1,53 @@
+#pragma once
+// Strict reading of JSON objects for scene files: every key that the reader asks for is "known";
+// finish() rejects any other key, naming it with its path and a "did you mean" suggestion.
+// Internal to mock3d_core.
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace mock3d::detail {
+
+using nlohmann::json;
+
+/// Levenshtein distance, for suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+class ObjectReader {
+ public:
+  /// `file` names the document in errors, `path` the object inside it ("" for the root).
+  ObjectReader(const json& object, std::string file, std::string path);
+
+  bool has(const std::string& key);
+  const json* raw(const std::string& key);  ///< marks the key known; null when absent
+
+  double number(const std::string& key, double fallback, double lo, double hi);
+  int integer(const std::string& key, int fallback, int lo, int hi);
+  bool boolean(const std::string& key, bool fallback);
+  std::string string(const std::string& key, const std::string& fallback);
+  /// One of `choices`; anything else is an error that lists them.
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices);
+  /// An array of exactly n numbers (each in [lo, hi]) into out; untouched when absent.
+  void numbers(const std::string& key, double* out, int n, double lo, double hi);
+
+  /// The full path of `key` for messages: "layers[0].remap.width".
+  std::string where(const std::string& key) const;
+  const std::string& file() const { return file_; }
+  [[noreturn]] void error(const std::string& key, const std::string& what) const;
+
+  /// Rejects unknown keys. Call after every key has been read.
+  void finish() const;
+
+ private:
+  const json& object_;
+  std::string file_, path_;
+  std::set<std::string> known_;
+};
+
+/// Checks that `j` is an object (else an error naming file and path).
+void require_object(const json& j, const std::string& file, const std::string& path);
+
+}  // namespace mock3d::detail

@@ -1,0 +1,257 @@
+#include "mock3d/core/scene_file.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "json_reader.h"
+#include "mock3d/core/error.h"
+#include "mock3d/core/text_file.h"
+
+namespace mock3d {
+namespace {
+
+using detail::ObjectReader;
+using nlohmann::json;
+
+glm::dvec4 parse_hex(const std::string& s, const ObjectReader& r, const std::string& key) {
+  auto hex = [&](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    r.error(key, "\"" + s + "\" is not a colour like \"#rrggbb\" or \"#rrggbbaa\"");
+  };
+  if (s.size() != 7 && s.size() != 9) r.error(key, "\"" + s + "\" is not a colour like \"#rrggbb\" or \"#rrggbbaa\"");
+  glm::dvec4 c(0, 0, 0, 1);
+  for (int i = 0; i < int(s.size() - 1) / 2; ++i) c[i] = (hex(s[std::size_t(1 + 2 * i)]) * 16 + hex(s[std::size_t(2 + 2 * i)])) / 255.0;
+  return c;
+}
+
+// A colour source: "file.png", "#rrggbb", [r, g, b] or [r, g, b, a] (sRGB-encoded, in [0, 1]).
+ColourSource parse_colour(ObjectReader& r, const std::string& key, const ColourSource& fallback) {
+  const json* j = r.raw(key);
+  if (!j) return fallback;
+  ColourSource c;
+  if (j->is_string()) {
+    const std::string s = j->get<std::string>();
+    if (s.empty()) r.error(key, "empty path");
+    if (s[0] == '#') c.constant = parse_hex(s, r, key);
+    else c.path = s;
+    return c;
+  }
+  if (j->is_array() && (j->size() == 3 || j->size() == 4)) {
+    for (std::size_t i = 0; i < j->size(); ++i) {
+      if (!(*j)[i].is_number()) r.error(key, "colour components must be numbers");
+      const double x = (*j)[i].get<double>();
+      if (!(x >= 0.0 && x <= 1.0)) r.error(key, "colour component " + std::to_string(i) + " must be in [0, 1]");
+      c.constant[int(i)] = x;
+    }
+    return c;
+  }
+  r.error(key, "must be an image path, a \"#rrggbb\" colour or an array of 3 or 4 numbers in [0, 1]");
+}
+
+Light parse_light(const json& j, const std::string& file, const std::string& path) {
+  ObjectReader r(j, file, path);
+  Light l;
+  const std::string type = r.choice("type", "point", {"point", "directional"});
+  l.type = type == "point" ? LightType::Point : LightType::Directional;
+  if (l.type == LightType::Point) {
+    double p[3] = {l.position.x, l.position.y, l.position.z};
+    r.numbers("position", p, 3, -1e6, 1e6);
+    l.position = {p[0], p[1], p[2]};
+    l.falloff_distance = r.number("falloff_distance", 0.0, 0.0, 1e6);
+    if (r.has("direction")) r.error("direction", "a point light has a position, not a direction (or set \"type\": \"directional\")");
+  } else {
+    double d[3] = {l.direction.x, l.direction.y, l.direction.z};
+    r.numbers("direction", d, 3, -1e6, 1e6);
+    if (d[0] == 0.0 && d[1] == 0.0 && d[2] == 0.0) r.error("direction", "must not be the zero vector");
+    l.direction = {d[0], d[1], d[2]};
+    if (r.has("position")) r.error("position", "a directional light has a direction, not a position (or set \"type\": \"point\")");
+  }
+  r.finish();
+  return l;
+}
+
+Layer parse_layer(const json& j, const std::string& file, const std::string& path) {
+  ObjectReader r(j, file, path);
+  Layer l;
+  l.name = r.string("name", "");
+  if (!r.has("shape")) r.error("shape", "missing: every layer needs a shape map");
+  l.shape = r.string("shape", "");
+  if (l.shape.empty()) r.error("shape", "empty path");
+
+  if (const json* so = r.raw("shape_options")) {
+    ObjectReader o(*so, file, r.where("shape_options"));
+    l.shape_options.quality = o.number("quality", 1.0, 1e-6, 1.0);
+    l.shape_options.n2_min = o.number("n2_min", 0.05, 1e-4, 0.99);
+    l.shape_options.flip_x = o.boolean("flip_x", false);
+    l.shape_options.flip_y = o.boolean("flip_y", false);
+    const std::string blue = o.choice("blue", "thickness", {"thickness", "normal_z", "normal_z_encoded"});
+    l.shape_options.blue = blue == "thickness" ? BlueChannel::Thickness
+                           : blue == "normal_z" ? BlueChannel::NormalZ
+                                                : BlueChannel::NormalZEncoded;
+    o.finish();
+  }
+
+  l.displacement = r.string("displacement", "");
+  const std::string mode = r.choice("displacement_mode", "relative", {"relative", "absolute"});
+  l.displacement_mode = mode == "absolute" ? DisplacementMode::Absolute : DisplacementMode::Relative;
+
+  const bool two = r.has("dark") || r.has("light");
+  if (const json* c = r.raw("controls")) {
+    if (two) r.error("controls", "give either \"dark\"/\"light\" or \"controls\", not both");
+    ObjectReader o(*c, file, r.where("controls"));
+    l.controls.axes = o.integer("axes", 1, 1, 4);
+    const json* imgs = o.raw("images");
+    if (!imgs || !imgs->is_array()) o.error("images", "must be an array of K^axes colour sources (K >= 2)");
+    json wrapper = json::object();
+    for (std::size_t i = 0; i < imgs->size(); ++i) {
+      wrapper["x"] = (*imgs)[i];
+      ObjectReader e(wrapper, file, o.where("images[" + std::to_string(i) + "]"));
+      l.controls.images.push_back(parse_colour(e, "x", {}));
+    }
+    if (l.controls.per_axis() < 2)
+      o.error("images", std::to_string(imgs->size()) + " images do not make K^" + std::to_string(l.controls.axes) +
+                            " with K >= 2 (one axis: 2, 3, 4... images; two axes: 4, 9, 16...)");
+    o.finish();
+  } else {
+    ColourSource dark{"", {0.08, 0.08, 0.12, 1.0}}, light{"", {0.95, 0.93, 0.88, 1.0}};
+    l.controls.axes = 1;
+    l.controls.images = {parse_colour(r, "dark", dark), parse_colour(r, "light", light)};
+  }
+
+  if (const json* m = r.raw("remap")) {
+    ObjectReader o(*m, file, r.where("remap"));
+    l.remap.center = o.number("center", 0.0, -1.0, 1.0);
+    l.remap.width = o.number("width", 1.0, 0.0, 100.0);
+    l.remap.bands = o.integer("bands", 0, 0, 256);
+    if (l.remap.bands == 1) o.error("bands", "1 band would make everything one colour; use 0 (continuous) or >= 2");
+    o.finish();
+  }
+  l.alpha = r.number("alpha", 1.0, 0.0, 1.0);
+  l.resample = r.boolean("resample", false);
+  r.finish();
+  return l;
+}
+
+json colour_json(const ColourSource& c) {
+  if (c.is_image()) return c.path;
+  return json::array({c.constant.r, c.constant.g, c.constant.b, c.constant.a});
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    const auto pos = what.find("parse error");
+    fail(source, "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  }
+  ObjectReader r(doc, source, "");
+  Scene s;
+  s.source_path = source;
+  s.base_dir = base_dir;
+
+  if (!r.has("format")) r.error("format", std::string("missing; a scene file starts with \"format\": \"") + kSceneFormat + "\"");
+  const std::string format = r.string("format", "");
+  if (format != kSceneFormat)
+    r.error("format", "\"" + format + "\" is not supported; this version reads \"" + kSceneFormat + "\"");
+
+  if (r.has("size")) {
+    double sz[2] = {0, 0};
+    r.numbers("size", sz, 2, 1, 16384);
+    if (sz[0] != std::floor(sz[0]) || sz[1] != std::floor(sz[1])) r.error("size", "must be whole pixels");
+    s.size = std::array<int, 2>{int(sz[0]), int(sz[1])};
+  }
+  s.blend = r.choice("blend", "encoded", {"encoded", "linear"}) == "linear" ? BlendSpace::Linear : BlendSpace::Encoded;
+  s.background = parse_colour(r, "background", s.background);
+  s.environment = parse_colour(r, "environment", s.environment);
+
+  const json* one = r.raw("light");
+  const json* many = r.raw("lights");
+  if (one && many) r.error("lights", "give either \"light\" or \"lights\", not both");
+  if (one) s.lights = {parse_light(*one, source, "light")};
+  if (many) {
+    if (!many->is_array() || many->empty() || many->size() > 4) r.error("lights", "must be an array of 1 to 4 lights");
+    s.lights.clear();
+    for (std::size_t i = 0; i < many->size(); ++i) s.lights.push_back(parse_light((*many)[i], source, "lights[" + std::to_string(i) + "]"));
+  }
+
+  const json* layers = r.raw("layers");
+  if (!layers || !layers->is_array() || layers->empty()) r.error("layers", "must be a non-empty array of layers");
+  for (std::size_t i = 0; i < layers->size(); ++i) s.layers.push_back(parse_layer((*layers)[i], source, "layers[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < s.layers.size(); ++i)
+    if (s.layers[i].controls.axes > int(s.lights.size()))
+      fail(source, "layers[" + std::to_string(i) + "].controls.axes: " + std::to_string(s.layers[i].controls.axes) +
+                       " shading axes need as many lights; the scene has " + std::to_string(s.lights.size()));
+  r.finish();
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  const std::string text = read_text_file(path);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return parse_scene(text, path, dir.empty() ? "." : dir);
+}
+
+std::string scene_to_json(const Scene& s) {
+  json j;
+  j["format"] = kSceneFormat;
+  if (s.size) j["size"] = {(*s.size)[0], (*s.size)[1]};
+  j["blend"] = s.blend == BlendSpace::Linear ? "linear" : "encoded";
+  j["background"] = colour_json(s.background);
+  j["environment"] = colour_json(s.environment);
+  json lights = json::array();
+  for (const Light& l : s.lights) {
+    json o;
+    if (l.type == LightType::Point) {
+      o["type"] = "point";
+      o["position"] = {l.position.x, l.position.y, l.position.z};
+      if (l.falloff_distance > 0) o["falloff_distance"] = l.falloff_distance;
+    } else {
+      o["type"] = "directional";
+      o["direction"] = {l.direction.x, l.direction.y, l.direction.z};
+    }
+    lights.push_back(o);
+  }
+  if (lights.size() == 1) j["light"] = lights[0];
+  else j["lights"] = lights;
+  json layers = json::array();
+  for (const Layer& l : s.layers) {
+    json o;
+    if (!l.name.empty()) o["name"] = l.name;
+    o["shape"] = l.shape;
+    const char* blue = l.shape_options.blue == BlueChannel::Thickness ? "thickness"
+                       : l.shape_options.blue == BlueChannel::NormalZ ? "normal_z"
+                                                                      : "normal_z_encoded";
+    o["shape_options"] = {{"quality", l.shape_options.quality}, {"n2_min", l.shape_options.n2_min},
+                          {"flip_x", l.shape_options.flip_x}, {"flip_y", l.shape_options.flip_y}, {"blue", blue}};
+    if (!l.displacement.empty()) {
+      o["displacement"] = l.displacement;
+      o["displacement_mode"] = l.displacement_mode == DisplacementMode::Absolute ? "absolute" : "relative";
+    }
+    if (l.controls.axes == 1 && l.controls.images.size() == 2) {
+      o["dark"] = colour_json(l.controls.images[0]);
+      o["light"] = colour_json(l.controls.images[1]);
+    } else {
+      json imgs = json::array();
+      for (const auto& c : l.controls.images) imgs.push_back(colour_json(c));
+      o["controls"] = {{"axes", l.controls.axes}, {"images", imgs}};
+    }
+    o["remap"] = {{"center", l.remap.center}, {"width", l.remap.width}, {"bands", l.remap.bands}};
+    o["alpha"] = l.alpha;
+    if (l.resample) o["resample"] = true;
+    layers.push_back(o);
+  }
+  j["layers"] = layers;
+  return j.dump(2) + "\n";
+}
+
+void save_scene(const Scene& scene, const std::string& path) { write_text_file(path, scene_to_json(scene)); }
+
+}  // namespace mock3d

@@ -1,0 +1,280 @@
+#include "mock3d/data/examples.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "mock3d/core/error.h"
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/scene_file.h"
+
+namespace fs = std::filesystem;
+
+namespace mock3d::data {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+ShapeSample from_gradient(double fx, double fy, double thickness) {
+  // n is proportional to (-F_x, -F_y, 1) for a height field z = F(x, y).
+  const double len = std::sqrt(fx * fx + fy * fy + 1.0);
+  return {true, -fx / len, -fy / len, 1.0 / len, std::clamp(thickness, 0.0, 1.0)};
+}
+
+double hash01(int x, int y, unsigned seed) {
+  unsigned h = unsigned(x) * 374761393u + unsigned(y) * 668265263u + seed * 2246822519u;
+  h = (h ^ (h >> 13)) * 1274126177u;
+  return double((h ^ (h >> 16)) & 0xffffffu) / double(0xffffff);
+}
+
+double value_noise(double x, double y, unsigned seed) {
+  const int xi = int(std::floor(x)), yi = int(std::floor(y));
+  const double tx = x - xi, ty = y - yi;
+  const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
+  const double a = hash01(xi, yi, seed), b = hash01(xi + 1, yi, seed);
+  const double c = hash01(xi, yi + 1, seed), d = hash01(xi + 1, yi + 1, seed);
+  return (a * (1 - sx) + b * sx) * (1 - sy) + (c * (1 - sx) + d * sx) * sy;
+}
+
+double fbm(double x, double y, unsigned seed) {
+  double s = 0, amp = 0.5, f = 1;
+  for (int o = 0; o < 4; ++o, amp *= 0.5, f *= 2.03) s += amp * value_noise(x * f, y * f, seed + unsigned(o) * 17u);
+  return s / 0.9375;
+}
+
+}  // namespace
+
+ShapeFn sphere(double r) {
+  return [r](double x, double y) {
+    const double rho2 = x * x + y * y;
+    if (rho2 >= r * r) return ShapeSample{};
+    const double nz = std::sqrt(1.0 - rho2 / (r * r));
+    return ShapeSample{true, x / r, y / r, nz, nz};  // thickness 2 sqrt(r^2 - rho^2), as a fraction of 2r
+  };
+}
+
+ShapeFn torus(double R, double r) {
+  return [R, r](double x, double y) {
+    const double rho = std::sqrt(x * x + y * y);
+    const double d = rho - R;
+    if (std::fabs(d) >= r || rho < 1e-12) return ShapeSample{};
+    const double nz = std::sqrt(1.0 - d * d / (r * r));
+    return ShapeSample{true, d / r * x / rho, d / r * y / rho, nz, nz};
+  };
+}
+
+ShapeFn rounded_box(double hw, double hh, double cr, double bevel) {
+  return [=](double x, double y) {
+    // Signed distance to a rounded rectangle, positive inside, and its gradient (unit).
+    const double qx = std::fabs(x) - (hw - cr), qy = std::fabs(y) - (hh - cr);
+    double d, gx, gy;
+    if (qx > 0 && qy > 0) {
+      const double l = std::sqrt(qx * qx + qy * qy);
+      d = cr - l;
+      gx = -qx / l;
+      gy = -qy / l;
+    } else if (qx > qy) {
+      d = cr - qx;
+      gx = -1;
+      gy = 0;
+    } else {
+      d = cr - qy;
+      gx = 0;
+      gy = -1;
+    }
+    if (d <= 0) return ShapeSample{};
+    gx *= x < 0 ? -1 : 1;
+    gy *= y < 0 ? -1 : 1;
+    // Quarter-circle bevel of width `bevel`, flat top inside it: F(d) = b sqrt(1 - (1 - d/b)^2).
+    if (d >= bevel) return ShapeSample{true, 0, 0, 1, 1.0};
+    const double t = 1.0 - d / bevel;              // 1 at the rim, 0 where the top begins
+    const double slope = t / std::sqrt(std::max(1.0 - t * t, 1e-6));  // dF/dd
+    const double thick = std::sqrt(std::max(1.0 - t * t, 0.0));
+    return from_gradient(slope * gx, slope * gy, 0.25 + 0.75 * thick);
+  };
+}
+
+ShapeFn impossible_ring(double R, double r, double lean) {
+  return [=](double x, double y) {
+    const double rho = std::sqrt(x * x + y * y);
+    const double d = rho - R;
+    if (std::fabs(d) >= r || rho < 1e-12) return ShapeSample{};
+    // A tube cross-section (conservative) plus a lean along the loop's tangent (-y, x)/rho: the
+    // slope rises all the way round, which no height field can do (curl G = lean / rho != 0).
+    const double across = d / r;
+    const double tx = -y / rho, ty = x / rho;
+    double nx = across * x / rho * 0.85 + lean * tx, ny = across * y / rho * 0.85 + lean * ty;
+    const double m2 = nx * nx + ny * ny;
+    if (m2 > 0.96) {
+      const double k = std::sqrt(0.96 / m2);
+      nx *= k;
+      ny *= k;
+    }
+    const double nz = std::sqrt(std::max(1.0 - nx * nx - ny * ny, 0.0));
+    return ShapeSample{true, nx, ny, nz, std::sqrt(std::max(1.0 - across * across, 0.0))};
+  };
+}
+
+Image rasterise_shape(const ShapeFn& shape, int w, int h, glm::dvec2 centre, int ss) {
+  Image out(w, h, 4);
+  const double s = double(std::max(w, h));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      double nx = 0, ny = 0, nz = 0, t = 0;
+      int hits = 0;
+      for (int j = 0; j < ss; ++j)
+        for (int i = 0; i < ss; ++i) {
+          const double px = (u + (i + 0.5) / ss) / s, py = (h - (v + (j + 0.5) / ss)) / s;  // y up
+          const ShapeSample q = shape(px - centre.x, py - centre.y);
+          if (!q.inside) continue;
+          ++hits;
+          nx += q.nx;
+          ny += q.ny;
+          nz += q.nz;
+          t += q.thickness;
+        }
+      if (hits == 0) {
+        out.at(u, v, 0) = 0.5f;
+        out.at(u, v, 1) = 0.5f;
+        continue;
+      }
+      const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+      out.at(u, v, 0) = float(0.5 * (nx / len + 1.0));
+      out.at(u, v, 1) = float(0.5 * (ny / len + 1.0));
+      out.at(u, v, 2) = float(std::max(t / hits, 1.0 / 255.0));
+      out.at(u, v, 3) = float(double(hits) / double(ss * ss));
+    }
+  return out;
+}
+
+Image painted_image(int w, int h, const float a[3], const float b[3], unsigned seed) {
+  Image img(w, h, 4, 1.0f, Encoding::SRGB);
+  const double s = double(std::max(w, h));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const double x = u / s, y = v / s;
+      // Soft mottling plus directional "brush strokes" (stretched noise), as a painter's wash.
+      const double mottle = fbm(x * 6.0, y * 6.0, seed);
+      const double stroke = fbm(x * 40.0 + y * 8.0, y * 3.0, seed + 99u);
+      const double k = std::clamp(0.55 * mottle + 0.45 * stroke, 0.0, 1.0);
+      for (int c = 0; c < 3; ++c) img.at(u, v, c) = float(a[c] + (b[c] - a[c]) * k);
+    }
+  return img;
+}
+
+Image background_image(int w, int h) {
+  Image img(w, h, 4, 1.0f, Encoding::SRGB);
+  const double s = double(std::max(w, h));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const double x = u / s, y = v / s;
+      const double t = double(v) / std::max(h - 1, 1);
+      // A warm paper gradient with a faint tile grid (so refraction shows later) and grain.
+      const bool line = std::fmod(x * 16.0 + 1000.0, 1.0) < 0.06 || std::fmod(y * 16.0 + 1000.0, 1.0) < 0.06;
+      const double grain = 0.04 * (fbm(x * 50, y * 50, 7u) - 0.5);
+      const double base_r = 0.93 - 0.18 * t, base_g = 0.89 - 0.20 * t, base_b = 0.80 - 0.16 * t;
+      const double l = line ? 0.9 : 1.0;
+      img.at(u, v, 0) = float(std::clamp(base_r * l + grain, 0.0, 1.0));
+      img.at(u, v, 1) = float(std::clamp(base_g * l + grain, 0.0, 1.0));
+      img.at(u, v, 2) = float(std::clamp(base_b * l + grain, 0.0, 1.0));
+    }
+  return img;
+}
+
+Image environment_image(int w, int h) {
+  Image img(w, h, 4, 1.0f, Encoding::SRGB);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const double x = (u + 0.5) / w - 0.5, y = (v + 0.5) / h - 0.5;
+      // A studio: dark floor, sky gradient, window stripes, a bright lamp at the centre.
+      const double sky = std::clamp(0.5 - y, 0.0, 1.0);
+      double r = 0.20 + 0.55 * sky, g = 0.24 + 0.55 * sky, b = 0.32 + 0.60 * sky;
+      if (y > 0.15) r = g = b = 0.12 + 0.1 * std::fabs(std::sin(x * kPi * 10));
+      const double window = (std::fabs(y + 0.2) < 0.12 && std::fmod(std::fabs(x) * 8.0, 1.0) < 0.6) ? 0.35 : 0.0;
+      const double lamp = std::exp(-(x * x + y * y) / (2 * 0.05 * 0.05));
+      img.at(u, v, 0) = float(std::clamp(r + window + lamp, 0.0, 1.0));
+      img.at(u, v, 1) = float(std::clamp(g + window + lamp * 0.95, 0.0, 1.0));
+      img.at(u, v, 2) = float(std::clamp(b + window + lamp * 0.85, 0.0, 1.0));
+    }
+  return img;
+}
+
+namespace {
+
+struct Palette {
+  float dark_a[3], dark_b[3], light_a[3], light_b[3];
+};
+
+void write_single(const std::string& dir, const std::string& name, const ShapeFn& shape, const Palette& p,
+                  unsigned seed, const std::string& light_json, std::vector<std::string>& out) {
+  const fs::path d = fs::path(dir) / name;
+  fs::create_directories(d);
+  const int w = 512, h = 512;
+  write_image((d / "shape.png").string(), rasterise_shape(shape, w, h, {0.5, 0.5}));
+  write_image((d / "dark.png").string(), painted_image(w, h, p.dark_a, p.dark_b, seed));
+  write_image((d / "light.png").string(), painted_image(w, h, p.light_a, p.light_b, seed + 1));
+  write_image((d / "background.png").string(), background_image(w, h));
+  write_image((d / "environment.png").string(), environment_image(w, h));
+  const std::string json = std::string("{\n  \"format\": \"mock3d-scene/1\",\n") +
+                           "  \"background\": \"background.png\",\n  \"environment\": \"environment.png\",\n" +
+                           "  \"light\": " + light_json + ",\n" + "  \"layers\": [\n    {\n      \"name\": \"" + name +
+                           "\",\n      \"shape\": \"shape.png\",\n      \"dark\": \"dark.png\",\n" +
+                           "      \"light\": \"light.png\"\n    }\n  ]\n}\n";
+  const std::string path = (d / "scene.json").string();
+  save_scene(parse_scene(json, path, d.string()), path);  // validated, then written in full form
+  out.push_back(path);
+}
+
+}  // namespace
+
+std::string demo_scene_path(const std::string& dir) { return (fs::path(dir) / "demo" / "scene.json").string(); }
+
+std::vector<std::string> write_examples(const std::string& dir) {
+  std::vector<std::string> out;
+  // The demo: three layers on a 640x480 canvas — a rounded box behind, a sphere and a torus.
+  {
+    const fs::path d = fs::path(dir) / "demo";
+    fs::create_directories(d);
+    const int w = 640, h = 480;  // scene space x in [0, 1], y in [0, 0.75]
+    write_image((d / "box_shape.png").string(), rasterise_shape(rounded_box(0.26, 0.17, 0.06, 0.05), w, h, {0.62, 0.40}));
+    write_image((d / "sphere_shape.png").string(), rasterise_shape(sphere(0.17), w, h, {0.30, 0.34}));
+    write_image((d / "torus_shape.png").string(), rasterise_shape(torus(0.085, 0.04), w, h, {0.78, 0.24}));
+    const float bd[3] = {0.16f, 0.12f, 0.22f}, bd2[3] = {0.22f, 0.14f, 0.26f};
+    const float bl[3] = {0.42f, 0.66f, 0.78f}, bl2[3] = {0.55f, 0.78f, 0.86f};
+    const float sd[3] = {0.30f, 0.06f, 0.10f}, sd2[3] = {0.40f, 0.10f, 0.16f};
+    const float sl[3] = {0.98f, 0.62f, 0.38f}, sl2[3] = {1.00f, 0.78f, 0.52f};
+    const float td[3] = {0.08f, 0.16f, 0.10f}, td2[3] = {0.12f, 0.22f, 0.12f};
+    const float tl[3] = {0.72f, 0.88f, 0.42f}, tl2[3] = {0.86f, 0.94f, 0.58f};
+    write_image((d / "box_dark.png").string(), painted_image(w, h, bd, bd2, 11));
+    write_image((d / "box_light.png").string(), painted_image(w, h, bl, bl2, 12));
+    write_image((d / "sphere_dark.png").string(), painted_image(w, h, sd, sd2, 13));
+    write_image((d / "sphere_light.png").string(), painted_image(w, h, sl, sl2, 14));
+    write_image((d / "torus_dark.png").string(), painted_image(w, h, td, td2, 15));
+    write_image((d / "torus_light.png").string(), painted_image(w, h, tl, tl2, 16));
+    write_image((d / "background.png").string(), background_image(w, h));
+    write_image((d / "environment.png").string(), environment_image(w, h));
+    const std::string json = R"({
+  "format": "mock3d-scene/1",
+  "background": "background.png",
+  "environment": "environment.png",
+  "light": {"type": "point", "position": [0.15, 0.72, 0.45]},
+  "layers": [
+    {"name": "box", "shape": "box_shape.png", "dark": "box_dark.png", "light": "box_light.png"},
+    {"name": "sphere", "shape": "sphere_shape.png", "dark": "sphere_dark.png", "light": "sphere_light.png"},
+    {"name": "torus", "shape": "torus_shape.png", "dark": "torus_dark.png", "light": "torus_light.png"}
+  ]
+})";
+    const std::string path = demo_scene_path(dir);
+    save_scene(parse_scene(json, path, d.string()), path);
+    out.push_back(path);
+  }
+  const std::string point = R"({"type": "point", "position": [0.2, 0.85, 0.6]})";
+  write_single(dir, "sphere", sphere(0.38), {{0.10f, 0.08f, 0.20f}, {0.16f, 0.10f, 0.26f}, {0.95f, 0.75f, 0.45f}, {1.0f, 0.86f, 0.60f}}, 21, point, out);
+  write_single(dir, "torus", torus(0.27, 0.13), {{0.06f, 0.14f, 0.16f}, {0.10f, 0.20f, 0.22f}, {0.55f, 0.90f, 0.80f}, {0.70f, 0.96f, 0.88f}}, 31, point, out);
+  write_single(dir, "rounded_box", rounded_box(0.36, 0.26, 0.08, 0.08), {{0.20f, 0.10f, 0.06f}, {0.28f, 0.14f, 0.08f}, {0.92f, 0.66f, 0.40f}, {0.98f, 0.78f, 0.52f}}, 41, point, out);
+  write_single(dir, "impossible_ring", impossible_ring(0.28, 0.12, 0.45), {{0.12f, 0.06f, 0.18f}, {0.18f, 0.08f, 0.24f}, {0.80f, 0.62f, 0.95f}, {0.90f, 0.76f, 1.00f}}, 51,
+               R"({"type": "directional", "direction": [-0.5, 0.6, 0.62]})", out);
+  return out;
+}
+
+}  // namespace mock3d::data

@@ -1,0 +1,19 @@
+# mock3d_render: the OpenGL 3.3 core renderer, its contexts (EGL headless, GLFW windowed) and the
+# embedded, build-time-validated shaders. Depends on core only.
+add_library(mock3d_render
+  src/gl.cpp
+  src/program.cpp
+  src/texture.cpp
+  src/shader_source.cpp
+  src/egl_context.cpp
+  src/glfw_context.cpp
+  src/renderer.cpp)
+add_library(mock3d::render ALIAS mock3d_render)
+target_include_directories(mock3d_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mock3d_render
+  PUBLIC mock3d::core
+  PRIVATE PkgConfig::EPOXY glfw mock3d::warnings mock3d::sanitizers)
+mock3d_embed_shaders(mock3d_render
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/core/include
+  STAGES fullscreen.vert decode.frag shade.frag composite.frag blit.frag)

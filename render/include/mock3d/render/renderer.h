@@ -1,0 +1,65 @@
+#pragma once
+// The GPU renderer: draws a scene (core::Scene + its loaded SceneAssets) into an RGBA image.
+// Every pass is a fragment shader over a float render target at the output resolution; all
+// lengths are scene units (docs/conventions.md), so a scene renders alike at any output size.
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mock3d/core/image.h"
+#include "mock3d/core/scene.h"
+#include "mock3d/core/scene_assets.h"
+#include "mock3d/render/context.h"
+
+namespace mock3d::render {
+
+/// What render() returns: the composite, or an intermediate pass for inspection.
+enum class View {
+  Composite,  ///< the final image, RGBA, sRGB-encoded (straight alpha)
+  Shading,    ///< the shading parameters c of the last layer, (c0, c1, c2, c3) (Data)
+  Normal,     ///< decoded (n_x, n_y, n_z, T) of the last layer (Data)
+  Coverage,   ///< domain coverage of the last layer, 1 channel (Data)
+};
+
+struct RenderOptions {
+  int width = 0, height = 0;                 ///< 0: the scene's size
+  std::optional<std::vector<Light>> lights;  ///< replaces the scene's lights
+  View view = View::Composite;
+};
+
+struct PassTiming {
+  std::string name;
+  int runs = 0;          ///< times the pass ran in the last render()
+  double gpu_ms = 0.0;   ///< wall time with the GPU finished (glFinish), last render()
+};
+
+struct RenderStats {
+  std::vector<PassTiming> passes;
+  double upload_ms = 0.0;
+  double total_ms = 0.0;
+  double readback_ms = 0.0;
+};
+
+class Renderer {
+ public:
+  /// Needs a current context (it stays the caller's); compiles and checks every program.
+  explicit Renderer(GLContext& context);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Uploads the scene's images. Call again when the scene or its images change.
+  void set_scene(const Scene& scene, const SceneAssets& assets);
+
+  Image render(const RenderOptions& options = {});
+
+  const RenderStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mock3d::render

@@ -1,0 +1,84 @@
+#pragma once
+// Shader programs that declare their interface in C++ (as Polyscope does): every uniform and
+// sampler with its GLSL type. At link time the declaration is checked against GL's reflection
+// (a declared name GL does not see, an active one not declared, or a type or array size that
+// differs is an Error); drawing with a declared uniform never set, or a sampler unbound for this
+// draw, is an Error too, never a black image.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gl.h"
+
+namespace mock3d::render {
+
+struct UniformDecl {
+  std::string name;
+  GLenum type;        ///< GL_FLOAT, GL_FLOAT_VEC2, GL_INT, ...
+  int array_size = 1;
+};
+
+struct SamplerDecl {
+  std::string name;
+  GLenum type;        ///< GL_SAMPLER_2D, GL_SAMPLER_2D_ARRAY
+};
+
+struct ProgramInterface {
+  std::string name;
+  std::string vertex;    ///< embedded stage name, e.g. "fullscreen.vert"
+  std::string fragment;  ///< e.g. "composite.frag"
+  std::vector<UniformDecl> uniforms;
+  std::vector<SamplerDecl> samplers;
+  int outputs = 1;       ///< colour attachments written
+};
+
+class Program {
+ public:
+  explicit Program(const ProgramInterface& decl);
+  ~Program();
+  Program(const Program&) = delete;
+  Program& operator=(const Program&) = delete;
+
+  const std::string& name() const { return decl_.name; }
+
+  void set(const std::string& name, float x);
+  void set(const std::string& name, float x, float y);
+  void set(const std::string& name, float x, float y, float z);
+  void set(const std::string& name, int x);
+  void set_array(const std::string& name, const std::vector<int>& v);
+  void set_array(const std::string& name, const std::vector<float>& v);
+  void set_array_vec3(const std::string& name, const std::vector<float>& xyz);
+  /// Binds `texture` (of the declared sampler type) for the next draw.
+  void texture(const std::string& name, GLuint texture);
+
+  /// Draws a full-viewport triangle into the bound framebuffer, after checking that every
+  /// declared uniform has been set and every sampler bound.
+  void draw();
+
+ private:
+  struct Slot {
+    GLint location = -1;
+    GLenum type = 0;
+    int array_size = 1;
+    bool set = false;
+  };
+  Slot& slot(const std::string& name, GLenum type, int count);
+  void use();
+
+  ProgramInterface decl_;
+  GLuint id_ = 0;
+  GLuint vao_ = 0;
+  std::map<std::string, Slot> uniforms_;
+  struct SamplerSlot {
+    GLint location = -1;
+    GLenum type = 0;
+    int unit = 0;
+    GLuint bound = 0;
+  };
+  std::map<std::string, SamplerSlot> samplers_;
+};
+
+/// Compiles one stage; errors name the stage and carry the compiler's first line.
+GLuint compile_stage(GLenum stage, const std::string& name, const std::string& source);
+
+}  // namespace mock3d::render

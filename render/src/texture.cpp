@@ -1,0 +1,157 @@
+#include "texture.h"
+
+#include <utility>
+
+#include "mock3d/core/error.h"
+
+namespace mock3d::render {
+namespace {
+
+std::vector<float> to_rgba(const Image& image) {
+  std::vector<float> rgba(image.pixel_count() * 4, 0.0f);
+  for (std::size_t p = 0; p < image.pixel_count(); ++p) {
+    rgba[p * 4 + 3] = 1.0f;
+    for (int c = 0; c < std::min(image.channels, 4); ++c) rgba[p * 4 + std::size_t(c)] = image.pixels[p * std::size_t(image.channels) + std::size_t(c)];
+  }
+  return rgba;
+}
+
+void check_size(int w, int h) {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (w <= 0 || h <= 0 || w > max_size || h > max_size)
+    fail("OpenGL", std::to_string(w) + "x" + std::to_string(h) + " is beyond this GPU's texture limit of " +
+                       std::to_string(max_size) + " per side");
+}
+
+}  // namespace
+
+Texture::~Texture() {
+  if (id_) glDeleteTextures(1, &id_);
+}
+Texture::Texture(Texture&& o) noexcept { *this = std::move(o); }
+Texture& Texture::operator=(Texture&& o) noexcept {
+  if (this != &o) {
+    if (id_) glDeleteTextures(1, &id_);
+    id_ = std::exchange(o.id_, 0u);
+    width_ = o.width_;
+    height_ = o.height_;
+  }
+  return *this;
+}
+
+Texture Texture::from_image(const Image& image, bool mipmaps) {
+  check_size(image.width, image.height);
+  Texture t;
+  t.width_ = image.width;
+  t.height_ = image.height;
+  const std::vector<float> rgba = to_rgba(image);
+  glGenTextures(1, &t.id_);
+  glBindTexture(GL_TEXTURE_2D, t.id_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width, image.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  if (mipmaps) {
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  } else {
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  }
+  check_gl("uploading an image");
+  return t;
+}
+
+Texture Texture::target(int width, int height, GLenum internal_format) {
+  check_size(width, height);
+  Texture t;
+  t.width_ = width;
+  t.height_ = height;
+  glGenTextures(1, &t.id_);
+  glBindTexture(GL_TEXTURE_2D, t.id_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal_format), width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  check_gl("creating a render target");
+  return t;
+}
+
+Texture Texture::array_from_images(const std::vector<Image>& images) {
+  if (images.empty()) fail("OpenGL", "empty texture array");
+  const int w = images[0].width, h = images[0].height;
+  check_size(w, h);
+  for (const Image& im : images)
+    if (im.width != w || im.height != h) fail("OpenGL", "texture array layers differ in size");
+  Texture t;
+  t.width_ = w;
+  t.height_ = h;
+  glGenTextures(1, &t.id_);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, t.id_);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, w, h, GLsizei(images.size()), 0, GL_RGBA, GL_FLOAT, nullptr);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const std::vector<float> rgba = to_rgba(images[i]);
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(i), w, h, 1, GL_RGBA, GL_FLOAT, rgba.data());
+  }
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  check_gl("uploading control images");
+  return t;
+}
+
+Framebuffer::~Framebuffer() {
+  if (id_) glDeleteFramebuffers(1, &id_);
+}
+Framebuffer::Framebuffer(Framebuffer&& o) noexcept { *this = std::move(o); }
+Framebuffer& Framebuffer::operator=(Framebuffer&& o) noexcept {
+  if (this != &o) {
+    if (id_) glDeleteFramebuffers(1, &id_);
+    id_ = std::exchange(o.id_, 0u);
+    width_ = o.width_;
+    height_ = o.height_;
+  }
+  return *this;
+}
+
+Framebuffer Framebuffer::with(const std::vector<const Texture*>& attachments) {
+  Framebuffer f;
+  glGenFramebuffers(1, &f.id_);
+  glBindFramebuffer(GL_FRAMEBUFFER, f.id_);
+  std::vector<GLenum> draw;
+  for (std::size_t i = 0; i < attachments.size(); ++i) {
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, attachments[i]->id(), 0);
+    draw.push_back(GLenum(GL_COLOR_ATTACHMENT0 + i));
+  }
+  glDrawBuffers(GLsizei(draw.size()), draw.data());
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) fail("OpenGL", "float render targets are not supported by this GPU/driver");
+  f.width_ = attachments[0]->width();
+  f.height_ = attachments[0]->height();
+  check_gl("creating a framebuffer");
+  return f;
+}
+
+void Framebuffer::bind() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, id_);
+  glViewport(0, 0, width_, height_);
+}
+
+Image read_texture(const Texture& texture, int channels, Encoding encoding) {
+  Framebuffer f = Framebuffer::with({&texture});
+  f.bind();
+  std::vector<float> rgba(std::size_t(texture.width()) * std::size_t(texture.height()) * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, texture.width(), texture.height(), GL_RGBA, GL_FLOAT, rgba.data());
+  check_gl("reading back a render target");
+  Image out(texture.width(), texture.height(), channels, 0.0f, encoding);
+  for (std::size_t p = 0; p < out.pixel_count(); ++p)
+    for (int c = 0; c < channels; ++c) out.pixels[p * std::size_t(channels) + std::size_t(c)] = rgba[p * 4 + std::size_t(c)];
+  return out;
+}
+
+}  // namespace mock3d::render
