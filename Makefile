@@ -33,7 +33,7 @@ test-asan: deps
 	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=0 OMP_WAIT_POLICY=passive ctest --output-on-failure -j $(JOBS) --timeout 1200
 
 bench: build
-	@$(BUILD)/mock3d-bench --out docs
+	@for b in $(BUILD)/bench/mock3d-bench-*; do echo "== $$b"; OMP_WAIT_POLICY=passive $$b --out docs || exit 1; done
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan

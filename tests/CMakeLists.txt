@@ -1,1 +1,32 @@
+# The test suite: GoogleTest through CTest, one executable per module folder, each test its own
+# CTest entry (gtest_discover_tests). GL tests run headless on EGL (llvmpipe where no GPU).
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(mock3d_test_support STATIC support/test_support.cpp)
+target_include_directories(mock3d_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mock3d_test_support PUBLIC mock3d::core GTest::gtest mock3d::warnings mock3d::sanitizers)
+target_compile_definitions(mock3d_test_support PUBLIC
+  MOCK3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MOCK3D_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  MOCK3D_CLI="$<TARGET_FILE:mock3d>")
+
+# mock3d_add_tests(<name> <folder> LIBS <libs...>): every tests/<folder>/*.cpp into test_<name>.
+function(mock3d_add_tests name folder)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${name} ${sources})
+  target_link_libraries(test_${name} PRIVATE mock3d_test_support GTest::gtest_main ${ARG_LIBS})
+  add_dependencies(test_${name} mock3d)
+  gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+mock3d_add_tests(core core LIBS mock3d::data)
+mock3d_add_tests(render render LIBS mock3d::render mock3d::data)
+mock3d_add_tests(modeling modeling LIBS mock3d::modeling mock3d::data)
+mock3d_add_tests(capture capture LIBS mock3d::capture)
+mock3d_add_tests(app app LIBS mock3d::data)

@@ -17,8 +17,14 @@ using glm::max;
 using glm::min;
 #define INOUT(T) T&
 #define OUT(T) T&
+// Internal linkage: every translation unit gets its own copy (GLSL has no `inline`).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+namespace {
 #include "mock3d/core/glsl/shape.glsl"
 #include "mock3d/core/glsl/shading.glsl"
+}  // namespace
+#pragma GCC diagnostic pop
 #undef INOUT
 #undef OUT
 }  // namespace mock3d::glsl

@@ -1,0 +1,36 @@
+#pragma once
+// Shared helpers for mock3d's tests: temporary folders, running the CLI, image comparison with
+// failure messages that name the pixel, and process memory.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "mock3d/core/image.h"
+
+namespace mock3d::test {
+
+/// A fresh, empty folder under the build tree, unique to the running test.
+std::string temp_dir();
+
+struct CommandResult {
+  int status = -1;         ///< exit status
+  std::string out, err;    ///< captured stdout and stderr
+};
+/// Runs the built `mock3d` CLI with `args` (a shell-quoted string).
+CommandResult run_cli(const std::string& args);
+
+/// Peak resident set size of this process in MiB (getrusage).
+double peak_rss_mib();
+
+/// Max |a - b| over all samples; the worst pixel and channel in `where`.
+double max_abs_diff(const Image& a, const Image& b, std::string* where = nullptr);
+/// Mean |a - b| over all samples.
+double mean_abs_diff(const Image& a, const Image& b);
+
+/// Box-filters `image` down by an integer factor.
+Image downsample(const Image& image, int factor);
+
+/// Kendall's tau-b rank correlation of two equally long sequences.
+double kendall_tau(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace mock3d::test
