@@ -13,6 +13,7 @@ uniform int u_axes;
 uniform int u_per_axis;     // K
 uniform int u_images;       // K^axes
 uniform float u_alpha_global;
+uniform float u_lod;        // mip level of the control images
 layout(location = 0) out vec4 o_colour;
 
 void main() {
@@ -28,7 +29,7 @@ void main() {
   vec4 I = vec4(0.0);  // premultiplied: rgb carries alpha_I already
   for (int i = 0; i < u_images; ++i) {
     float w = control_weight(i, c, u_axes, u_per_axis);
-    I += w * texture(t_controls, vec3(uv, float(i)));
+    I += w * textureLod(t_controls, vec3(uv, float(i)), u_lod);
   }
   vec4 layer = u_alpha_global * I + (1.0 - u_alpha_global * I.a) * behind;
   o_colour = coverage * layer + (1.0 - coverage) * behind;

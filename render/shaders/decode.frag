@@ -10,12 +10,13 @@ uniform float u_quality;
 uniform float u_n2min;
 uniform int u_blue;         // 0 thickness, 1 n2, 2 0.5(n2 + 1)
 uniform int u_has_alpha;
+uniform float u_lod;       // mip level: log2(map size / output size), 0 when magnifying
 layout(location = 0) out vec4 g_normal;
 layout(location = 1) out vec4 g_aux;
 
 void main() {
   vec2 uv = gl_FragCoord.xy / u_size;
-  vec4 e = texture(t_shape, uv);
+  vec4 e = textureLod(t_shape, uv, u_lod);
   float t = (u_blue == 2) ? 2.0 * e.b - 1.0 : e.b;
   t = clamp(t, 0.0, 1.0);
   float coverage = (u_has_alpha != 0) ? clamp(e.a, 0.0, 1.0) : (t > 0.0 ? 1.0 : 0.0);

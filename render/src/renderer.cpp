@@ -1,6 +1,8 @@
 #include "mock3d/render/renderer.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "mock3d/core/colour.h"
 #include "mock3d/core/error.h"
@@ -24,6 +26,13 @@ Image prepare_colour(const Image& in, BlendSpace blend) {
     for (int c = 0; c < 3; ++c) px[c] *= px[3];
   }
   return img;
+}
+
+// The mip level that maps a `src`-texel image onto `dst` output pixels: 0 when magnifying, so
+// a map rendered at its own size is sampled exactly at its texels.
+float lod_for(int src_w, int src_h, int dst_w, int dst_h) {
+  const double r = std::max(double(src_w) / dst_w, double(src_h) / dst_h);
+  return r <= 1.0 ? 0.0f : float(std::log2(r));
 }
 
 struct LayerGpu {
@@ -139,6 +148,7 @@ Image Renderer::render(const RenderOptions& options) {
   m.timed("background", [&] {
     m.fb_ping.bind();
     m.blit.set("u_size", float(w), float(h));
+    m.blit.set("u_lod", lod_for(m.background.width(), m.background.height(), w, h));
     m.blit.texture("t_source", m.background.id());
     m.blit.draw();
   });
@@ -173,6 +183,7 @@ Image Renderer::render(const RenderOptions& options) {
       m.decode.set("u_blue", layer.shape_options.blue == BlueChannel::Thickness ? 0
                              : layer.shape_options.blue == BlueChannel::NormalZ ? 1 : 2);
       m.decode.set("u_has_alpha", g.has_alpha ? 1 : 0);
+      m.decode.set("u_lod", lod_for(g.shape.width(), g.shape.height(), w, h));
       m.decode.texture("t_shape", g.shape.id());
       m.decode.draw();
     });
@@ -195,6 +206,7 @@ Image Renderer::render(const RenderOptions& options) {
       m.composite.set("u_per_axis", g.per_axis);
       m.composite.set("u_images", g.images);
       m.composite.set("u_alpha_global", float(layer.alpha));
+      m.composite.set("u_lod", lod_for(g.controls.width(), g.controls.height(), w, h));
       m.composite.texture("t_controls", g.controls.id());
       m.composite.texture("t_shade", m.t_shade.id());
       m.composite.texture("g_aux", m.g_aux.id());

@@ -22,7 +22,7 @@ class Texture {
   static Texture from_image(const Image& image, bool mipmaps);
   /// An empty float render target (GL_RGBA32F, or GL_R32F etc.), nearest filtering.
   static Texture target(int width, int height, GLenum internal_format);
-  /// An RGBA32F 2D array, one layer per image (all of one size), bilinear.
+  /// An RGBA32F 2D array, one layer per image (all of one size), mipmapped, trilinear.
   static Texture array_from_images(const std::vector<Image>& images);
 
   GLuint id() const { return id_; }
