@@ -21,6 +21,10 @@ function(mock3d_add_tests name folder)
   add_executable(test_${name} ${sources})
   target_link_libraries(test_${name} PRIVATE mock3d_test_support GTest::gtest_main ${ARG_LIBS})
   add_dependencies(test_${name} mock3d)
+  if(name STREQUAL "render")
+    target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/render/src)  # white-box tests
+    target_link_libraries(test_${name} PRIVATE PkgConfig::EPOXY)
+  endif()
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60)
 endfunction()

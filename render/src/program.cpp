@@ -176,18 +176,21 @@ void Program::texture(const std::string& n, GLuint tex) {
 }
 
 void Program::draw() {
+  // Sampler bindings last one draw attempt, successful or not.
+  std::map<std::string, SamplerSlot> bound = samplers_;
+  for (auto& [n, s] : samplers_) s.bound = 0;
   for (const auto& [n, s] : uniforms_)
     if (!s.set) fail("program " + decl_.name, "draw with uniform " + n + " never set");
-  use();
-  for (auto& [n, s] : samplers_) {
+  for (const auto& [n, s] : bound)
     if (!s.bound) fail("program " + decl_.name, "draw with sampler " + n + " unbound");
+  use();
+  for (const auto& [n, s] : bound) {
     glActiveTexture(GLenum(GL_TEXTURE0 + s.unit));
     glBindTexture(s.type == GL_SAMPLER_2D_ARRAY ? GL_TEXTURE_2D_ARRAY : GL_TEXTURE_2D, s.bound);
   }
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
-  for (auto& [n, s] : samplers_) s.bound = 0;  // samplers are bound per draw
   check_gl(("drawing " + decl_.name).c_str());
 }
 

@@ -140,7 +140,7 @@ TEST(Remap, IdentityAtWidthOneAndStepAtWidthZero) {
     ASSERT_NEAR(cd, cd_ref, 1e-7);  // identity
     ASSERT_EQ(step.pixels[p * 4], cd >= 0.5 + c0 ? 1.0f : 0.0f) << "pixel index " << p << " c_D = " << cd;
     const float q = bands.pixels[p * 4];
-    ASSERT_TRUE(q == 0.0f || std::fabs(q - 1.0f / 3) < 1e-6 || std::fabs(q - 2.0f / 3) < 1e-6 || q == 1.0f) << q;
+    ASSERT_TRUE(q == 0.0f || std::fabs(q - 1.0f / 3) < 1e-6f || std::fabs(q - 2.0f / 3) < 1e-6f || q == 1.0f) << q;
     if (std::fabs(double(flat.pixels[p * 4]) - double(raw.pixels[p * 4])) > 0.05) ++differs;
   }
   EXPECT_GT(differs, 100);
