@@ -36,6 +36,7 @@ class ObjectReader {
   /// The full path of `key` for messages: "layers[0].remap.width".
   std::string where(const std::string& key) const;
   const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
   [[noreturn]] void error(const std::string& key, const std::string& what) const;
 
   /// Rejects unknown keys. Call after every key has been read.

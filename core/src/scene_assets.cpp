@@ -1,5 +1,6 @@
 #include "mock3d/core/scene_assets.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mock3d/core/colour.h"
@@ -85,6 +86,20 @@ SceneAssets load_scene_assets(const Scene& scene) {
         attach_displacement(la.shape, d, layer.displacement_mode, dpath);
       } catch (const Error& e) {
         fail(scene.source_path, key + ".displacement: " + e.what());
+      }
+    }
+    if (!layer.reflection.gloss_image.empty()) {
+      const std::string gpath = scene.resolve(layer.reflection.gloss_image);
+      try {
+        Image g = read_image(gpath, {ImageRole::Data, {}});
+        if ((g.width != w || g.height != h) && layer.resample) g = resample(g, w, h);
+        if (g.width != w || g.height != h)
+          fail(gpath, size_str(g.width, g.height) + " does not match the shape map's " + size_str(w, h) +
+                          " (or set \"resample\": true on the layer)");
+        la.gloss = extract_channels(g, 0, 1);
+        for (float& x : la.gloss.pixels) x = std::isfinite(x) ? std::clamp(x, 0.0f, 1.0f) : 0.0f;
+      } catch (const Error& e) {
+        fail(scene.source_path, key + ".reflection.gloss: " + e.what());
       }
     }
     for (std::size_t k = 0; k < layer.controls.images.size(); ++k) {

@@ -74,6 +74,108 @@ Light parse_light(const json& j, const std::string& file, const std::string& pat
   return l;
 }
 
+Wrap parse_wrap(ObjectReader& o) {
+  const std::string w = o.choice("wrap", "mirror", {"clamp", "mirror", "repeat"});
+  return w == "clamp" ? Wrap::Clamp : w == "repeat" ? Wrap::Repeat : Wrap::Mirror;
+}
+const char* wrap_name(Wrap w) { return w == Wrap::Clamp ? "clamp" : w == Wrap::Repeat ? "repeat" : "mirror"; }
+
+std::vector<std::array<double, 2>> parse_curve(ObjectReader& o, const std::string& key,
+                                                const std::vector<std::array<double, 2>>& fallback) {
+  const json* j = o.raw(key);
+  if (!j) return fallback;
+  if (!j->is_array() || j->size() < 2 || j->size() > 8)
+    o.error(key, "must be an array of 2 to 8 points [t, f] with t in [0, 1] increasing and f in [0, 1]");
+  std::vector<std::array<double, 2>> c;
+  for (std::size_t i = 0; i < j->size(); ++i) {
+    const json& e = (*j)[i];
+    if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number())
+      o.error(key, "point " + std::to_string(i) + " must be [t, f]");
+    const double t = e[0].get<double>(), f = e[1].get<double>();
+    if (!(t >= 0 && t <= 1 && f >= 0 && f <= 1)) o.error(key, "point " + std::to_string(i) + " must have t and f in [0, 1]");
+    if (!c.empty() && !(t > c.back()[0])) o.error(key, "points must have increasing t");
+    c.push_back({t, f});
+  }
+  return c;
+}
+
+void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
+  if (const json* j = r.raw("ambient_occlusion")) {
+    ObjectReader o(*j, file, r.where("ambient_occlusion"));
+    AmbientOcclusion& a = l.ao;
+    a.enabled = o.boolean("enabled", true);
+    a.radius = o.integer("radius", a.radius, 1, 32);
+    a.spacing = o.number("spacing", a.spacing, 1e-5, 0.25);
+    a.gain = o.number("gain", a.gain, 0.0, 100.0);
+    a.gaussian = o.choice("weights", "uniform", {"uniform", "gaussian"}) == "gaussian";
+    o.finish();
+  }
+  if (const json* j = r.raw("shadow")) {
+    ObjectReader o(*j, file, r.where("shadow"));
+    Shadow& s = l.shadow;
+    s.enabled = o.boolean("enabled", true);
+    s.step = o.number("step", s.step, 1e-5, 0.1);
+    s.max_steps = o.integer("max_steps", s.max_steps, 1, 65536);
+    s.normal_scale = o.number("normal_scale", s.normal_scale, 0.0, 100.0);
+    s.displacement_scale = o.number("displacement_scale", s.displacement_scale, 0.0, 100.0);
+    s.thickness_scale = o.number("thickness_scale", s.thickness_scale, 0.0, 100.0);
+    s.film = o.number("film", s.film, 0.0, 1.0);
+    s.gain = o.number("gain", s.gain, 0.0, 1e6);
+    s.quantum = o.number("quantum", s.quantum, 0.0, 2.0);
+    s.back = o.choice("back", "parallel", {"parallel", "mirror"}) == "mirror" ? BackSide::Mirror : BackSide::Parallel;
+    s.back_mirror = o.number("back_mirror", s.back_mirror, 0.0, 1.0);
+    o.finish();
+  }
+  if (const json* j = r.raw("combine")) {
+    ObjectReader o(*j, file, r.where("combine"));
+    const std::string m = o.choice("mode", "product", {"product", "mean", "geometric"});
+    l.combine.mode = m == "product" ? Combine::Product : m == "mean" ? Combine::Mean : Combine::Geometric;
+    double w[3] = {1, 1, 1};
+    o.numbers("weights", w, 3, 0.0, 1e6);
+    if (w[0] + w[1] + w[2] <= 0) o.error("weights", "at least one weight must be positive");
+    l.combine.weight_diffuse = w[0];
+    l.combine.weight_ao = w[1];
+    l.combine.weight_shadow = w[2];
+    o.finish();
+  }
+  if (const json* j = r.raw("reflection")) {
+    ObjectReader o(*j, file, r.where("reflection"));
+    Reflection& x = l.reflection;
+    x.enabled = o.boolean("enabled", true);
+    x.offset = o.number("offset", x.offset, 0.0, 10.0);
+    x.light_follow = o.number("light_follow", x.light_follow, -10.0, 10.0);
+    if (const json* g = o.raw("gloss")) {
+      if (g->is_string()) x.gloss_image = g->get<std::string>();
+      else x.gloss = o.number("gloss", 0.0, 0.0, 1.0);
+    }
+    x.wrap = parse_wrap(o);
+    o.finish();
+  }
+  if (const json* j = r.raw("refraction")) {
+    ObjectReader o(*j, file, r.where("refraction"));
+    Refraction& x = l.refraction;
+    x.enabled = o.boolean("enabled", true);
+    x.ior = o.number("ior", x.ior, 0.5, 2.0);
+    x.depth = o.number("depth", x.depth, 0.0, 10.0);
+    x.translucency = o.number("translucency", x.translucency, 0.0, 10.0);
+    x.wrap = parse_wrap(o);
+    o.finish();
+  }
+  if (const json* j = r.raw("fresnel")) {
+    if (j->is_number()) {
+      const json wrapped{{"fresnel", *j}};
+      ObjectReader o(wrapped, file, r.path());
+      l.fresnel.constant = o.number("fresnel", 0.0, 0.0, 1.0);
+    } else {
+      ObjectReader o(*j, file, r.where("fresnel"));
+      l.fresnel.sensitivity = o.number("sensitivity", 1.0, 0.0, 100.0);
+      l.fresnel.minus = parse_curve(o, "minus", l.fresnel.minus);
+      l.fresnel.plus = parse_curve(o, "plus", l.fresnel.plus);
+      o.finish();
+    }
+  }
+}
+
 Layer parse_layer(const json& j, const std::string& file, const std::string& path) {
   ObjectReader r(j, file, path);
   Layer l;
@@ -132,6 +234,7 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
   }
   l.alpha = r.number("alpha", 1.0, 0.0, 1.0);
   l.resample = r.boolean("resample", false);
+  parse_effects(r, l, file);
   r.finish();
   return l;
 }
@@ -246,6 +349,39 @@ std::string scene_to_json(const Scene& s) {
     o["remap"] = {{"center", l.remap.center}, {"width", l.remap.width}, {"bands", l.remap.bands}};
     o["alpha"] = l.alpha;
     if (l.resample) o["resample"] = true;
+    if (l.ao.enabled)
+      o["ambient_occlusion"] = {{"radius", l.ao.radius}, {"spacing", l.ao.spacing}, {"gain", l.ao.gain},
+                                {"weights", l.ao.gaussian ? "gaussian" : "uniform"}};
+    if (l.shadow.enabled) {
+      const Shadow& x = l.shadow;
+      o["shadow"] = {{"step", x.step}, {"max_steps", x.max_steps}, {"normal_scale", x.normal_scale},
+                     {"displacement_scale", x.displacement_scale}, {"thickness_scale", x.thickness_scale},
+                     {"film", x.film}, {"gain", x.gain}, {"quantum", x.quantum},
+                     {"back", x.back == BackSide::Mirror ? "mirror" : "parallel"}, {"back_mirror", x.back_mirror}};
+    }
+    if (l.ao.enabled || l.shadow.enabled || l.combine.mode != Combine::Product)
+      o["combine"] = {{"mode", l.combine.mode == Combine::Product ? "product" : l.combine.mode == Combine::Mean ? "mean" : "geometric"},
+                      {"weights", {l.combine.weight_diffuse, l.combine.weight_ao, l.combine.weight_shadow}}};
+    if (l.reflection.enabled) {
+      const Reflection& x = l.reflection;
+      o["reflection"] = {{"offset", x.offset}, {"light_follow", x.light_follow}, {"wrap", wrap_name(x.wrap)}};
+      if (!x.gloss_image.empty()) o["reflection"]["gloss"] = x.gloss_image;
+      else o["reflection"]["gloss"] = x.gloss;
+    }
+    if (l.refraction.enabled) {
+      const Refraction& x = l.refraction;
+      o["refraction"] = {{"ior", x.ior}, {"depth", x.depth}, {"translucency", x.translucency}, {"wrap", wrap_name(x.wrap)}};
+    }
+    if (l.reflection.enabled || l.refraction.enabled) {
+      if (l.fresnel.constant >= 0) {
+        o["fresnel"] = l.fresnel.constant;
+      } else {
+        json minus = json::array(), plus = json::array();
+        for (const auto& p : l.fresnel.minus) minus.push_back({p[0], p[1]});
+        for (const auto& p : l.fresnel.plus) plus.push_back({p[0], p[1]});
+        o["fresnel"] = {{"sensitivity", l.fresnel.sensitivity}, {"minus", minus}, {"plus", plus}};
+      }
+    }
     layers.push_back(o);
   }
   j["layers"] = layers;

@@ -1,26 +1,56 @@
 #version 330 core
 #include "mock3d/core/glsl/prelude.glsl"
+#include "mock3d/core/glsl/shape.glsl"
 #include "mock3d/core/glsl/shading.glsl"
-// Compositing (SPEC §2): I = sum_i w_i DI_i over the K^axes control images (premultiplied RGBA),
-// alpha_C = alpha_G alpha_I, CI = alpha_C I + (1 - alpha_C) behind, and outside the domain
-// (coverage 0) the image behind unchanged. Interface: kCompositeProgram in passes.cpp.
+#include "mock3d/core/glsl/optics.glsl"
+// Compositing (SPEC §2, §4): I = sum_i w_i DI_i over the K^axes control images (premultiplied),
+// alpha_C = alpha_G alpha_I and
+//   CI = alpha_C I + (1 - alpha_C) (f EI(R) + (1 - f) BI(T)),
+// BI the composite of everything behind (refracted when the layer refracts, blurred for
+// translucency), EI the environment (reflected, blurred for gloss), f the Fresnel term (0 when the
+// layer does not reflect). Outside the domain: the image behind, unchanged. Interface:
+// composite_program().
 uniform sampler2DArray t_controls;
 uniform sampler2D t_shade;
-uniform sampler2D g_aux;
-uniform sampler2D t_behind;
+uniform sampler2D g_aux;          // (coverage, Z, n_x, n_y)
+uniform sampler2D g_geo;          // (G_x, G_y, T, n_z)
+uniform sampler2D t_behind;       // premultiplied; mipmapped when u_translucency > 0
+uniform sampler2D t_env;          // premultiplied; mipmapped when the layer is glossy
+uniform sampler2D t_gloss;        // roughness in .r when u_gloss_image != 0 (else a dummy)
 uniform vec2 u_size;
+uniform vec2 u_extent;            // (W/S, H/S)
 uniform int u_axes;
-uniform int u_per_axis;     // K
-uniform int u_images;       // K^axes
+uniform int u_per_axis;           // K
+uniform int u_images;             // K^axes
 uniform float u_alpha_global;
-uniform float u_lod;        // mip level of the control images
+uniform float u_lod;              // mip level of the control images
+uniform int u_reflect;
+uniform int u_refract;
+uniform float u_refl_offset;      // k
+uniform float u_follow;           // g_L
+uniform vec2 u_light_xy;
+uniform float u_gloss;
+uniform int u_gloss_image;
+uniform float u_env_levels;       // mip levels of t_env above 0
+uniform int u_env_wrap;
+uniform float u_a;                // log2(eta)
+uniform float u_depth;
+uniform float u_translucency;
+uniform int u_behind_wrap;
+uniform float u_fresnel_constant; // >= 0: f is this; < 0: the curves
+uniform float u_fresnel_s;
+uniform vec4 u_fresnel_minus[4];
+uniform vec4 u_fresnel_plus[4];
+uniform int u_fresnel_minus_n;
+uniform int u_fresnel_plus_n;
 layout(location = 0) out vec4 o_colour;
 
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec2 uv = gl_FragCoord.xy / u_size;
   vec4 behind = texelFetch(t_behind, px, 0);
-  float coverage = texelFetch(g_aux, px, 0).x;
+  vec4 aux = texelFetch(g_aux, px, 0);
+  float coverage = aux.x;
   if (coverage <= 0.0) {
     o_colour = behind;
     return;
@@ -31,6 +61,38 @@ void main() {
     float w = control_weight(i, c, u_axes, u_per_axis);
     I += w * textureLod(t_controls, vec3(uv, float(i)), u_lod);
   }
-  vec4 layer = u_alpha_global * I + (1.0 - u_alpha_global * I.a) * behind;
+  vec4 seen = behind;  // what shows through where alpha_C < 1
+  if (u_reflect != 0 || u_refract != 0) {
+    vec2 n_xy = aux.zw;
+    float T = texelFetch(g_geo, px, 0).z;
+    vec2 p = pixel_to_scene(gl_FragCoord.xy, u_size);
+    float S = max(u_size.x, u_size.y);
+    vec4 refracted = behind;
+    if (u_refract != 0) {
+      float t = u_depth * T;
+      vec2 q = refraction_position(p, n_xy, u_a, t);
+      float blur_px = u_translucency * abs(u_a) * t * length(n_xy) * S;
+      refracted = textureLod(t_behind, wrap_uv(q, u_extent, u_behind_wrap), log2(1.0 + blur_px));
+    }
+    float f = 0.0;
+    vec4 reflected = vec4(0.0);
+    if (u_reflect != 0) {
+      vec2 r = reflection_position(p, n_xy, 0.0, u_refl_offset, u_follow, u_light_xy, 0.5 * u_extent);
+      float rough = (u_gloss_image != 0) ? texture(t_gloss, uv).r : u_gloss;
+      reflected = textureLod(t_env, wrap_uv(r, u_extent, u_env_wrap), clamp(rough, 0.0, 1.0) * u_env_levels);
+      if (u_fresnel_constant >= 0.0) {
+        f = u_fresnel_constant;
+      } else {
+        float tf = fresnel_t(n_xy, u_fresnel_s);
+        float fm = piecewise_linear(u_fresnel_minus[0], u_fresnel_minus[1], u_fresnel_minus[2], u_fresnel_minus[3],
+                                    u_fresnel_minus_n, tf);
+        float fp = piecewise_linear(u_fresnel_plus[0], u_fresnel_plus[1], u_fresnel_plus[2], u_fresnel_plus[3],
+                                    u_fresnel_plus_n, tf);
+        f = clamp(fresnel_blend(fm, fp, u_a), 0.0, 1.0);
+      }
+    }
+    seen = f * reflected + (1.0 - f) * refracted;
+  }
+  vec4 layer = u_alpha_global * I + (1.0 - u_alpha_global * I.a) * seen;
   o_colour = coverage * layer + (1.0 - coverage) * behind;
 }

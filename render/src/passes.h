@@ -10,8 +10,25 @@ constexpr int kMaxLights = 4;
 inline ProgramInterface decode_program() {
   return {"decode", "fullscreen.vert", "decode.frag",
           {{"u_size", GL_FLOAT_VEC2}, {"u_flip", GL_FLOAT_VEC2}, {"u_quality", GL_FLOAT}, {"u_n2min", GL_FLOAT},
-           {"u_blue", GL_INT}, {"u_has_alpha", GL_INT}, {"u_lod", GL_FLOAT}},
-          {{"t_shape", GL_SAMPLER_2D}},
+           {"u_blue", GL_INT}, {"u_has_alpha", GL_INT}, {"u_disp_mode", GL_INT}, {"u_lod", GL_FLOAT}},
+          {{"t_shape", GL_SAMPLER_2D}, {"t_displacement", GL_SAMPLER_2D}},
+          3};
+}
+
+inline ProgramInterface ao_program() {
+  return {"ambient_occlusion", "fullscreen.vert", "ao.frag",
+          {{"u_radius", GL_INT}, {"u_spacing_px", GL_FLOAT}, {"u_gaussian", GL_INT}},
+          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
+          1};
+}
+
+inline ProgramInterface shadow_program() {
+  return {"shadow", "fullscreen.vert", "shadow.frag",
+          {{"u_light_count", GL_INT}, {"u_light_type", GL_INT, kMaxLights}, {"u_light_vec", GL_FLOAT_VEC3, kMaxLights},
+           {"u_s0", GL_FLOAT}, {"u_s1", GL_FLOAT}, {"u_s2", GL_FLOAT}, {"u_film", GL_FLOAT}, {"u_n2min", GL_FLOAT},
+           {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}, {"u_disp_mode", GL_INT},
+           {"u_back_mirror", GL_INT}, {"u_back_k", GL_FLOAT}, {"u_gain", GL_FLOAT}},
+          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
           2};
 }
 
@@ -19,17 +36,23 @@ inline ProgramInterface shade_program() {
   return {"shade", "fullscreen.vert", "shade.frag",
           {{"u_size", GL_FLOAT_VEC2}, {"u_light_count", GL_INT}, {"u_light_type", GL_INT, kMaxLights},
            {"u_light_vec", GL_FLOAT_VEC3, kMaxLights}, {"u_light_falloff", GL_FLOAT, kMaxLights}, {"u_axes", GL_INT},
-           {"u_remap", GL_FLOAT_VEC3}},
-          {{"g_normal", GL_SAMPLER_2D}},
+           {"u_remap", GL_FLOAT_VEC3}, {"u_use_ao", GL_INT}, {"u_use_shadow", GL_INT}, {"u_use_diffuse", GL_INT},
+           {"u_ao_gain", GL_FLOAT}, {"u_combine", GL_INT}, {"u_weights", GL_FLOAT_VEC3}},
+          {{"g_normal", GL_SAMPLER_2D}, {"t_ao", GL_SAMPLER_2D}, {"t_shadow", GL_SAMPLER_2D}},
           1};
 }
 
 inline ProgramInterface composite_program() {
   return {"composite", "fullscreen.vert", "composite.frag",
-          {{"u_size", GL_FLOAT_VEC2}, {"u_axes", GL_INT}, {"u_per_axis", GL_INT}, {"u_images", GL_INT},
-           {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}},
+          {{"u_size", GL_FLOAT_VEC2}, {"u_extent", GL_FLOAT_VEC2}, {"u_axes", GL_INT}, {"u_per_axis", GL_INT},
+           {"u_images", GL_INT}, {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}, {"u_reflect", GL_INT},
+           {"u_refract", GL_INT}, {"u_refl_offset", GL_FLOAT}, {"u_follow", GL_FLOAT}, {"u_light_xy", GL_FLOAT_VEC2},
+           {"u_gloss", GL_FLOAT}, {"u_gloss_image", GL_INT}, {"u_env_levels", GL_FLOAT}, {"u_env_wrap", GL_INT},
+           {"u_a", GL_FLOAT}, {"u_depth", GL_FLOAT}, {"u_translucency", GL_FLOAT}, {"u_behind_wrap", GL_INT},
+           {"u_fresnel_constant", GL_FLOAT}, {"u_fresnel_s", GL_FLOAT}, {"u_fresnel_minus", GL_FLOAT_VEC4, 4},
+           {"u_fresnel_plus", GL_FLOAT_VEC4, 4}, {"u_fresnel_minus_n", GL_INT}, {"u_fresnel_plus_n", GL_INT}},
           {{"t_controls", GL_SAMPLER_2D_ARRAY}, {"t_shade", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D},
-           {"t_behind", GL_SAMPLER_2D}},
+           {"g_geo", GL_SAMPLER_2D}, {"t_behind", GL_SAMPLER_2D}, {"t_env", GL_SAMPLER_2D}, {"t_gloss", GL_SAMPLER_2D}},
           1};
 }
 

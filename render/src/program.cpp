@@ -168,6 +168,10 @@ void Program::set_array_vec3(const std::string& n, const std::vector<float>& v) 
   glUniform3fv(slot(n, GL_FLOAT_VEC3, int(v.size() / 3)).location, GLsizei(v.size() / 3), v.data());
 }
 
+void Program::set_array_vec4(const std::string& n, const std::vector<float>& v) {
+  glUniform4fv(slot(n, GL_FLOAT_VEC4, int(v.size() / 4)).location, GLsizei(v.size() / 4), v.data());
+}
+
 void Program::texture(const std::string& n, GLuint tex) {
   auto it = samplers_.find(n);
   if (it == samplers_.end()) fail("program " + decl_.name, "binds sampler " + n + ", which it does not declare");

@@ -48,6 +48,7 @@ class Program {
   void set_array(const std::string& name, const std::vector<int>& v);
   void set_array(const std::string& name, const std::vector<float>& v);
   void set_array_vec3(const std::string& name, const std::vector<float>& xyz);
+  void set_array_vec4(const std::string& name, const std::vector<float>& xyzw);
   /// Binds `texture` (of the declared sampler type) for the next draw.
   void texture(const std::string& name, GLuint texture);
 

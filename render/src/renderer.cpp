@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
+
+#include <glm/geometric.hpp>
 
 #include "mock3d/core/colour.h"
 #include "mock3d/core/error.h"
@@ -35,50 +38,81 @@ float lod_for(int src_w, int src_h, int dst_w, int dst_h) {
   return r <= 1.0 ? 0.0f : float(std::log2(r));
 }
 
+int wrap_code(Wrap w) { return w == Wrap::Clamp ? 0 : w == Wrap::Mirror ? 1 : 2; }
+
+int mip_levels(int w, int h) { return int(std::floor(std::log2(double(std::max(w, h))))); }
+
+// Cache keys: every parameter a pass reads, printed. Equal keys mean equal results.
+std::string key_of(const std::vector<double>& values) {
+  std::ostringstream s;
+  s.precision(17);
+  for (double v : values) s << v << ';';
+  return s.str();
+}
+
+std::vector<double> light_values(const std::vector<Light>& lights) {
+  std::vector<double> v;
+  for (const Light& l : lights) {
+    const glm::dvec3 x = l.type == LightType::Point ? l.position : l.direction;
+    v.insert(v.end(), {double(l.type == LightType::Point), x.x, x.y, x.z, l.falloff_distance});
+  }
+  return v;
+}
+
 struct LayerGpu {
-  Texture shape;
-  Texture controls;
+  Texture shape, displacement, controls, gloss;
   int images = 0, axes = 1, per_axis = 2;
   bool has_alpha = false;
+  bool opaque = false;
+  // Cached passes at the current output size, with the key they were computed for.
+  Texture g_normal, g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;
+  Framebuffer fb_geometry, fb_ao, fb_shadow, fb_shade;
+  std::string key_decode, key_ao, key_shadow, key_shade;
 };
 
 }  // namespace
 
+int RenderStats::runs(const std::string& pass) const {
+  for (const PassTiming& p : passes)
+    if (p.name == pass) return p.runs;
+  return 0;
+}
+int RenderStats::reused(const std::string& pass) const {
+  for (const PassTiming& p : passes)
+    if (p.name == pass) return p.cached;
+  return 0;
+}
+
 struct Renderer::Impl {
   GLContext& context;
   Program decode{decode_program()};
+  Program ao{ao_program()};
+  Program shadow{shadow_program()};
   Program shade{shade_program()};
   Program composite{composite_program()};
   Program blit{blit_program()};
+  Texture dummy = Texture::from_image(Image(1, 1, 4, 0.0f), false);
 
   Scene scene;
+  Plan plan;
   std::vector<LayerGpu> layers;
-  Texture background;
+  Texture background, environment;
+  bool environment_mipped = false;
   int scene_w = 0, scene_h = 0;
   bool has_scene = false;
 
-  // Render targets at the current output size.
   int out_w = 0, out_h = 0;
-  Texture g_normal, g_aux, t_shade, ping, pong;
-  Framebuffer fb_geometry, fb_shade, fb_ping, fb_pong;
-
+  Texture ping, pong;
+  Framebuffer fb_ping, fb_pong;
   RenderStats stats;
 
   explicit Impl(GLContext& c) : context(c) {}
 
-  void ensure_targets(int w, int h) {
-    if (w == out_w && h == out_h) return;
-    g_normal = Texture::target(w, h, GL_RGBA32F);
-    g_aux = Texture::target(w, h, GL_RGBA32F);
-    t_shade = Texture::target(w, h, GL_RGBA32F);
-    ping = Texture::target(w, h, GL_RGBA32F);
-    pong = Texture::target(w, h, GL_RGBA32F);
-    fb_geometry = Framebuffer::with({&g_normal, &g_aux});
-    fb_shade = Framebuffer::with({&t_shade});
-    fb_ping = Framebuffer::with({&ping});
-    fb_pong = Framebuffer::with({&pong});
-    out_w = w;
-    out_h = h;
+  PassTiming& timing(const std::string& name) {
+    for (PassTiming& p : stats.passes)
+      if (p.name == name) return p;
+    stats.passes.push_back({name, 0, 0.0, 0});
+    return stats.passes.back();
   }
 
   template <typename F>
@@ -86,14 +120,244 @@ struct Renderer::Impl {
     const auto t0 = Clock::now();
     f();
     glFinish();
-    const double ms = ms_since(t0);
-    for (PassTiming& p : stats.passes)
-      if (p.name == name) {
-        p.runs += 1;
-        p.gpu_ms += ms;
-        return;
-      }
-    stats.passes.push_back({name, 1, ms});
+    PassTiming& p = timing(name);
+    p.runs += 1;
+    p.gpu_ms += ms_since(t0);
+    stats.total_runs[name] += 1;
+  }
+  void reused(const std::string& name) { timing(name).cached += 1; }
+
+  void ensure_targets(int w, int h) {
+    if (w == out_w && h == out_h) return;
+    ping = Texture::target(w, h, GL_RGBA32F);
+    pong = Texture::target(w, h, GL_RGBA32F);
+    fb_ping = Framebuffer::with({&ping});
+    fb_pong = Framebuffer::with({&pong});
+    for (LayerGpu& g : layers) {
+      g.g_normal = Texture::target(w, h, GL_RGBA32F);
+      g.g_aux = Texture::target(w, h, GL_RGBA32F);
+      g.g_geo = Texture::target(w, h, GL_RGBA32F);
+      g.t_shade = Texture::target(w, h, GL_RGBA32F);
+      g.fb_geometry = Framebuffer::with({&g.g_normal, &g.g_aux, &g.g_geo});
+      g.fb_shade = Framebuffer::with({&g.t_shade});
+      g.t_ao = Texture();
+      g.t_shadow = Texture();
+      g.t_detail = Texture();
+      g.key_decode = g.key_ao = g.key_shadow = g.key_shade = "";
+    }
+    out_w = w;
+    out_h = h;
+  }
+
+  void run_decode(std::size_t i, int w, int h) {
+    const Layer& layer = scene.layers[i];
+    LayerGpu& g = layers[i];
+    const ShapeMapOptions& o = layer.shape_options;
+    const int disp = g.displacement ? (layer.displacement_mode == DisplacementMode::Absolute ? 2 : 1) : 0;
+    const std::string key = key_of({double(w), double(h), o.quality, o.n2_min, double(o.flip_x), double(o.flip_y),
+                                    double(int(o.blue)), double(disp)});
+    if (key == g.key_decode) return reused("decode");
+    timed("decode", [&] {
+      g.fb_geometry.bind();
+      decode.set("u_size", float(w), float(h));
+      decode.set("u_flip", o.flip_x ? -1.f : 1.f, o.flip_y ? -1.f : 1.f);
+      decode.set("u_quality", float(o.quality));
+      decode.set("u_n2min", float(o.n2_min));
+      decode.set("u_blue", o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2);
+      decode.set("u_has_alpha", g.has_alpha ? 1 : 0);
+      decode.set("u_disp_mode", disp);
+      decode.set("u_lod", lod_for(g.shape.width(), g.shape.height(), w, h));
+      decode.texture("t_shape", g.shape.id());
+      decode.texture("t_displacement", g.displacement ? g.displacement.id() : dummy.id());
+      decode.draw();
+    });
+    g.key_decode = key;
+    g.key_ao = g.key_shadow = g.key_shade = "";
+  }
+
+  void run_ao(std::size_t i, int w, int h) {
+    const AmbientOcclusion& a = scene.layers[i].ao;
+    LayerGpu& g = layers[i];
+    const std::string key = g.key_decode + key_of({double(a.radius), a.spacing, double(a.gaussian)});
+    if (key == g.key_ao) return reused("ambient_occlusion");
+    if (!g.t_ao) {
+      g.t_ao = Texture::target(w, h, GL_RGBA32F);
+      g.fb_ao = Framebuffer::with({&g.t_ao});
+    }
+    timed("ambient_occlusion", [&] {
+      g.fb_ao.bind();
+      ao.set("u_radius", a.radius);
+      ao.set("u_spacing_px", float(a.spacing * std::max(w, h)));
+      ao.set("u_gaussian", a.gaussian ? 1 : 0);
+      ao.texture("g_geo", g.g_geo.id());
+      ao.texture("g_aux", g.g_aux.id());
+      ao.draw();
+    });
+    g.key_ao = key;
+    g.key_shade = "";
+  }
+
+  void light_uniforms(Program& p, const std::vector<Light>& lights, bool with_falloff) {
+    std::vector<int> types;
+    std::vector<float> vecs, falloff;
+    for (const Light& l : lights) {
+      types.push_back(l.type == LightType::Point ? 0 : 1);
+      const glm::dvec3 v = l.type == LightType::Point ? l.position : l.direction;
+      vecs.insert(vecs.end(), {float(v.x), float(v.y), float(v.z)});
+      falloff.push_back(float(l.falloff_distance));
+    }
+    while (types.size() < std::size_t(kMaxLights)) {
+      types.push_back(0);
+      vecs.insert(vecs.end(), {0.f, 0.f, 1.f});
+      falloff.push_back(0.f);
+    }
+    p.set("u_light_count", int(lights.size()));
+    p.set_array("u_light_type", types);
+    p.set_array_vec3("u_light_vec", vecs);
+    if (with_falloff) p.set_array("u_light_falloff", falloff);
+  }
+
+  void run_shadow(std::size_t i, int w, int h, const std::vector<Light>& lights) {
+    const Layer& layer = scene.layers[i];
+    const Shadow& s = layer.shadow;
+    LayerGpu& g = layers[i];
+    const int disp = g.displacement ? (layer.displacement_mode == DisplacementMode::Absolute ? 2 : 1) : 0;
+    std::vector<double> v = {s.step, double(s.max_steps), s.normal_scale, s.displacement_scale, s.thickness_scale,
+                             s.film, s.gain, s.quantum, double(int(s.back)), s.back_mirror};
+    const std::vector<double> lv = light_values(lights);
+    v.insert(v.end(), lv.begin(), lv.end());
+    const std::string key = g.key_decode + key_of(v);
+    if (key == g.key_shadow) return reused("shadow");
+    if (!g.t_shadow) {
+      g.t_shadow = Texture::target(w, h, GL_RGBA32F);
+      g.t_detail = Texture::target(w, h, GL_RGBA32F);
+      g.fb_shadow = Framebuffer::with({&g.t_shadow, &g.t_detail});
+    }
+    timed("shadow", [&] {
+      g.fb_shadow.bind();
+      light_uniforms(shadow, lights, false);
+      shadow.set("u_s0", float(s.normal_scale));
+      shadow.set("u_s1", float(s.displacement_scale));
+      shadow.set("u_s2", float(s.thickness_scale));
+      shadow.set("u_film", float(s.film));
+      shadow.set("u_n2min", float(layer.shape_options.n2_min));
+      shadow.set("u_quantum", float(s.quantum));
+      shadow.set("u_step", float(s.step));
+      shadow.set("u_max_steps", s.max_steps);
+      shadow.set("u_disp_mode", disp);
+      shadow.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
+      shadow.set("u_back_k", float(s.back_mirror));
+      shadow.set("u_gain", float(s.gain));
+      shadow.texture("g_geo", g.g_geo.id());
+      shadow.texture("g_aux", g.g_aux.id());
+      shadow.draw();
+    });
+    g.key_shadow = key;
+    g.key_shade = "";
+  }
+
+  void run_shade(std::size_t i, int w, int h, const std::vector<Light>& lights) {
+    const Layer& layer = scene.layers[i];
+    LayerGpu& g = layers[i];
+    const bool use_ao = layer.ao.enabled, use_shadow = layer.shadow.enabled, use_diffuse = layer_uses_diffuse(layer);
+    std::vector<double> v = {double(use_ao), double(use_shadow), double(use_diffuse), layer.ao.gain,
+                             double(int(layer.combine.mode)), layer.combine.weight_diffuse, layer.combine.weight_ao,
+                             layer.combine.weight_shadow, layer.remap.center, layer.remap.width, double(layer.remap.bands),
+                             double(g.axes)};
+    const std::vector<double> lv = light_values(lights);
+    v.insert(v.end(), lv.begin(), lv.end());
+    const std::string key = g.key_decode + (use_ao ? g.key_ao : "") + (use_shadow ? g.key_shadow : "") + key_of(v);
+    if (key == g.key_shade) return reused("shade");
+    timed("shade", [&] {
+      g.fb_shade.bind();
+      shade.set("u_size", float(w), float(h));
+      light_uniforms(shade, lights, true);
+      shade.set("u_axes", g.axes);
+      shade.set("u_remap", float(layer.remap.center), float(layer.remap.width), float(layer.remap.bands));
+      shade.set("u_use_ao", use_ao ? 1 : 0);
+      shade.set("u_use_shadow", use_shadow ? 1 : 0);
+      shade.set("u_use_diffuse", use_diffuse ? 1 : 0);
+      shade.set("u_ao_gain", float(layer.ao.gain));
+      shade.set("u_combine", int(layer.combine.mode));
+      shade.set("u_weights", float(layer.combine.weight_diffuse), float(layer.combine.weight_ao),
+                float(layer.combine.weight_shadow));
+      shade.texture("g_normal", g.g_normal.id());
+      shade.texture("t_ao", use_ao ? g.t_ao.id() : dummy.id());
+      shade.texture("t_shadow", use_shadow ? g.t_shadow.id() : dummy.id());
+      shade.draw();
+    });
+    g.key_shade = key;
+  }
+
+  void run_composite(std::size_t i, int w, int h, const std::vector<Light>& lights, const Texture& behind,
+                     const Framebuffer& target) {
+    const Layer& layer = scene.layers[i];
+    const LayerGpu& g = layers[i];
+    const bool reflect = layer.reflection.enabled && !g.opaque;
+    const bool refract = layer.refraction.enabled && !g.opaque;
+    const Reflection& rf = layer.reflection;
+    const Refraction& rr = layer.refraction;
+    const Fresnel& fr = layer.fresnel;
+    if (refract && rr.translucency > 0) {
+      timed("behind_mips", [&] {
+        glBindTexture(GL_TEXTURE_2D, behind.id());
+        glGenerateMipmap(GL_TEXTURE_2D);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      });
+    } else {
+      glBindTexture(GL_TEXTURE_2D, behind.id());
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, refract ? GL_LINEAR : GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, refract ? GL_LINEAR : GL_NEAREST);
+    }
+    timed("composite", [&] {
+      target.bind();
+      const float S = float(std::max(w, h));
+      composite.set("u_size", float(w), float(h));
+      composite.set("u_extent", float(w) / S, float(h) / S);
+      composite.set("u_axes", g.axes);
+      composite.set("u_per_axis", g.per_axis);
+      composite.set("u_images", g.images);
+      composite.set("u_alpha_global", float(layer.alpha));
+      composite.set("u_lod", lod_for(g.controls.width(), g.controls.height(), w, h));
+      composite.set("u_reflect", reflect ? 1 : 0);
+      composite.set("u_refract", refract ? 1 : 0);
+      composite.set("u_refl_offset", float(rf.offset));
+      composite.set("u_follow", float(rf.light_follow));
+      const Light& l0 = lights[0];
+      const glm::dvec3 lv = l0.type == LightType::Point ? l0.position : glm::normalize(l0.direction);
+      composite.set("u_light_xy", float(lv.x), float(lv.y));
+      composite.set("u_gloss", float(rf.gloss));
+      composite.set("u_gloss_image", g.gloss ? 1 : 0);
+      composite.set("u_env_levels", environment_mipped ? float(mip_levels(environment.width(), environment.height())) : 0.0f);
+      composite.set("u_env_wrap", wrap_code(rf.wrap));
+      composite.set("u_a", float(std::log2(std::clamp(rr.ior, 0.5, 2.0))));
+      composite.set("u_depth", float(rr.depth));
+      composite.set("u_translucency", float(rr.translucency));
+      composite.set("u_behind_wrap", wrap_code(rr.wrap));
+      composite.set("u_fresnel_constant", float(fr.constant));
+      composite.set("u_fresnel_s", float(fr.sensitivity));
+      auto pack = [](const std::vector<std::array<double, 2>>& c) {
+        std::vector<float> v(16, 0.0f);
+        for (std::size_t k = 0; k < c.size() && k < 8; ++k) {
+          v[k * 2] = float(c[k][0]);
+          v[k * 2 + 1] = float(c[k][1]);
+        }
+        return v;
+      };
+      composite.set_array_vec4("u_fresnel_minus", pack(fr.minus));
+      composite.set_array_vec4("u_fresnel_plus", pack(fr.plus));
+      composite.set("u_fresnel_minus_n", int(fr.minus.size()));
+      composite.set("u_fresnel_plus_n", int(fr.plus.size()));
+      composite.texture("t_controls", g.controls.id());
+      composite.texture("t_shade", g.t_shade.id());
+      composite.texture("g_aux", g.g_aux.id());
+      composite.texture("g_geo", g.g_geo.id());
+      composite.texture("t_behind", behind.id());
+      composite.texture("t_env", environment.id());
+      composite.texture("t_gloss", g.gloss ? g.gloss.id() : dummy.id());
+      composite.draw();
+    });
   }
 };
 
@@ -101,40 +365,89 @@ Renderer::Renderer(GLContext& context) : impl_(std::make_unique<Impl>(context)) 
 Renderer::~Renderer() = default;
 
 const RenderStats& Renderer::stats() const { return impl_->stats; }
+const Plan& Renderer::plan() const { return impl_->plan; }
 
 void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   if (assets.layers.size() != scene.layers.size()) fail(scene.source_path, "scene and its assets disagree on the layer count");
   m.layers.clear();
+  m.out_w = m.out_h = 0;  // targets are made for the new layers at the next render
+  m.plan = plan_render(scene, assets);
   for (std::size_t i = 0; i < scene.layers.size(); ++i) {
     const Layer& layer = scene.layers[i];
     const LayerAssets& la = assets.layers[i];
     LayerGpu g;
     g.shape = Texture::from_image(la.shape_encoded, true);
     g.has_alpha = la.shape_encoded.channels >= 4;
+    if (la.shape.displacement_mode != DisplacementMode::None && !la.shape.displacement.empty()) {
+      Image raw = la.shape.displacement;  // back to the file's [0, 1] encoding
+      for (float& z : raw.pixels) z = 0.5f * (z + 1.0f);
+      g.displacement = Texture::from_image(raw, true);
+    }
+    if (!la.gloss.empty()) g.gloss = Texture::from_image(la.gloss, false);
     std::vector<Image> controls;
     for (const Image& c : la.controls) controls.push_back(prepare_colour(c, scene.blend));
     g.controls = Texture::array_from_images(controls);
     g.images = int(controls.size());
     g.axes = layer.controls.axes;
     g.per_axis = layer.controls.per_axis();
+    g.opaque = layer_is_opaque(layer, la);
     if (g.per_axis < 2) fail(scene.source_path, "layers[" + std::to_string(i) + "].controls: not K^axes images");
     m.layers.push_back(std::move(g));
   }
   m.background = Texture::from_image(prepare_colour(assets.background, scene.blend), true);
+  m.environment = Texture::from_image(prepare_colour(assets.environment, scene.blend), m.plan.environment_mips);
+  m.environment_mipped = m.plan.environment_mips;
+  glBindTexture(GL_TEXTURE_2D, m.environment.id());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   m.scene = scene;
   m.scene_w = assets.width;
   m.scene_h = assets.height;
   m.has_scene = true;
+  m.stats = RenderStats{};
+  if (m.plan.environment_mips) m.stats.total_runs["environment_mips"] += 1;
   m.stats.upload_ms = ms_since(t0);
+}
+
+void Renderer::set_parameters(const Scene& scene) {
+  Impl& m = *impl_;
+  if (!m.has_scene) fail("render", "set_parameters before set_scene");
+  if (scene.layers.size() != m.scene.layers.size()) fail(scene.source_path, "set_parameters: the layer count changed; call set_scene");
+  for (std::size_t i = 0; i < scene.layers.size(); ++i)
+    if (scene.layers[i].controls.images.size() != m.scene.layers[i].controls.images.size() ||
+        scene.layers[i].controls.axes != m.scene.layers[i].controls.axes)
+      fail(scene.source_path, "set_parameters: layer " + std::to_string(i) + "'s control images changed; call set_scene");
+  const bool env_mips = m.plan.environment_mips;
+  m.scene = scene;
+  // Re-plan; the plan reads only the control images' alpha, which the uploaded layers know.
+  Plan fresh;
+  {
+    SceneAssets fake;
+    fake.layers.resize(scene.layers.size());
+    for (std::size_t i = 0; i < scene.layers.size(); ++i)
+      if (!m.layers[i].opaque) {
+        Image translucent(1, 1, 4, 0.0f);
+        fake.layers[i].controls.push_back(translucent);
+      }
+    fresh = plan_render(scene, fake);
+  }
+  m.plan = fresh;
+  if (m.plan.environment_mips && !env_mips) {
+    glBindTexture(GL_TEXTURE_2D, m.environment.id());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    m.environment_mipped = true;
+    m.stats.total_runs["environment_mips"] += 1;
+  }
 }
 
 Image Renderer::render(const RenderOptions& options) {
   Impl& m = *impl_;
   if (!m.has_scene) fail("render", "no scene set");
   const auto t_start = Clock::now();
-  for (PassTiming& p : m.stats.passes) p = {p.name, 0, 0.0};
+  m.stats.passes.clear();
   const int w = options.width > 0 ? options.width : m.scene_w;
   const int h = options.height > 0 ? options.height : m.scene_h;
   m.ensure_targets(w, h);
@@ -154,74 +467,33 @@ Image Renderer::render(const RenderOptions& options) {
   });
   bool in_ping = true;
 
-  std::vector<int> types;
-  std::vector<float> vecs, falloff;
-  for (const Light& l : lights) {
-    types.push_back(l.type == LightType::Point ? 0 : 1);
-    const glm::dvec3 v = l.type == LightType::Point ? l.position : l.direction;
-    vecs.insert(vecs.end(), {float(v.x), float(v.y), float(v.z)});
-    falloff.push_back(float(l.falloff_distance));
-  }
-  while (types.size() < std::size_t(kMaxLights)) {
-    types.push_back(0);
-    vecs.insert(vecs.end(), {0.f, 0.f, 1.f});
-    falloff.push_back(0.f);
-  }
-
   for (std::size_t i = 0; i < m.layers.size(); ++i) {
     const Layer& layer = m.scene.layers[i];
-    const LayerGpu& g = m.layers[i];
-    if (g.axes > int(lights.size()))
-      fail("render", "layers[" + std::to_string(i) + "] has " + std::to_string(g.axes) + " shading axes but only " +
-                         std::to_string(lights.size()) + " light(s) are given");
-    m.timed("decode", [&] {
-      m.fb_geometry.bind();
-      m.decode.set("u_size", float(w), float(h));
-      m.decode.set("u_flip", layer.shape_options.flip_x ? -1.f : 1.f, layer.shape_options.flip_y ? -1.f : 1.f);
-      m.decode.set("u_quality", float(layer.shape_options.quality));
-      m.decode.set("u_n2min", float(layer.shape_options.n2_min));
-      m.decode.set("u_blue", layer.shape_options.blue == BlueChannel::Thickness ? 0
-                             : layer.shape_options.blue == BlueChannel::NormalZ ? 1 : 2);
-      m.decode.set("u_has_alpha", g.has_alpha ? 1 : 0);
-      m.decode.set("u_lod", lod_for(g.shape.width(), g.shape.height(), w, h));
-      m.decode.texture("t_shape", g.shape.id());
-      m.decode.draw();
-    });
-    m.timed("diffuse", [&] {
-      m.fb_shade.bind();
-      m.shade.set("u_size", float(w), float(h));
-      m.shade.set("u_light_count", int(lights.size()));
-      m.shade.set_array("u_light_type", types);
-      m.shade.set_array_vec3("u_light_vec", vecs);
-      m.shade.set_array("u_light_falloff", falloff);
-      m.shade.set("u_axes", g.axes);
-      m.shade.set("u_remap", float(layer.remap.center), float(layer.remap.width), float(layer.remap.bands));
-      m.shade.texture("g_normal", m.g_normal.id());
-      m.shade.draw();
-    });
-    m.timed("composite", [&] {
-      (in_ping ? m.fb_pong : m.fb_ping).bind();
-      m.composite.set("u_size", float(w), float(h));
-      m.composite.set("u_axes", g.axes);
-      m.composite.set("u_per_axis", g.per_axis);
-      m.composite.set("u_images", g.images);
-      m.composite.set("u_alpha_global", float(layer.alpha));
-      m.composite.set("u_lod", lod_for(g.controls.width(), g.controls.height(), w, h));
-      m.composite.texture("t_controls", g.controls.id());
-      m.composite.texture("t_shade", m.t_shade.id());
-      m.composite.texture("g_aux", m.g_aux.id());
-      m.composite.texture("t_behind", (in_ping ? m.ping : m.pong).id());
-      m.composite.draw();
-    });
+    if (m.layers[i].axes > int(lights.size()))
+      fail("render", "layers[" + std::to_string(i) + "] has " + std::to_string(m.layers[i].axes) +
+                         " shading axes but only " + std::to_string(lights.size()) + " light(s) are given");
+    m.run_decode(i, w, h);
+    if (layer.ao.enabled) m.run_ao(i, w, h);
+    if (layer.shadow.enabled) m.run_shadow(i, w, h, lights);
+    m.run_shade(i, w, h, lights);
+    m.run_composite(i, w, h, lights, in_ping ? m.ping : m.pong, in_ping ? m.fb_pong : m.fb_ping);
     in_ping = !in_ping;
   }
 
   const auto t_read = Clock::now();
+  const LayerGpu& last = m.layers.back();
+  auto need = [&](const Texture& t, const char* what) -> const Texture& {
+    if (!t) fail("--view", std::string(what) + " is not computed for this scene's last layer (enable it in the scene)");
+    return t;
+  };
   Image out;
   switch (options.view) {
-    case View::Shading: out = read_texture(m.t_shade, 4, Encoding::Data); break;
-    case View::Normal: out = read_texture(m.g_normal, 4, Encoding::Data); break;
-    case View::Coverage: out = read_texture(m.g_aux, 1, Encoding::Data); break;
+    case View::Shading: out = read_texture(last.t_shade, 4, Encoding::Data); break;
+    case View::Normal: out = read_texture(last.g_normal, 4, Encoding::Data); break;
+    case View::Coverage: out = read_texture(last.g_aux, 1, Encoding::Data); break;
+    case View::AmbientOcclusion: out = read_texture(need(last.t_ao, "ambient occlusion"), 1, Encoding::Data); break;
+    case View::Shadow: out = read_texture(need(last.t_shadow, "shadow"), 4, Encoding::Data); break;
+    case View::Height: out = read_texture(need(last.t_detail, "shadow"), 4, Encoding::Data); break;
     case View::Composite: {
       out = read_texture(in_ping ? m.ping : m.pong, 4, m.scene.blend == BlendSpace::Linear ? Encoding::Linear : Encoding::SRGB);
       for (std::size_t p = 0; p < out.pixel_count(); ++p) {  // premultiplied -> straight alpha

@@ -46,6 +46,71 @@ struct Controls {
   int per_axis() const;  ///< K, derived from images.size() and axes (0 if inconsistent)
 };
 
+/// Ambient occlusion (SPEC §3, seed §6.2 / eq. 7.1): the radial-vector convolution of n_xy over a
+/// (2M + 1)^2 window of spacing `spacing` (scene units), samples inside the domain only.
+struct AmbientOcclusion {
+  bool enabled = false;
+  int radius = 4;               ///< M: the window is (2M + 1)^2 samples
+  double spacing = 1.0 / 256;   ///< delta, scene units between samples (sub-pixel allowed)
+  double gain = 1.0;            ///< g in c_A = clamp(0.5 + 0.5 g A) (mean) or clamp(1 + g A) (product)
+  bool gaussian = false;        ///< Gaussian weights (sigma = M / 2) instead of uniform
+};
+
+enum class BackSide { Parallel, Mirror };
+
+/// Fuzzy heights and two-sided shadows (SPEC §3, seed §6.3).
+struct Shadow {
+  bool enabled = false;
+  double step = 1.0 / 512;      ///< delta_s, march step in scene units
+  int max_steps = 2048;         ///< a march ends at the light, the image edge or after this many steps
+  double normal_scale = 1.0;    ///< s0: scale of the integrated normal field
+  double displacement_scale = 0.1;  ///< s1: scale of displacement (relative jumps or absolute height)
+  double thickness_scale = 0.1; ///< s2: thickness T in scene units is s2 T
+  double film = 0.004;          ///< tf: thin film (scene units, along the normal); 0 disables the film term
+  double gain = 40.0;           ///< g in 1 / (1 + g L_cast) (L in scene units)
+  double quantum = 0.0;         ///< delta_z: displacement jumps quantised to multiples; 0 = unquantised
+  BackSide back = BackSide::Parallel;  ///< Parallel: back = front - s2 T - f; Mirror: -k front - s2 T - f
+  double back_mirror = 0.1;     ///< k of BackSide::Mirror (the seed's flatter mirrored back)
+};
+
+enum class Combine { Product, Mean, Geometric };
+
+/// How c_D, c_A and c_S make c (SPEC §3 "Combining").
+struct Combination {
+  Combine mode = Combine::Product;
+  double weight_diffuse = 1.0, weight_ao = 1.0, weight_shadow = 1.0;  ///< for Mean / Geometric (normalised)
+};
+
+enum class Wrap { Clamp, Mirror, Repeat };
+
+/// Reflection of the environment (SPEC §4): EI at p - k (1 - d) n_xy + g_L (L_xy - c).
+struct Reflection {
+  bool enabled = false;
+  double offset = 0.5;          ///< k, scene units
+  double light_follow = 0.5;    ///< g_L: how far the environment moves with the light
+  double gloss = 0.0;           ///< roughness in [0, 1]: 0 mirror, 1 the coarsest mip of EI
+  std::string gloss_image;      ///< optional roughness image (first channel, Data), replaces `gloss`
+  Wrap wrap = Wrap::Mirror;
+};
+
+/// Refraction of what is behind (SPEC §4): BI at p - a t n_xy, a = log2(ior) clamped to [-1, 1].
+struct Refraction {
+  bool enabled = false;
+  double ior = 1.5;             ///< eta, clamped to [1/2, 2]
+  double depth = 1.0;           ///< t = depth T (T the thickness channel)
+  double translucency = 0.0;    ///< blur: mip level = translucency * log2(S) * |a t n_xy|
+  Wrap wrap = Wrap::Mirror;
+};
+
+/// Fresnel (SPEC §4): t_F = min(1, s |(n0, n1)|); f = (1 - a)/2 f(t, -1) + (1 + a)/2 f(t, +1).
+/// Curves are piecewise linear over t_F in [0, 1] (points sorted by t, 2..8 of them).
+struct Fresnel {
+  double sensitivity = 1.0;     ///< s
+  std::vector<std::array<double, 2>> minus{{0.0, 0.04}, {0.45, 0.10}, {0.55, 1.0}, {1.0, 1.0}};   ///< f(t, -1)
+  std::vector<std::array<double, 2>> plus{{0.0, 0.11}, {0.6, 0.16}, {0.85, 0.42}, {1.0, 1.0}};   ///< f(t, +1)
+  double constant = -1.0;       ///< >= 0: f is this constant (1 = a perfect mirror), curves ignored
+};
+
 struct Layer {
   std::string name;
   std::string shape;                 ///< encoded shape map (required)
@@ -56,6 +121,12 @@ struct Layer {
   Remap remap;
   double alpha = 1.0;                ///< alpha_G, the layer's global opacity
   bool resample = false;             ///< resample maps of other sizes instead of refusing them
+  AmbientOcclusion ao;
+  Shadow shadow;
+  Combination combine;
+  Reflection reflection;
+  Refraction refraction;
+  Fresnel fresnel;
 };
 
 enum class BlendSpace { Encoded, Linear };

@@ -13,6 +13,7 @@ struct LayerAssets {
   Image shape_encoded;          ///< as read (Data), non-finite pixels made outside-D
   ShapeMap shape;               ///< decoded on the CPU (the reference; the GPU decodes again)
   std::vector<Image> controls;  ///< RGBA, Encoding::SRGB (or Linear), all of the shape's size
+  Image gloss;                  ///< roughness (1 channel, Data) when reflection.gloss is an image
 };
 
 struct SceneAssets {

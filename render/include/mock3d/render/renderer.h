@@ -12,6 +12,7 @@
 #include "mock3d/core/scene.h"
 #include "mock3d/core/scene_assets.h"
 #include "mock3d/render/context.h"
+#include "mock3d/render/plan.h"
 
 namespace mock3d::render {
 
@@ -21,6 +22,9 @@ enum class View {
   Shading,    ///< the shading parameters c of the last layer, (c0, c1, c2, c3) (Data)
   Normal,     ///< decoded (n_x, n_y, n_z, T) of the last layer (Data)
   Coverage,   ///< domain coverage of the last layer, 1 channel (Data)
+  AmbientOcclusion,  ///< A of the last layer (1 channel; 0 flat, > 0 convex), needs its AO pass
+  Shadow,     ///< c_S per light of the last layer (4 channels), needs its shadow pass
+  Height,     ///< (own height, L_own, L_cast, 0) toward light 0 of the last layer, needs shadows
 };
 
 struct RenderOptions {
@@ -33,13 +37,18 @@ struct PassTiming {
   std::string name;
   int runs = 0;          ///< times the pass ran in the last render()
   double gpu_ms = 0.0;   ///< wall time with the GPU finished (glFinish), last render()
+  int cached = 0;        ///< times its cached result was reused instead, last render()
 };
 
 struct RenderStats {
-  std::vector<PassTiming> passes;
+  std::vector<PassTiming> passes;       ///< in order of first use, last render()
+  std::map<std::string, int> total_runs;  ///< runs of each pass since set_scene()
   double upload_ms = 0.0;
   double total_ms = 0.0;
   double readback_ms = 0.0;
+
+  int runs(const std::string& pass) const;    ///< in the last render()
+  int reused(const std::string& pass) const;  ///< cache hits in the last render()
 };
 
 class Renderer {
@@ -50,8 +59,15 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Uploads the scene's images. Call again when the scene or its images change.
+  /// Uploads the scene's images and forgets every cached pass. Call again when images change.
   void set_scene(const Scene& scene, const SceneAssets& assets);
+
+  /// Replaces the scene's parameters (same layers and images): only passes whose inputs changed
+  /// re-run (a new compositing parameter re-runs compositing, not shading).
+  void set_parameters(const Scene& scene);
+
+  /// The plan of the current scene (plan.h).
+  const Plan& plan() const;
 
   Image render(const RenderOptions& options = {});
 

@@ -74,3 +74,28 @@ real control_weight(int index, vec4 c, int axes, int K) {
   }
   return w;
 }
+
+// Combining the terms (SPEC §3): mode 0 product c_D c_A c_S (c <= min of its parts), 1 weighted
+// mean, 2 weighted geometric mean (both within [min, max]). Weights w = (w_D, w_A, w_S); a term
+// that is not in use has weight 0 (and is 1 in the product).
+real combine_terms(real cd, real ca, real cs, int mode, vec3 w) {
+  if (mode == 0) return cd * ca * cs;
+  real wsum = w.x + w.y + w.z;
+  if (wsum <= 0.0) return cd;
+  if (mode == 1) return (w.x * cd + w.y * ca + w.z * cs) / wsum;
+  real lg = w.x * log(max(cd, 1.0e-6)) + w.y * log(max(ca, 1.0e-6)) + w.z * log(max(cs, 1.0e-6));
+  return clamp(exp(lg / wsum), 0.0, 1.0);
+}
+
+// c_A from A: the mean form (flat = 0.5, convex brighter) or the product form (flat = 1, only
+// concavity darkens), SPEC §3.
+real ao_term(real A, real gain, bool product_form) {
+  return product_form ? clamp(1.0 + gain * A, 0.0, 1.0) : clamp(0.5 + 0.5 * gain * A, 0.0, 1.0);
+}
+
+// c_S from the lengths: film * 1 / (1 + g L_cast), film = clamp(tf / L_own) (1 when tf = 0 or
+// L_own = 0). Never a division by zero.
+real shadow_term(vec2 lengths, real film, real gain) {
+  real film_term = (film > 0.0 && lengths.x > 1.0e-12) ? clamp(film / lengths.x, 0.0, 1.0) : 1.0;
+  return film_term / (1.0 + gain * max(lengths.y, 0.0));
+}

@@ -1,0 +1,254 @@
+#pragma once
+// Ambient occlusion and the shadow march (SPEC §3), shared by the GPU passes and the CPU reference.
+//
+// The includer defines, before including this file, three accessors of the decoded layer on its
+// W x H grid (texel (u, v), row 0 on top, clamped to the grid by the accessor):
+//   vec4 texel_geo(ivec2 t)  = (G_x, G_y, T, n_z)   slope G = -(n_x, n_y)/n_z, thickness, normal z
+//   vec4 texel_aux(ivec2 t)  = (coverage, Z, n_x, n_y)
+//   ivec2 grid_size()
+// Positions are continuous pixel coordinates (texel centres at integer + 0.5); directions and
+// lengths are in scene space (y up), converted with S = max(W, H) pixels per scene unit.
+
+// ---------------------------------------------------------------------------------------------
+// Sampling with the jump rule: bilinear inside smooth regions, the nearest texel when the 2x2
+// footprint straddles the silhouette (a coverage of 0), a displacement step (|dZ| > jump_z) or a
+// thickness jump (|dT| > jump_t). Plain bilinear across a silhouette builds a false wall; plain
+// nearest makes smooth surfaces shadow themselves.
+struct Surface {
+  vec2 g;      // slope G
+  real t;      // thickness T
+  real nz;     // normal z
+  real cov;    // coverage (0: outside the domain)
+  real z;      // displacement Z
+};
+
+Surface surface_from(vec4 geo, vec4 aux) {
+  Surface s;
+  s.g = vec2(geo.x, geo.y);
+  s.t = geo.z;
+  s.nz = geo.w;
+  s.cov = aux.x;
+  s.z = aux.y;
+  return s;
+}
+
+bool in_grid(vec2 pos) {
+  ivec2 n = grid_size();
+  return pos.x >= 0.0 && pos.y >= 0.0 && pos.x < real(n.x) && pos.y < real(n.y);
+}
+
+ivec2 texel_of(vec2 pos) { return ivec2(int(floor(pos.x)), int(floor(pos.y))); }
+
+Surface sample_surface(vec2 pos, real jump_z, real jump_t) {
+  vec2 q = pos - vec2(0.5, 0.5);
+  ivec2 i0 = ivec2(int(floor(q.x)), int(floor(q.y)));
+  vec2 f = q - vec2(real(i0.x), real(i0.y));
+  vec4 g00 = texel_geo(i0), g10 = texel_geo(i0 + ivec2(1, 0));
+  vec4 g01 = texel_geo(i0 + ivec2(0, 1)), g11 = texel_geo(i0 + ivec2(1, 1));
+  vec4 a00 = texel_aux(i0), a10 = texel_aux(i0 + ivec2(1, 0));
+  vec4 a01 = texel_aux(i0 + ivec2(0, 1)), a11 = texel_aux(i0 + ivec2(1, 1));
+  real cmin = min(min(a00.x, a10.x), min(a01.x, a11.x));
+  real zmin = min(min(a00.y, a10.y), min(a01.y, a11.y));
+  real zmax = max(max(a00.y, a10.y), max(a01.y, a11.y));
+  real tmin = min(min(g00.z, g10.z), min(g01.z, g11.z));
+  real tmax = max(max(g00.z, g10.z), max(g01.z, g11.z));
+  if (cmin <= 0.0 || zmax - zmin > jump_z || tmax - tmin > jump_t) {
+    ivec2 t = texel_of(pos);
+    return surface_from(texel_geo(t), texel_aux(t));
+  }
+  vec4 geo = mix(mix(g00, g10, f.x), mix(g01, g11, f.x), f.y);
+  vec4 aux = mix(mix(a00, a10, f.x), mix(a01, a11, f.x), f.y);
+  return surface_from(geo, aux);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ambient occlusion: A = sum_w w (n_xy(p + o) - n_xy(p)) . o_hat / sum_w w over the samples of a
+// (2M + 1)^2 window with spacing `spacing_px` pixels that fall inside the domain. Flat: 0; convex
+// (a dome): > 0; concave: < 0. Weights: uniform, or Gaussian with sigma = M / 2 samples.
+real ao_mean(vec2 pos, int M, real spacing_px, bool gaussian) {
+  vec4 centre = texel_aux(texel_of(pos));
+  if (centre.x <= 0.0) return 0.0;
+  vec2 np = vec2(centre.z, centre.w);
+  real sum = 0.0;
+  real wsum = 0.0;
+  real sigma = max(real(M) * 0.5, 0.5);
+  for (int j = -M; j <= M; ++j) {
+    for (int i = -M; i <= M; ++i) {
+      if (i == 0 && j == 0) continue;
+      vec2 q = pos + vec2(real(i), real(j)) * spacing_px;
+      if (!in_grid(q)) continue;
+      Surface s = sample_surface(q, 1.0e9, 1.0e9);
+      if (s.cov <= 0.0) continue;
+      vec4 a = texel_aux(texel_of(q));
+      vec2 n = vec2(a.z, a.w);
+      vec2 o = normalize(vec2(real(i), real(-j)));  // pixel offset (i, j) is scene (i, -j)
+      real w = gaussian ? exp(-real(i * i + j * j) / (2.0 * sigma * sigma)) : 1.0;
+      sum = sum + w * dot(n - np, o);
+      wsum = wsum + w;
+    }
+  }
+  return wsum > 0.0 ? sum / wsum : 0.0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shadow march.
+struct ShadowParams {
+  real s0;          // normal-field scale
+  real s1;          // displacement scale
+  real s2;          // thickness scale (scene units per unit T)
+  real film;        // tf, scene units along the normal
+  real n2min;       // floor of n_z for the film offset
+  real quantum;     // delta_z of displacement jumps (0: none)
+  real step;        // delta_s, scene units
+  int max_steps;
+  int disp_mode;    // 0 none, 1 relative, 2 absolute
+  int back_mirror;  // 0 parallel back, 1 mirrored flattened back
+  real back_k;
+};
+
+// The light as seen from one pixel: the projected direction, how far along it the light is, and
+// how fast the ray rises (height per scene unit along the projected line).
+struct LightRay {
+  vec2 dir;         // unit, scene space; (0, 0) when the light is straight above
+  real dist;        // projected distance to the light; 1e30 for a directional light
+  real rise;        // directional: dH/ds of the ray; point: unused (see ray_rise)
+  real z_light;     // point: the light's height
+  bool point;
+  bool above;       // the light is (numerically) straight above the pixel
+};
+
+// Height gained per scene unit along the projected line by the ray that starts at height h0:
+// a point light at height z_L and projected distance d gives (z_L - h0) / d.
+real ray_rise(LightRay r, real h0) { return r.point ? (r.z_light - h0) / r.dist : r.rise; }
+
+// Displacement jump q(x) = delta_z floor(x / delta_z + 0.5), identity when delta_z = 0 (SPEC §3;
+// floor, not GLSL's round(), whose ties are implementation-defined).
+real quantise_jump(real x, real dz) {
+  return dz > 0.0 ? dz * floor(x / dz + 0.5) : x;
+}
+
+// Absolute heights: s1 (Z - Z_base), Z_base = -1 the back of the cube.
+real absolute_height(real z, ShadowParams P) { return P.disp_mode == 2 ? P.s1 * (z + 1.0) : 0.0; }
+
+// The pixel's own height on the line toward the light: the integral of G . dir taken from where
+// the line last entered the domain behind the pixel (plus displacement), SPEC §3.
+real own_height(vec2 pos, LightRay ray, ShadowParams P) {
+  real S = real(max(grid_size().x, grid_size().y));
+  Surface here = sample_surface(pos, 1.0e-4, 0.25);
+  if (here.cov <= 0.0) return 0.0;
+  if (ray.above) return absolute_height(here.z, P);
+  vec2 step_px = vec2(ray.dir.x, -ray.dir.y) * (P.step * S);  // scene (x, y) -> pixel (u, v)
+  real integral = 0.0;
+  real jumps = 0.0;
+  Surface cur = here;
+  for (int i = 1; i <= P.max_steps; ++i) {
+    vec2 q = pos - step_px * real(i);
+    if (!in_grid(q)) break;
+    Surface prev = sample_surface(q, 1.0e-4, 0.25);
+    if (prev.cov <= 0.0) break;
+    // Forward increment from prev to cur: trapezoid of G . dir over one step.
+    integral = integral + 0.5 * dot(prev.g + cur.g, ray.dir) * P.step;
+    if (P.disp_mode == 1) jumps = jumps + quantise_jump(cur.z - prev.z, P.quantum);
+    cur = prev;
+  }
+  return P.s0 * integral + P.s1 * jumps + absolute_height(here.z, P);
+}
+
+// Signed margin of the ray inside the shell at a sample: > 0 inside (between back and front).
+real shell_margin(real front, real t, real nz, real ray_h, ShadowParams P) {
+  real f = P.film / max(nz, P.n2min);
+  real back = (P.back_mirror != 0) ? (-P.back_k * front - P.s2 * t - f) : (front - P.s2 * t - f);
+  return min(front + f - ray_h, ray_h - back);
+}
+
+// Marches from the pixel toward the light and returns (L_own, L_cast): the ray length inside the
+// pixel's own film (the first stretch) and inside the shell after re-entering it (SPEC §3).
+// Crossings between samples are placed by linear interpolation of the margin.
+vec2 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
+  real S = real(max(grid_size().x, grid_size().y));
+  Surface here = sample_surface(pos, 1.0e-4, 0.25);
+  if (here.cov <= 0.0) return vec2(0.0, 0.0);
+  real h0 = own_height(pos, ray, P);
+  if (ray.above) {
+    // Closed form: the ray leaves straight up through the film (length f), casts nothing.
+    real f = P.film / max(here.nz, P.n2min);
+    return vec2(f, 0.0);
+  }
+  real rise = ray_rise(ray, h0);
+  real seg = P.step * sqrt(1.0 + rise * rise);  // 3D length of one step
+  vec2 step_px = vec2(ray.dir.x, -ray.dir.y) * (P.step * S);
+  real l_own = 0.0;
+  real l_cast = 0.0;
+  bool own = true;
+  real front = h0;   // front surface height at the previous sample
+  real integral_part = h0 - absolute_height(here.z, P);  // what integration and jumps contributed
+  real margin_prev = shell_margin(front, here.t, here.nz, h0, P);
+  bool inside_prev = margin_prev > 0.0;
+  own = inside_prev;  // with no film (tf = 0) every stretch inside is cast shadow
+  Surface prev = here;
+  bool prev_in = true;
+  for (int i = 1; i <= P.max_steps; ++i) {
+    real s = P.step * real(i);
+    if (s > ray.dist) break;
+    vec2 q = pos + step_px * real(i);
+    if (!in_grid(q)) break;
+    real ray_h = h0 + s * rise;
+    Surface cur = sample_surface(q, 1.0e-4, 0.25);
+    real margin = -1.0;
+    if (cur.cov > 0.0) {
+      if (!prev_in) {
+        integral_part = 0.0;  // the line enters the domain: heights restart at 0
+      } else {
+        integral_part = integral_part + P.s0 * 0.5 * dot(prev.g + cur.g, ray.dir) * P.step;
+        if (P.disp_mode == 1) integral_part = integral_part + P.s1 * quantise_jump(cur.z - prev.z, P.quantum);
+      }
+      front = integral_part + absolute_height(cur.z, P);
+      margin = shell_margin(front, cur.t, cur.nz, ray_h, P);
+    }
+    bool inside = margin > 0.0;
+    // Length of this segment inside the shell, crossings placed by interpolation.
+    real frac = 0.0;
+    if (inside && inside_prev) frac = 1.0;
+    else if (inside != inside_prev) {
+      real a = margin_prev;
+      real b = margin;
+      real t = (abs(a - b) > 1.0e-30) ? clamp(a / (a - b), 0.0, 1.0) : 0.5;
+      frac = inside_prev ? t : 1.0 - t;
+    }
+    if (own) {
+      l_own = l_own + frac * seg;
+      if (!inside) own = false;   // the ray has left the pixel's own film
+    } else {
+      l_cast = l_cast + frac * seg;
+    }
+    margin_prev = margin;
+    inside_prev = inside;
+    prev = cur;
+    prev_in = cur.cov > 0.0;
+  }
+  return vec2(l_own, l_cast);
+}
+
+// The light ray of a pixel at scene position p: type 0 a point light at v, 1 a directional light
+// toward v. A light exactly above the pixel (zero projected length) is flagged `above`: the march
+// takes its closed form instead of a zero-length direction.
+LightRay light_ray(vec2 p, int type, vec3 v) {
+  LightRay r;
+  r.point = type == 0;
+  r.z_light = v.z;
+  if (type == 0) {
+    vec2 d = vec2(v.x, v.y) - p;
+    real len = length(d);
+    r.above = len < 1.0e-9;
+    r.dir = r.above ? vec2(0.0, 0.0) : d / len;
+    r.dist = len;
+    r.rise = r.above ? 0.0 : v.z / len;
+  } else {
+    real len = length(vec2(v.x, v.y));
+    r.above = len < 1.0e-9 * max(abs(v.z), 1.0e-30);
+    r.dir = r.above ? vec2(0.0, 0.0) : vec2(v.x, v.y) / len;
+    r.dist = 1.0e30;
+    r.rise = r.above ? 0.0 : v.z / len;
+  }
+  return r;
+}

@@ -1,0 +1,39 @@
+#pragma once
+// The pass plan (SPEC §5): which passes a scene needs, and why. Pure: no GL, testable on its own.
+// The renderer runs exactly the planned passes; `mock3d render --explain` prints the plan with
+// the time of each pass.
+#include <string>
+#include <vector>
+
+#include "mock3d/core/scene.h"
+#include "mock3d/core/scene_assets.h"
+
+namespace mock3d::render {
+
+struct PlannedPass {
+  int layer = -1;             ///< -1: not tied to one layer
+  std::string name;           ///< "decode", "ambient_occlusion", "shadow", "shade", "composite", ...
+  std::string reason;         ///< one line, for --explain
+  bool light_dependent = false;  ///< re-runs when only the light moves
+};
+
+struct Plan {
+  std::vector<PlannedPass> passes;
+  std::vector<std::string> skipped;  ///< what is left out and why ("layer 0: no reflection: ...")
+  bool environment_mips = false;     ///< any layer reads a glossy (blurred) environment
+  bool behind_mips = false;          ///< any layer blurs what is behind (translucency)
+
+  bool has(const std::string& name, int layer = -2) const;
+};
+
+/// True when alpha_C = alpha_G alpha_I is 1 at every pixel of the layer: nothing behind or in
+/// front can show, so the layer needs no environment or background lookups.
+bool layer_is_opaque(const Layer& layer, const LayerAssets& assets);
+
+/// Whether the shading of a layer uses c_D: not when the thin film already carries the cosine
+/// (shadows with tf > 0, SPEC §3) in product form.
+bool layer_uses_diffuse(const Layer& layer);
+
+Plan plan_render(const Scene& scene, const SceneAssets& assets);
+
+}  // namespace mock3d::render

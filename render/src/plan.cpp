@@ -1,0 +1,72 @@
+#include "mock3d/render/plan.h"
+
+namespace mock3d::render {
+
+bool Plan::has(const std::string& name, int layer) const {
+  for (const PlannedPass& p : passes)
+    if (p.name == name && (layer == -2 || p.layer == layer)) return true;
+  return false;
+}
+
+bool layer_is_opaque(const Layer& layer, const LayerAssets& assets) {
+  if (layer.alpha < 1.0) return false;
+  for (const Image& c : assets.controls)
+    for (std::size_t p = 0; p < c.pixel_count(); ++p)
+      if (c.pixels[p * 4 + 3] < 1.0f) return false;
+  return true;
+}
+
+bool layer_uses_diffuse(const Layer& layer) { return !(layer.shadow.enabled && layer.shadow.film > 0.0); }
+
+Plan plan_render(const Scene& scene, const SceneAssets& assets) {
+  Plan plan;
+  plan.passes.push_back({-1, "background", "the background image is resampled to the output size", false});
+  for (std::size_t i = 0; i < scene.layers.size(); ++i) {
+    const Layer& l = scene.layers[i];
+    const int li = int(i);
+    const std::string tag = "layer " + std::to_string(i) + (l.name.empty() ? "" : " (" + l.name + ")");
+    plan.passes.push_back({li, "decode", tag + ": shape map -> normals, thickness, slopes (light-independent, cached)", false});
+    if (l.ao.enabled) {
+      plan.passes.push_back({li, "ambient_occlusion",
+                             tag + ": ambient occlusion, " + std::to_string((2 * l.ao.radius + 1) * (2 * l.ao.radius + 1)) +
+                                 "-sample window (light-independent, cached)",
+                             false});
+    } else {
+      plan.skipped.push_back(tag + ": no ambient occlusion pass: the layer has no \"ambient_occlusion\"");
+    }
+    if (l.shadow.enabled) {
+      plan.passes.push_back({li, "shadow", tag + ": height march toward each light for two-sided shadows", true});
+    } else {
+      plan.skipped.push_back(tag + ": no shadow march: the layer has no \"shadow\"");
+    }
+    std::string shade = tag + ": shading parameters from ";
+    std::string parts;
+    if (layer_uses_diffuse(l)) parts += "c_D";
+    if (l.ao.enabled) parts += std::string(parts.empty() ? "" : ", ") + "c_A";
+    if (l.shadow.enabled) parts += std::string(parts.empty() ? "" : ", ") + (l.shadow.film > 0 ? "c_S (film carries the cosine)" : "c_S");
+    plan.passes.push_back({li, "shade", shade + parts, true});
+    const bool opaque = i < assets.layers.size() && layer_is_opaque(l, assets.layers[i]);
+    std::string optics;
+    const bool reflect = l.reflection.enabled && !opaque;
+    const bool refract = l.refraction.enabled && !opaque;
+    if ((l.reflection.enabled || l.refraction.enabled) && opaque)
+      plan.skipped.push_back(tag + ": no environment or background lookups: alpha_C = 1 everywhere (opaque control images, alpha 1)");
+    if (!l.reflection.enabled) plan.skipped.push_back(tag + ": no reflection: the layer has no \"reflection\"");
+    if (!l.refraction.enabled) plan.skipped.push_back(tag + ": no refraction: the layer has no \"refraction\"");
+    if (reflect) optics += ", reflection of the environment";
+    if (refract) optics += ", refraction of what is behind";
+    if (reflect && (l.reflection.gloss > 0 || !l.reflection.gloss_image.empty())) plan.environment_mips = true;
+    if (refract && l.refraction.translucency > 0) {
+      plan.behind_mips = true;
+      plan.passes.push_back({li, "behind_mips", tag + ": mip chain of what is behind, for translucency", true});
+    }
+    plan.passes.push_back({li, "composite", tag + ": control images composited over what is behind" + optics, true});
+  }
+  if (plan.environment_mips)
+    plan.passes.insert(plan.passes.begin() + 1, {-1, "environment_mips", "a glossy layer reads blurred environment mips (once per scene)", false});
+  else
+    plan.skipped.push_back("no environment mip chain: no layer is glossy");
+  return plan;
+}
+
+}  // namespace mock3d::render
