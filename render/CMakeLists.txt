@@ -8,6 +8,7 @@ add_library(mock3d_render
   src/egl_context.cpp
   src/glfw_context.cpp
   src/plan.cpp
+  src/reference.cpp
   src/renderer.cpp)
 add_library(mock3d::render ALIAS mock3d_render)
 target_include_directories(mock3d_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

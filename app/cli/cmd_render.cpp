@@ -57,7 +57,10 @@ render::View parse_view(const std::string& v) {
   if (v == "shading") return render::View::Shading;
   if (v == "normal") return render::View::Normal;
   if (v == "coverage") return render::View::Coverage;
-  fail("--view", "\"" + v + "\" is not one of composite, shading, normal, coverage");
+  if (v == "ao") return render::View::AmbientOcclusion;
+  if (v == "shadow") return render::View::Shadow;
+  if (v == "height") return render::View::Height;
+  fail("--view", "\"" + v + "\" is not one of composite, shading, normal, coverage, ao, shadow, height");
 }
 
 }  // namespace
@@ -128,7 +131,7 @@ void register_render(CLI::App& app) {
   cmd->add_option("--light", args->light, "Replace the first light by a point light at x,y,z (scene units, y up)");
   cmd->add_option("--light-dir", args->light_dir, "Replace the first light by a directional light toward x,y,z");
   cmd->add_option("--size", args->size, "Output size WxH (default: the scene's size)");
-  cmd->add_option("--view", args->view, "composite | shading | normal | coverage (intermediate passes)")->capture_default_str();
+  cmd->add_option("--view", args->view, "composite | shading | normal | coverage | ao | shadow | height (intermediate passes, written as data)")->capture_default_str();
   cmd->add_flag("--stats", args->stats, "Print the device and the time of each step and pass");
   cmd->callback([args] { run_render(*args); });
 }

@@ -61,6 +61,31 @@ Surface sample_surface(vec2 pos, real jump_z, real jump_t) {
   return surface_from(geo, aux);
 }
 
+// Where the segment from `inside_pos` (in the domain) to `outside_pos` (not) crosses the silhouette,
+// as a fraction of the segment: bisection on the bilinear coverage at 1/2 (sub-pixel for
+// anti-aliased alpha, the texel edge for hard masks). Heights restart at the silhouette, and most of
+// a steep rim's height lies within a pixel of it: without this, the entry point would jitter by a
+// whole step from line to line and streak the shading.
+real coverage_at(vec2 pos) {
+  vec2 q = pos - vec2(0.5, 0.5);
+  ivec2 i0 = ivec2(int(floor(q.x)), int(floor(q.y)));
+  vec2 f = q - vec2(real(i0.x), real(i0.y));
+  real c00 = texel_aux(i0).x, c10 = texel_aux(i0 + ivec2(1, 0)).x;
+  real c01 = texel_aux(i0 + ivec2(0, 1)).x, c11 = texel_aux(i0 + ivec2(1, 1)).x;
+  return mix(mix(c00, c10, f.x), mix(c01, c11, f.x), f.y);
+}
+
+real boundary_fraction(vec2 inside_pos, vec2 outside_pos) {
+  real lo = 0.0;
+  real hi = 1.0;
+  for (int k = 0; k < 6; ++k) {
+    real mid = 0.5 * (lo + hi);
+    if (coverage_at(mix(inside_pos, outside_pos, mid)) >= 0.5) lo = mid;
+    else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Ambient occlusion: A = sum_w w (n_xy(p + o) - n_xy(p)) . o_hat / sum_w w over the samples of a
 // (2M + 1)^2 window with spacing `spacing_px` pixels that fall inside the domain. Flat: 0; convex
@@ -143,9 +168,17 @@ real own_height(vec2 pos, LightRay ray, ShadowParams P) {
   Surface cur = here;
   for (int i = 1; i <= P.max_steps; ++i) {
     vec2 q = pos - step_px * real(i);
-    if (!in_grid(q)) break;
+    vec2 q_cur = pos - step_px * real(i - 1);
+    if (!in_grid(q)) {
+      integral = integral + dot(cur.g, ray.dir) * P.step * boundary_fraction(q_cur, q);
+      break;
+    }
     Surface prev = sample_surface(q, 1.0e-4, 0.25);
-    if (prev.cov <= 0.0) break;
+    if (prev.cov <= 0.0) {
+      // The line entered the domain between q and q_cur: integrate from the silhouette.
+      integral = integral + dot(cur.g, ray.dir) * P.step * boundary_fraction(q_cur, q);
+      break;
+    }
     // Forward increment from prev to cur: trapezoid of G . dir over one step.
     integral = integral + 0.5 * dot(prev.g + cur.g, ray.dir) * P.step;
     if (P.disp_mode == 1) jumps = jumps + quantise_jump(cur.z - prev.z, P.quantum);
@@ -197,7 +230,9 @@ vec2 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
     real margin = -1.0;
     if (cur.cov > 0.0) {
       if (!prev_in) {
-        integral_part = 0.0;  // the line enters the domain: heights restart at 0
+        // The line enters the domain: heights restart at 0 at the silhouette.
+        real t = boundary_fraction(q, pos + step_px * real(i - 1));
+        integral_part = P.s0 * dot(cur.g, ray.dir) * P.step * t;
       } else {
         integral_part = integral_part + P.s0 * 0.5 * dot(prev.g + cur.g, ray.dir) * P.step;
         if (P.disp_mode == 1) integral_part = integral_part + P.s1 * quantise_jump(cur.z - prev.z, P.quantum);

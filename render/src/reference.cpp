@@ -1,0 +1,345 @@
+#include "mock3d/render/reference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <thread>
+
+#include "mock3d/core/colour.h"
+#include "mock3d/core/error.h"
+#include "mock3d/core/glsl_math.h"
+
+namespace mock3d::glsl {
+namespace {
+
+// The accessors effects.glsl needs, over the current layer's decoded images (one per thread).
+struct Grid {
+  const Image* geo = nullptr;
+  const Image* aux = nullptr;
+};
+thread_local Grid g_grid;
+
+ivec2 grid_size() { return ivec2(g_grid.aux->width, g_grid.aux->height); }
+vec4 texel_of_image(const Image& im, ivec2 t) {
+  const int u = std::clamp(t.x, 0, im.width - 1), v = std::clamp(t.y, 0, im.height - 1);
+  return vec4(im.at(u, v, 0), im.at(u, v, 1), im.at(u, v, 2), im.at(u, v, 3));
+}
+vec4 texel_geo(ivec2 t) { return texel_of_image(*g_grid.geo, t); }
+vec4 texel_aux(ivec2 t) { return texel_of_image(*g_grid.aux, t); }
+
+#define INOUT(T) T&
+#define OUT(T) T&
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include "mock3d/core/glsl/effects.glsl"
+#include "mock3d/core/glsl/optics.glsl"
+#pragma GCC diagnostic pop
+#undef INOUT
+#undef OUT
+
+}  // namespace
+}  // namespace mock3d::glsl
+
+namespace mock3d::render {
+namespace {
+
+using glsl::ivec2;
+using glsl::vec2;
+using glsl::vec3;
+using glsl::vec4;
+
+void parallel_rows(int h, int threads, const std::function<void(int)>& row) {
+  const int n = std::max(1, threads > 0 ? threads : int(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n; ++t)
+    pool.emplace_back([&, t] {
+      for (int v = t; v < h; v += n) row(v);
+    });
+  for (auto& th : pool) th.join();
+}
+
+vec4 px4(const Image& im, int u, int v) { return vec4(im.at(u, v, 0), im.at(u, v, 1), im.at(u, v, 2), im.at(u, v, 3)); }
+void set4(Image& im, int u, int v, vec4 x) {
+  for (int c = 0; c < 4; ++c) im.at(u, v, c) = float(x[c]);
+}
+
+// Bilinear lookup at a texture coordinate (u right, v down in [0, 1]), clamp to edge: GL_LINEAR.
+vec4 sample_uv(const Image& im, vec2 uv) {
+  vec4 r;
+  for (int c = 0; c < 4; ++c) r[c] = im.bilinear(float(uv.x * im.width), float(uv.y * im.height), c);
+  return r;
+}
+
+// A box-filtered mip chain (level 0 = the image), as glGenerateMipmap builds it.
+std::vector<Image> mip_chain(const Image& base) {
+  std::vector<Image> chain{base};
+  while (chain.back().width > 1 || chain.back().height > 1) {
+    const Image& p = chain.back();
+    Image n(std::max(1, p.width / 2), std::max(1, p.height / 2), p.channels, 0.0f, p.encoding);
+    for (int v = 0; v < n.height; ++v)
+      for (int u = 0; u < n.width; ++u)
+        for (int c = 0; c < p.channels; ++c) {
+          double s = 0;
+          int k = 0;
+          for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < 2; ++i) {
+              const int x = std::min(2 * u + i, p.width - 1), y = std::min(2 * v + j, p.height - 1);
+              s += double(p.at(x, y, c));
+              ++k;
+            }
+          n.at(u, v, c) = float(s / k);
+        }
+    chain.push_back(std::move(n));
+  }
+  return chain;
+}
+
+vec4 sample_lod(const std::vector<Image>& chain, vec2 uv, double lod) {
+  lod = std::clamp(lod, 0.0, double(chain.size() - 1));
+  const int l0 = int(std::floor(lod));
+  const int l1 = std::min(l0 + 1, int(chain.size()) - 1);
+  const double f = lod - l0;
+  const vec4 a = sample_uv(chain[std::size_t(l0)], uv);
+  if (f <= 0.0) return a;
+  return glm::mix(a, sample_uv(chain[std::size_t(l1)], uv), f);
+}
+
+Image premultiplied(const Image& in, BlendSpace blend) {
+  Image img = in;
+  if (img.encoding == Encoding::Data) img.encoding = Encoding::SRGB;
+  convert_encoding(img, blend == BlendSpace::Linear ? Encoding::Linear : Encoding::SRGB);
+  for (std::size_t p = 0; p < img.pixel_count(); ++p)
+    for (int c = 0; c < 3; ++c) img.pixels[p * 4 + std::size_t(c)] *= img.pixels[p * 4 + 3];
+  return img;
+}
+
+int wrap_code(Wrap w) { return w == Wrap::Clamp ? 0 : w == Wrap::Mirror ? 1 : 2; }
+
+}  // namespace
+
+Image reference_render(const Scene& scene, const SceneAssets& assets, const RenderOptions& options,
+                       std::vector<ReferencePasses>* out_passes, int threads) {
+  const int w = options.width > 0 ? options.width : assets.width;
+  const int h = options.height > 0 ? options.height : assets.height;
+  const std::vector<Light>& lights = options.lights ? *options.lights : scene.lights;
+  if (lights.empty() || lights.size() > 4) fail("reference", "1 to 4 lights");
+  const double S = double(std::max(w, h));
+  const vec2 size(w, h);
+
+  Image behind(w, h, 4);
+  const Image bg = premultiplied(assets.background, scene.blend);
+  parallel_rows(h, threads, [&](int v) {
+    for (int u = 0; u < w; ++u) set4(behind, u, v, sample_uv(bg, vec2((u + 0.5) / w, (v + 0.5) / h)));
+  });
+  const std::vector<Image> env_chain = mip_chain(premultiplied(assets.environment, scene.blend));
+  if (out_passes) out_passes->clear();
+
+  for (std::size_t li = 0; li < scene.layers.size(); ++li) {
+    const Layer& L = scene.layers[li];
+    const LayerAssets& A = assets.layers[li];
+    const Image& enc = A.shape_encoded;
+    if (w < enc.width || h < enc.height) fail("reference", "output smaller than the layer's maps (no mip levels in the reference)");
+    ReferencePasses P;
+    P.normal = Image(w, h, 4);
+    P.aux = Image(w, h, 4);
+    P.geo = Image(w, h, 4);
+    P.shade = Image(w, h, 4);
+    const ShapeMapOptions& o = L.shape_options;
+    const int disp = A.shape.displacement_mode == DisplacementMode::None || A.shape.displacement.empty()
+                         ? 0 : (L.displacement_mode == DisplacementMode::Absolute ? 2 : 1);
+    Image disp_raw;
+    if (disp) {
+      disp_raw = A.shape.displacement;
+      for (float& z : disp_raw.pixels) z = 0.5f * (z + 1.0f);
+    }
+    const vec2 flip(o.flip_x ? -1.0 : 1.0, o.flip_y ? -1.0 : 1.0);
+    // decode
+    parallel_rows(h, threads, [&](int v) {
+      for (int u = 0; u < w; ++u) {
+        const float x = float((u + 0.5) / w * enc.width), y = float((v + 0.5) / h * enc.height);
+        const double r = enc.bilinear(x, y, 0), g = enc.bilinear(x, y, 1), b = enc.bilinear(x, y, 2);
+        const double a = enc.channels >= 4 ? enc.bilinear(x, y, 3) : 1.0;
+        double t = o.blue == BlueChannel::NormalZEncoded ? 2 * b - 1 : b;
+        t = std::clamp(t, 0.0, 1.0);
+        const double cov = enc.channels >= 4 ? std::clamp(a, 0.0, 1.0) : (t > 0 ? 1.0 : 0.0);
+        double z = 0;
+        if (disp) z = std::clamp(2.0 * disp_raw.bilinear(float((u + 0.5) / w * disp_raw.width), float((v + 0.5) / h * disp_raw.height), 0) - 1.0, -1.0, 1.0);
+        if (cov > 0) {
+          const vec3 n = glsl::decode_normal(vec2(r, g), flip, o.quality, o.n2_min);
+          const vec2 gr = glsl::gradient_from_normal(n);
+          set4(P.normal, u, v, vec4(n, t));
+          set4(P.aux, u, v, vec4(cov, z, n.x, n.y));
+          set4(P.geo, u, v, vec4(gr, t, n.z));
+        } else {
+          set4(P.normal, u, v, vec4(0, 0, 1, 0));
+          set4(P.aux, u, v, vec4(0, disp == 2 ? -1.0 : z, 0, 0));
+          set4(P.geo, u, v, vec4(0, 0, 0, 1));
+        }
+      }
+    });
+    // ambient occlusion
+    if (L.ao.enabled) {
+      P.ao = Image(w, h, 1);
+      parallel_rows(h, threads, [&](int v) {
+        glsl::g_grid = {&P.geo, &P.aux};
+        for (int u = 0; u < w; ++u)
+          P.ao.at(u, v) = float(glsl::ao_mean(vec2(u + 0.5, v + 0.5), L.ao.radius, L.ao.spacing * S, L.ao.gaussian));
+      });
+    }
+    // shadows
+    if (L.shadow.enabled) {
+      const Shadow& s = L.shadow;
+      const glsl::ShadowParams SP{s.normal_scale, s.displacement_scale, s.thickness_scale, s.film, o.n2_min, s.quantum,
+                                  s.step, s.max_steps, disp, s.back == BackSide::Mirror ? 1 : 0, s.back_mirror};
+      P.shadow = Image(w, h, 4, 1.0f);
+      P.detail = Image(w, h, 4);
+      parallel_rows(h, threads, [&](int v) {
+        glsl::g_grid = {&P.geo, &P.aux};
+        for (int u = 0; u < w; ++u) {
+          const vec2 px(u + 0.5, v + 0.5);
+          const vec2 p = glsl::pixel_to_scene(px, size);
+          for (std::size_t k = 0; k < lights.size(); ++k) {
+            const Light& l = lights[k];
+            const glsl::LightRay ray = glsl::light_ray(p, l.type == LightType::Point ? 0 : 1,
+                                                       l.type == LightType::Point ? l.position : l.direction);
+            const vec2 len = glsl::march_shadow(px, ray, SP);
+            P.shadow.at(u, v, int(k)) = float(glsl::shadow_term(len, s.film, s.gain));
+            if (k == 0) set4(P.detail, u, v, vec4(glsl::own_height(px, ray, SP), len.x, len.y, 0.0));
+          }
+        }
+      });
+    }
+    // shade
+    const bool use_ao = L.ao.enabled, use_shadow = L.shadow.enabled;
+    const bool use_diffuse = !(L.shadow.enabled && L.shadow.film > 0.0);
+    const vec3 wts(use_diffuse ? L.combine.weight_diffuse : 0.0, use_ao ? L.combine.weight_ao : 0.0,
+                   use_shadow ? L.combine.weight_shadow : 0.0);
+    const int mode = int(L.combine.mode);
+    const int axes = L.controls.axes;
+    parallel_rows(h, threads, [&](int v) {
+      for (int u = 0; u < w; ++u) {
+        const vec3 n(P.normal.at(u, v, 0), P.normal.at(u, v, 1), P.normal.at(u, v, 2));
+        const vec3 p(glsl::pixel_to_scene(vec2(u + 0.5, v + 0.5), size), 0.0);
+        const double ca = use_ao ? glsl::ao_term(P.ao.at(u, v), L.ao.gain, mode == 0) : 1.0;
+        vec4 c(0.0);
+        double sum = 0;
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+          const Light& l = lights[k];
+          double cd = 1.0;
+          if (use_diffuse)
+            cd = l.type == LightType::Point ? glsl::diffuse_point(n, p, l.position, l.falloff_distance)
+                                            : glsl::diffuse_directional(n, l.direction);
+          const double cs = use_shadow ? P.shadow.at(u, v, int(k)) : 1.0;
+          const double ck = glsl::combine_terms(cd, ca, cs, mode, wts);
+          c[int(k)] = ck;
+          sum += ck;
+        }
+        if (axes == 1) c = vec4(std::min(sum, 1.0), 0, 0, 0);
+        for (int k = 0; k < axes; ++k) c[k] = glsl::remap_shading(c[k], L.remap.center, L.remap.width, L.remap.bands);
+        set4(P.shade, u, v, c);
+      }
+    });
+    // composite
+    std::vector<Image> controls;
+    for (const Image& c : A.controls) controls.push_back(premultiplied(c, scene.blend));
+    bool opaque = L.alpha >= 1.0;
+    for (const Image& c : A.controls)
+      for (std::size_t p = 0; p < c.pixel_count() && opaque; ++p) opaque = c.pixels[p * 4 + 3] >= 1.0f;
+    const bool reflect = L.reflection.enabled && !opaque, refract = L.refraction.enabled && !opaque;
+    const std::vector<Image> behind_chain = refract && L.refraction.translucency > 0 ? mip_chain(behind) : std::vector<Image>{behind};
+    const double a = std::log2(std::clamp(L.refraction.ior, 0.5, 2.0));
+    const vec2 extent(w / S, h / S);
+    const Light& l0 = lights[0];
+    const vec3 lv = l0.type == LightType::Point ? l0.position : glm::normalize(l0.direction);
+    const double env_levels = double(env_chain.size() - 1);
+    const int K = L.controls.per_axis();
+    Image next(w, h, 4);
+    parallel_rows(h, threads, [&](int v) {
+      for (int u = 0; u < w; ++u) {
+        const vec4 here = px4(behind, u, v);
+        const double cov = P.aux.at(u, v, 0);
+        if (cov <= 0) {
+          set4(next, u, v, here);
+          continue;
+        }
+        const vec2 uv((u + 0.5) / w, (v + 0.5) / h);
+        const vec4 c = px4(P.shade, u, v);
+        vec4 I(0.0);
+        for (std::size_t i = 0; i < controls.size(); ++i)
+          I += glsl::control_weight(int(i), c, axes, K) * sample_uv(controls[i], uv);
+        vec4 seen = here;
+        if (reflect || refract) {
+          const vec2 nxy(P.aux.at(u, v, 2), P.aux.at(u, v, 3));
+          const double T = P.geo.at(u, v, 2);
+          const vec2 p = glsl::pixel_to_scene(vec2(u + 0.5, v + 0.5), size);
+          vec4 refracted = here;
+          if (refract) {
+            const double t = L.refraction.depth * T;
+            const vec2 q = glsl::refraction_position(p, nxy, a, t);
+            const double blur_px = L.refraction.translucency * std::fabs(a) * t * glm::length(nxy) * S;
+            refracted = sample_lod(behind_chain, glsl::wrap_uv(q, extent, wrap_code(L.refraction.wrap)), std::log2(1.0 + blur_px));
+          }
+          double f = 0.0;
+          vec4 reflected(0.0);
+          if (reflect) {
+            const vec2 r = glsl::reflection_position(p, nxy, 0.0, L.reflection.offset, L.reflection.light_follow,
+                                                     vec2(lv.x, lv.y), 0.5 * extent);
+            const double rough = !A.gloss.empty() ? A.gloss.bilinear(float(uv.x * A.gloss.width), float(uv.y * A.gloss.height), 0)
+                                                  : L.reflection.gloss;
+            const double levels = (L.reflection.gloss > 0 || !A.gloss.empty()) ? env_levels : 0.0;
+            reflected = sample_lod(env_chain, glsl::wrap_uv(r, extent, wrap_code(L.reflection.wrap)), std::clamp(rough, 0.0, 1.0) * levels);
+            const Fresnel& fr = L.fresnel;
+            if (fr.constant >= 0) {
+              f = fr.constant;
+            } else {
+              auto packed = [](const std::vector<std::array<double, 2>>& cv, int q) {
+                vec4 x(0.0);
+                for (int e = 0; e < 2; ++e)
+                  if (std::size_t(2 * q + e) < cv.size()) {
+                    x[2 * e] = cv[std::size_t(2 * q + e)][0];
+                    x[2 * e + 1] = cv[std::size_t(2 * q + e)][1];
+                  }
+                return x;
+              };
+              const double tf = glsl::fresnel_t(nxy, fr.sensitivity);
+              const double fm = glsl::piecewise_linear(packed(fr.minus, 0), packed(fr.minus, 1), packed(fr.minus, 2),
+                                                       packed(fr.minus, 3), int(fr.minus.size()), tf);
+              const double fp = glsl::piecewise_linear(packed(fr.plus, 0), packed(fr.plus, 1), packed(fr.plus, 2),
+                                                       packed(fr.plus, 3), int(fr.plus.size()), tf);
+              f = std::clamp(glsl::fresnel_blend(fm, fp, a), 0.0, 1.0);
+            }
+          }
+          seen = f * reflected + (1.0 - f) * refracted;
+        }
+        const vec4 layer = L.alpha * I + (1.0 - L.alpha * I.a) * seen;
+        set4(next, u, v, cov * layer + (1.0 - cov) * here);
+      }
+    });
+    behind = std::move(next);
+    if (out_passes) out_passes->push_back(std::move(P));
+  }
+
+  const ReferencePasses* last = out_passes && !out_passes->empty() ? &out_passes->back() : nullptr;
+  switch (options.view) {
+    case View::Composite: break;
+    default:
+      if (!last) fail("reference", "intermediate views need the passes argument");
+  }
+  if (options.view == View::Shading) return last->shade;
+  if (options.view == View::Normal) return last->normal;
+  if (options.view == View::Coverage) return extract_channels(last->aux, 0, 1);
+  if (options.view == View::AmbientOcclusion) return last->ao;
+  if (options.view == View::Shadow) return last->shadow;
+  if (options.view == View::Height) return last->detail;
+  Image out = behind;
+  out.encoding = scene.blend == BlendSpace::Linear ? Encoding::Linear : Encoding::SRGB;
+  for (std::size_t p = 0; p < out.pixel_count(); ++p) {
+    float* px = &out.pixels[p * 4];
+    if (px[3] > 0.0f)
+      for (int c = 0; c < 3; ++c) px[c] /= px[3];
+  }
+  if (out.encoding == Encoding::Linear) convert_encoding(out, Encoding::SRGB);
+  return out;
+}
+
+}  // namespace mock3d::render

@@ -1,0 +1,82 @@
+// The GPU (llvmpipe) against the CPU reference, pass by pass, on small scenes with every effect.
+// Both run the same shared GLSL; they differ by float against double and by the order of
+// operations, so per-pass tolerances are small but not zero:
+//   decode, AO: 1e-4 (float rounding of a few hundred operations);
+//   shadow c_S: mean 2e-3, and 99% of pixels within 0.02 — a march of hundreds of float steps can
+//     flip one sample's inside/outside decision where the ray grazes the surface;
+//   composite: mean 2e-3 per sample, 99% within 0.03 (it inherits the above).
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "mock3d/data/examples.h"
+#include "mock3d/render/reference.h"
+#include "mock3d/render/renderer.h"
+#include "render/render_test_util.h"
+#include "support/gl_fixture.h"
+#include "support/test_support.h"
+
+namespace mock3d {
+namespace {
+
+double percentile(const Image& a, const Image& b, double q) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) d.push_back(std::fabs(double(a.pixels[i]) - double(b.pixels[i])));
+  std::sort(d.begin(), d.end());
+  return d.empty() ? 0.0 : d[std::size_t(double(d.size() - 1) * q)];
+}
+
+Scene full_scene(const Light& light) {
+  Scene s = test::one_layer_scene(light);
+  Layer& l = s.layers[0];
+  l.ao.enabled = true;
+  l.ao.radius = 3;
+  l.ao.spacing = 1.0 / 40;
+  l.shadow.enabled = true;
+  l.shadow.step = 1.0 / 64;
+  l.shadow.thickness_scale = 0.3;
+  l.reflection.enabled = true;
+  l.refraction.enabled = true;
+  l.alpha = 0.6;  // let the optics show
+  return s;
+}
+
+class GpuVsReference : public ::testing::TestWithParam<int> {};
+
+TEST_P(GpuVsReference, EveryPassAgrees) {
+  Light light;
+  if (GetParam() == 0) {
+    light.position = {0.15, 0.85, 0.4};
+  } else {
+    light.type = LightType::Directional;
+    light.direction = {-0.6, 0.3, 0.5};
+  }
+  const Scene scene = full_scene(light);
+  const Image shape = data::rasterise_shape(data::torus(0.28, 0.14), 64, 64, {0.5, 0.5}, 2);
+  SceneAssets assets = test::assets_for(scene, shape);
+  assets.background = data::background_image(64, 64);
+  assets.environment = data::environment_image(64, 64);
+  render::Renderer r(test::gl_context());
+  r.set_scene(scene, assets);
+  std::vector<render::ReferencePasses> ref;
+  const Image cpu = render::reference_render(scene, assets, {}, &ref, 2);
+  ASSERT_EQ(ref.size(), 1u);
+
+  std::string where;
+  const Image n = r.render({0, 0, std::nullopt, render::View::Normal});
+  EXPECT_LT(test::max_abs_diff(n, ref[0].normal, &where), 1e-4) << "decode: " << where;
+  const Image ao = r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
+  EXPECT_LT(test::max_abs_diff(ao, ref[0].ao, &where), 1e-4) << "ambient occlusion: " << where;
+  const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+  EXPECT_LT(test::mean_abs_diff(cs, ref[0].shadow), 2e-3) << "shadow";
+  EXPECT_LT(percentile(cs, ref[0].shadow, 0.99), 0.02) << "shadow";
+  const Image gpu = r.render();
+  EXPECT_LT(test::mean_abs_diff(gpu, cpu), 2e-3) << "composite";
+  EXPECT_LT(percentile(gpu, cpu, 0.99), 0.03) << "composite";
+}
+
+INSTANTIATE_TEST_SUITE_P(PointAndDirectional, GpuVsReference, ::testing::Values(0, 1));
+
+}  // namespace
+}  // namespace mock3d
