@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -50,6 +51,7 @@ namespace {
 struct RenderArgs {
   std::string scene, output = "render.png", light, light_dir, size, view = "composite";
   bool stats = false;
+  bool explain = false;
 };
 
 render::View parse_view(const std::string& v) {
@@ -108,6 +110,27 @@ void run_render(const RenderArgs& a) {
   const auto t_written = std::chrono::steady_clock::now();
   auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
   std::printf("%s\n", a.output.c_str());
+  if (a.explain) {
+    const render::RenderStats& st = renderer.stats();
+    auto time_of = [&](const std::string& name) {
+      for (const auto& p : st.passes)
+        if (p.name == name) return p;
+      return render::PassTiming{name, 0, 0.0, 0};
+    };
+    std::fprintf(stderr, "plan for %s (%dx%d, %s):\n", a.scene.c_str(), img.width, img.height, context->description().c_str());
+    std::vector<std::string> printed;
+    for (const render::PlannedPass& p : renderer.plan().passes) {
+      const render::PassTiming t = time_of(p.name);
+      const bool first = std::find(printed.begin(), printed.end(), p.name) == printed.end();
+      printed.push_back(p.name);
+      if (first)
+        std::fprintf(stderr, "  %-18s %8.2f ms %2d run%s  %s\n", p.name.c_str(), t.gpu_ms, t.runs, t.runs == 1 ? " " : "s", p.reason.c_str());
+      else
+        std::fprintf(stderr, "  %-18s %8s             %s\n", p.name.c_str(), "\"", p.reason.c_str());
+    }
+    for (const std::string& s : renderer.plan().skipped) std::fprintf(stderr, "  skipped: %s\n", s.c_str());
+    std::fprintf(stderr, "  render total %.2f ms (a pass that runs for several layers shows its summed time once)\n", st.total_ms);
+  }
   if (a.stats) {
     const render::RenderStats& st = renderer.stats();
     std::fprintf(stderr, "device: %s\n", context->description().c_str());
@@ -133,6 +156,7 @@ void register_render(CLI::App& app) {
   cmd->add_option("--size", args->size, "Output size WxH (default: the scene's size)");
   cmd->add_option("--view", args->view, "composite | shading | normal | coverage | ao | shadow | height (intermediate passes, written as data)")->capture_default_str();
   cmd->add_flag("--stats", args->stats, "Print the device and the time of each step and pass");
+  cmd->add_flag("--explain", args->explain, "Print the pass plan: each pass the scene needs, why, and its time; what is skipped and why");
   cmd->callback([args] { run_render(*args); });
 }
 

@@ -35,9 +35,9 @@ void main() {
   for (int k = 0; k < kMaxLights; ++k) {
     if (k >= u_light_count) break;
     LightRay ray = light_ray(p, u_light_type[k], u_light_vec[k]);
-    vec2 l = march_shadow(px, ray, P);
-    cs[k] = shadow_term(l, u_film, u_gain);
-    if (k == 0) o_detail = vec4(own_height(px, ray, P), l.x, l.y, 0.0);
+    vec3 l = march_shadow(px, ray, P);
+    cs[k] = shadow_term(l.xy, u_film, u_gain);
+    if (k == 0) o_detail = vec4(l.z, l.x, l.y, 0.0);
   }
   o_shadow = cs;
 }

@@ -158,12 +158,12 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
       for (int u = 0; u < w; ++u) {
         const float x = float((u + 0.5) / w * enc.width), y = float((v + 0.5) / h * enc.height);
         const double r = enc.bilinear(x, y, 0), g = enc.bilinear(x, y, 1), b = enc.bilinear(x, y, 2);
-        const double a = enc.channels >= 4 ? enc.bilinear(x, y, 3) : 1.0;
+        const double a = enc.channels >= 4 ? double(enc.bilinear(x, y, 3)) : 1.0;
         double t = o.blue == BlueChannel::NormalZEncoded ? 2 * b - 1 : b;
         t = std::clamp(t, 0.0, 1.0);
         const double cov = enc.channels >= 4 ? std::clamp(a, 0.0, 1.0) : (t > 0 ? 1.0 : 0.0);
         double z = 0;
-        if (disp) z = std::clamp(2.0 * disp_raw.bilinear(float((u + 0.5) / w * disp_raw.width), float((v + 0.5) / h * disp_raw.height), 0) - 1.0, -1.0, 1.0);
+        if (disp) z = std::clamp(2.0 * double(disp_raw.bilinear(float((u + 0.5) / w * disp_raw.width), float((v + 0.5) / h * disp_raw.height), 0)) - 1.0, -1.0, 1.0);
         if (cov > 0) {
           const vec3 n = glsl::decode_normal(vec2(r, g), flip, o.quality, o.n2_min);
           const vec2 gr = glsl::gradient_from_normal(n);
@@ -202,9 +202,9 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
             const Light& l = lights[k];
             const glsl::LightRay ray = glsl::light_ray(p, l.type == LightType::Point ? 0 : 1,
                                                        l.type == LightType::Point ? l.position : l.direction);
-            const vec2 len = glsl::march_shadow(px, ray, SP);
-            P.shadow.at(u, v, int(k)) = float(glsl::shadow_term(len, s.film, s.gain));
-            if (k == 0) set4(P.detail, u, v, vec4(glsl::own_height(px, ray, SP), len.x, len.y, 0.0));
+            const vec3 len = glsl::march_shadow(px, ray, SP);
+            P.shadow.at(u, v, int(k)) = float(glsl::shadow_term(vec2(len.x, len.y), s.film, s.gain));
+            if (k == 0) set4(P.detail, u, v, vec4(len.z, len.x, len.y, 0.0));
           }
         }
       });
@@ -220,7 +220,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
       for (int u = 0; u < w; ++u) {
         const vec3 n(P.normal.at(u, v, 0), P.normal.at(u, v, 1), P.normal.at(u, v, 2));
         const vec3 p(glsl::pixel_to_scene(vec2(u + 0.5, v + 0.5), size), 0.0);
-        const double ca = use_ao ? glsl::ao_term(P.ao.at(u, v), L.ao.gain, mode == 0) : 1.0;
+        const double ca = use_ao ? glsl::ao_term(double(P.ao.at(u, v)), L.ao.gain, mode == 0) : 1.0;
         vec4 c(0.0);
         double sum = 0;
         for (std::size_t k = 0; k < lights.size(); ++k) {
@@ -229,7 +229,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
           if (use_diffuse)
             cd = l.type == LightType::Point ? glsl::diffuse_point(n, p, l.position, l.falloff_distance)
                                             : glsl::diffuse_directional(n, l.direction);
-          const double cs = use_shadow ? P.shadow.at(u, v, int(k)) : 1.0;
+          const double cs = use_shadow ? double(P.shadow.at(u, v, int(k))) : 1.0;
           const double ck = glsl::combine_terms(cd, ca, cs, mode, wts);
           c[int(k)] = ck;
           sum += ck;
@@ -284,7 +284,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
           if (reflect) {
             const vec2 r = glsl::reflection_position(p, nxy, 0.0, L.reflection.offset, L.reflection.light_follow,
                                                      vec2(lv.x, lv.y), 0.5 * extent);
-            const double rough = !A.gloss.empty() ? A.gloss.bilinear(float(uv.x * A.gloss.width), float(uv.y * A.gloss.height), 0)
+            const double rough = !A.gloss.empty() ? double(A.gloss.bilinear(float(uv.x * A.gloss.width), float(uv.y * A.gloss.height), 0))
                                                   : L.reflection.gloss;
             const double levels = (L.reflection.gloss > 0 || !A.gloss.empty()) ? env_levels : 0.0;
             reflected = sample_lod(env_chain, glsl::wrap_uv(r, extent, wrap_code(L.reflection.wrap)), std::clamp(rough, 0.0, 1.0) * levels);

@@ -62,8 +62,8 @@ Surface sample_surface(vec2 pos, real jump_z, real jump_t) {
 }
 
 // Where the segment from `inside_pos` (in the domain) to `outside_pos` (not) crosses the silhouette,
-// as a fraction of the segment: bisection on the bilinear coverage at 1/2 (sub-pixel for
-// anti-aliased alpha, the texel edge for hard masks). Heights restart at the silhouette, and most of
+// as a fraction of the segment: where the bilinear coverage crosses 1/2 (sub-pixel for
+// anti-aliased alpha, near the texel edge for hard masks). Heights restart at the silhouette, and most of
 // a steep rim's height lies within a pixel of it: without this, the entry point would jitter by a
 // whole step from line to line and streak the shading.
 real coverage_at(vec2 pos) {
@@ -76,14 +76,11 @@ real coverage_at(vec2 pos) {
 }
 
 real boundary_fraction(vec2 inside_pos, vec2 outside_pos) {
-  real lo = 0.0;
-  real hi = 1.0;
-  for (int k = 0; k < 6; ++k) {
-    real mid = 0.5 * (lo + hi);
-    if (coverage_at(mix(inside_pos, outside_pos, mid)) >= 0.5) lo = mid;
-    else hi = mid;
-  }
-  return 0.5 * (lo + hi);
+  // Coverage is bilinear between texel centres, so along the segment it is close to linear: one
+  // interpolation step (no loop: on SIMD GPUs a loop here stalls the whole march).
+  real c_in = coverage_at(inside_pos);
+  real c_out = coverage_at(outside_pos);
+  return (c_in - c_out > 1.0e-6) ? clamp((c_in - 0.5) / (c_in - c_out), 0.0, 1.0) : 0.5;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -194,18 +191,19 @@ real shell_margin(real front, real t, real nz, real ray_h, ShadowParams P) {
   return min(front + f - ray_h, ray_h - back);
 }
 
-// Marches from the pixel toward the light and returns (L_own, L_cast): the ray length inside the
-// pixel's own film (the first stretch) and inside the shell after re-entering it (SPEC §3).
-// Crossings between samples are placed by linear interpolation of the margin.
-vec2 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
+// Marches from the pixel toward the light and returns (L_own, L_cast, h0): the ray length inside
+// the pixel's own film (the first stretch), inside the shell after re-entering it (SPEC §3), and
+// the pixel's own height. Crossings between samples are placed by linear interpolation of the
+// margin.
+vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
   real S = real(max(grid_size().x, grid_size().y));
   Surface here = sample_surface(pos, 1.0e-4, 0.25);
-  if (here.cov <= 0.0) return vec2(0.0, 0.0);
+  if (here.cov <= 0.0) return vec3(0.0, 0.0, 0.0);
   real h0 = own_height(pos, ray, P);
   if (ray.above) {
     // Closed form: the ray leaves straight up through the film (length f), casts nothing.
     real f = P.film / max(here.nz, P.n2min);
-    return vec2(f, 0.0);
+    return vec3(f, 0.0, h0);
   }
   real rise = ray_rise(ray, h0);
   real seg = P.step * sqrt(1.0 + rise * rise);  // 3D length of one step
@@ -261,7 +259,7 @@ vec2 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
     prev = cur;
     prev_in = cur.cov > 0.0;
   }
-  return vec2(l_own, l_cast);
+  return vec3(l_own, l_cast, h0);
 }
 
 // The light ray of a pixel at scene position p: type 0 a point light at v, 1 a directional light

@@ -1,0 +1,129 @@
+// The renderer runs only what a scene calls for, and caches what does not depend on the light
+// (SPEC §5). The plan is asserted, and the per-pass counters prove what actually ran.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "mock3d/data/examples.h"
+#include "mock3d/render/plan.h"
+#include "mock3d/render/renderer.h"
+#include "render/render_test_util.h"
+#include "support/gl_fixture.h"
+
+namespace mock3d {
+namespace {
+
+struct Fixture {
+  Scene scene;
+  SceneAssets assets;
+};
+
+Fixture make(bool ao, bool shadow, bool reflect, bool refract, double alpha = 1.0) {
+  Light l;
+  Fixture f{test::one_layer_scene(l), {}};
+  Layer& layer = f.scene.layers[0];
+  layer.ao.enabled = ao;
+  layer.shadow.enabled = shadow;
+  layer.shadow.step = 1.0 / 32;
+  layer.reflection.enabled = reflect;
+  layer.refraction.enabled = refract;
+  layer.alpha = alpha;
+  f.assets = test::assets_for(f.scene, data::rasterise_shape(data::sphere(0.35), 32, 32, {0.5, 0.5}, 1));
+  return f;
+}
+
+TEST(Plan, DiffuseOnlySceneHasNoAoShadowOrEnvironmentPass) {
+  const Fixture f = make(false, false, false, false);
+  const render::Plan p = render::plan_render(f.scene, f.assets);
+  EXPECT_TRUE(p.has("decode", 0));
+  EXPECT_TRUE(p.has("shade", 0));
+  EXPECT_TRUE(p.has("composite", 0));
+  EXPECT_FALSE(p.has("ambient_occlusion"));
+  EXPECT_FALSE(p.has("shadow"));
+  EXPECT_FALSE(p.has("environment_mips"));
+  EXPECT_FALSE(p.has("behind_mips"));
+  EXPECT_FALSE(p.environment_mips);
+
+  render::Renderer r(test::gl_context());
+  r.set_scene(f.scene, f.assets);
+  r.render();
+  EXPECT_EQ(r.stats().runs("ambient_occlusion"), 0);
+  EXPECT_EQ(r.stats().runs("shadow"), 0);
+  EXPECT_EQ(r.stats().runs("decode"), 1);
+}
+
+TEST(Plan, OpaqueLayerSkipsEnvironmentAndBackgroundLookups) {
+  Fixture f = make(false, false, true, true, 1.0);  // constant, opaque control images, alpha_G = 1
+  render::Plan p = render::plan_render(f.scene, f.assets);
+  bool said = false;
+  for (const auto& s : p.skipped) said = said || s.find("alpha_C = 1 everywhere") != std::string::npos;
+  EXPECT_TRUE(said);
+  f.scene.layers[0].alpha = 0.5;
+  p = render::plan_render(f.scene, f.assets);
+  for (const auto& s : p.skipped) EXPECT_EQ(s.find("alpha_C = 1 everywhere"), std::string::npos) << s;
+}
+
+TEST(Plan, GlossAndTranslucencyAloneBuildMipChains) {
+  Fixture f = make(false, false, true, true, 0.5);
+  EXPECT_FALSE(render::plan_render(f.scene, f.assets).environment_mips);
+  f.scene.layers[0].reflection.gloss = 0.3;
+  EXPECT_TRUE(render::plan_render(f.scene, f.assets).environment_mips);
+  EXPECT_FALSE(render::plan_render(f.scene, f.assets).behind_mips);
+  f.scene.layers[0].refraction.translucency = 1.0;
+  EXPECT_TRUE(render::plan_render(f.scene, f.assets).behind_mips);
+}
+
+TEST(Cache, MovingTheLightReRunsNoAoAndNoDecode) {
+  const Fixture f = make(true, true, false, false);
+  render::Renderer r(test::gl_context());
+  r.set_scene(f.scene, f.assets);
+  r.render();
+  EXPECT_EQ(r.stats().runs("ambient_occlusion"), 1);
+  EXPECT_EQ(r.stats().runs("shadow"), 1);
+  Light moved;
+  moved.position = {0.1, 0.2, 0.5};
+  r.render({0, 0, std::vector<Light>{moved}, render::View::Composite});
+  EXPECT_EQ(r.stats().runs("decode"), 0);
+  EXPECT_EQ(r.stats().reused("decode"), 1);
+  EXPECT_EQ(r.stats().runs("ambient_occlusion"), 0);
+  EXPECT_EQ(r.stats().reused("ambient_occlusion"), 1);
+  EXPECT_EQ(r.stats().runs("shadow"), 1);  // the light-dependent work does re-run
+  EXPECT_EQ(r.stats().runs("shade"), 1);
+  EXPECT_EQ(r.stats().total_runs.at("ambient_occlusion"), 1);
+}
+
+TEST(Cache, ACompositingParameterReRunsOnlyCompositing) {
+  Fixture f = make(true, true, true, true, 0.5);
+  render::Renderer r(test::gl_context());
+  r.set_scene(f.scene, f.assets);
+  const Image before = r.render();
+  f.scene.layers[0].fresnel.constant = 1.0;  // a perfect mirror now
+  f.scene.layers[0].alpha = 0.2;
+  r.set_parameters(f.scene);
+  const Image after = r.render();
+  EXPECT_EQ(r.stats().runs("shadow"), 0);
+  EXPECT_EQ(r.stats().runs("shade"), 0);
+  EXPECT_EQ(r.stats().runs("ambient_occlusion"), 0);
+  EXPECT_EQ(r.stats().runs("composite"), 1);
+  EXPECT_GT(std::fabs(double(after.at(16, 16, 0)) - double(before.at(16, 16, 0))) +
+                std::fabs(double(after.at(16, 16, 2)) - double(before.at(16, 16, 2))),
+            1e-3);  // and the picture did change
+  // A shadow parameter re-runs the march but not the AO.
+  f.scene.layers[0].shadow.gain = 5.0;
+  r.set_parameters(f.scene);
+  r.render();
+  EXPECT_EQ(r.stats().runs("shadow"), 1);
+  EXPECT_EQ(r.stats().runs("ambient_occlusion"), 0);
+}
+
+TEST(Plan, OneLayerSceneHasNoInterLayerWork) {
+  const Fixture f = make(true, true, true, true, 0.5);
+  const render::Plan p = render::plan_render(f.scene, f.assets);
+  for (const auto& pass : p.passes) EXPECT_TRUE(pass.layer == -1 || pass.layer == 0) << pass.name;
+  int composites = 0;
+  for (const auto& pass : p.passes) composites += pass.name == "composite";
+  EXPECT_EQ(composites, 1);
+}
+
+}  // namespace
+}  // namespace mock3d
