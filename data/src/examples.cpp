@@ -115,6 +115,46 @@ ShapeFn impossible_ring(double R, double r, double lean) {
   };
 }
 
+ShapeFn from_height(std::function<double(double, double)> F, std::function<double(double, double)> T) {
+  return [F, T](double x, double y) {
+    const double f = F(x, y);
+    if (!(f > 0.0)) return ShapeSample{};
+    const double e = 1e-4;
+    auto Fi = [&](double a, double b) { return std::max(F(a, b), 0.0); };
+    const double fx = (Fi(x + e, y) - Fi(x - e, y)) / (2 * e), fy = (Fi(x, y + e) - Fi(x, y - e)) / (2 * e);
+    return from_gradient(fx, fy, T(x, y));
+  };
+}
+
+namespace {
+// Radius of the bottle's profile at height y (centred: y in [-0.35, 0.35]); 0 outside.
+double bottle_radius(double y) {
+  if (y < -0.35 || y > 0.35) return 0.0;
+  if (y < -0.31) return 0.15 * std::sqrt(std::max(0.0, 1.0 - std::pow((y + 0.31) / 0.04, 2)));  // rounded base
+  if (y < 0.05) return 0.15;
+  if (y < 0.18) {  // shoulder: a smooth step from the body to the neck
+    const double t = (y - 0.05) / 0.13, s = t * t * (3 - 2 * t);
+    return 0.15 + (0.05 - 0.15) * s;
+  }
+  if (y < 0.33) return 0.05;
+  return 0.058;  // the lip
+}
+}  // namespace
+
+ShapeFn bottle() {
+  auto F = [](double x, double y) {
+    const double r = bottle_radius(y);
+    return r * r - x * x > 0 ? std::sqrt(r * r - x * x) : -1.0;
+  };
+  auto T = [](double x, double y) {
+    const double r = bottle_radius(y);
+    const double across = r > 0 ? std::sqrt(std::max(0.0, 1.0 - x * x / (r * r))) : 0.0;
+    // Half-filled: liquid below y = -0.02 (thick), thin glass above it.
+    return y < -0.02 ? 0.15 + 0.75 * across : 0.05 + 0.05 * across;
+  };
+  return from_height(F, T);
+}
+
 Image rasterise_shape(const ShapeFn& shape, int w, int h, glm::dvec2 centre, int ss) {
   Image out(w, h, 4);
   const double s = double(std::max(w, h));
@@ -227,6 +267,165 @@ void write_single(const std::string& dir, const std::string& name, const ShapeFn
 
 }  // namespace
 
+namespace {
+
+// A colour image with constant alpha (glass, liquids) over painted colours.
+Image with_alpha(Image img, float alpha) {
+  for (std::size_t p = 0; p < img.pixel_count(); ++p) img.pixels[p * 4 + 3] = alpha;
+  return img;
+}
+
+void write_scene_json(const fs::path& d, const std::string& json, std::vector<std::string>& out) {
+  const std::string path = (d / "scene.json").string();
+  save_scene(parse_scene(json, path, d.string()), path);  // validated, then written in full form
+  out.push_back(path);
+}
+
+// The scenes that show the global effects, one effect each.
+void write_effect_examples(const std::string& dir, std::vector<std::string>& out) {
+  const int w = 512, h = 512;
+  {  // A bottle that refracts the background and reflects the environment with Fresnel.
+    const fs::path d = fs::path(dir) / "bottle";
+    fs::create_directories(d);
+    const Image shape = rasterise_shape(bottle(), w, h, {0.5, 0.5});
+    write_image((d / "shape.png").string(), shape);
+    const float gd[3] = {0.05f, 0.16f, 0.10f}, gd2[3] = {0.08f, 0.22f, 0.14f};
+    const float gl[3] = {0.55f, 0.85f, 0.65f}, gl2[3] = {0.70f, 0.95f, 0.78f};
+    Image dark = with_alpha(painted_image(w, h, gd, gd2, 61), 0.12f), light = with_alpha(painted_image(w, h, gl, gl2, 62), 0.18f);
+    // The liquid (below the fill line) is amber and more opaque.
+    const float ld[3] = {0.35f, 0.12f, 0.02f}, ll[3] = {0.95f, 0.62f, 0.20f};
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const double y = (h - (v + 0.5)) / double(std::max(w, h)) - 0.5;
+        if (y < -0.02) {
+          for (int c = 0; c < 3; ++c) {
+            dark.at(u, v, c) = ld[c];
+            light.at(u, v, c) = ll[c];
+          }
+          dark.at(u, v, 3) = light.at(u, v, 3) = 0.55f;
+        }
+      }
+    write_image((d / "dark.png").string(), dark);
+    write_image((d / "light.png").string(), light);
+    write_image((d / "background.png").string(), background_image(w, h));
+    write_image((d / "environment.png").string(), environment_image(w, h));
+    write_scene_json(d, R"({
+  "format": "mock3d-scene/1",
+  "background": "background.png",
+  "environment": "environment.png",
+  "light": {"type": "point", "position": [0.25, 0.85, 0.6]},
+  "layers": [{
+    "name": "bottle", "shape": "shape.png", "dark": "dark.png", "light": "light.png",
+    "reflection": {"offset": 0.35, "light_follow": 0.5, "gloss": 0.0},
+    "refraction": {"ior": 1.6, "depth": 0.5},
+    "fresnel": {"sensitivity": 1.0}
+  }]
+})", out);
+  }
+  {  // An impossible staircase: stairs that climb all the way round, and cast shadows doing it.
+    const fs::path d = fs::path(dir) / "impossible_staircase";
+    fs::create_directories(d);
+    const ShapeFn outer = rounded_box(0.36, 0.36, 0.04, 0.03), inner = rounded_box(0.15, 0.15, 0.02, 0.0001);
+    const ShapeFn frame = [outer, inner](double x, double y) {
+      if (inner(x, y).inside) return ShapeSample{};
+      ShapeSample s = outer(x, y);
+      s.thickness = s.inside ? 0.6 : 0.0;
+      return s;
+    };
+    write_image((d / "shape.png").string(), rasterise_shape(frame, w, h, {0.5, 0.5}, 2));
+    // Relative displacement: 12 steps of 0.15 round the loop, each quantised up to 0.2 by
+    // quantum 0.2: they rise by 2.4 per turn and fall by 1.6 at one riser: no height field does that.
+    Image disp(w, h, 1);
+    const int steps = 12;
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const double x = (u + 0.5) / w - 0.5, y = (h - (v + 0.5)) / h - 0.5;
+        const double a = std::atan2(y, x);  // counter-clockwise ascent
+        const int k = std::min(steps - 1, int(std::floor((a + kPi) / (2 * kPi) * steps)));
+        const double z = -0.8 + 1.6 * k / double(steps - 1) * (steps - 1) / steps;
+        disp.at(u, v) = float(0.5 * (z + 1.0));
+      }
+    write_image((d / "displacement.png").string(), disp);
+    const float sd[3] = {0.18f, 0.14f, 0.20f}, sd2[3] = {0.24f, 0.18f, 0.26f};
+    const float sl[3] = {0.92f, 0.86f, 0.74f}, sl2[3] = {0.98f, 0.94f, 0.84f};
+    write_image((d / "dark.png").string(), painted_image(w, h, sd, sd2, 71));
+    write_image((d / "light.png").string(), painted_image(w, h, sl, sl2, 72));
+    write_image((d / "background.png").string(), background_image(w, h));
+    write_image((d / "environment.png").string(), environment_image(w, h));
+    write_scene_json(d, R"({
+  "format": "mock3d-scene/1",
+  "background": "background.png",
+  "environment": "environment.png",
+  "light": {"type": "directional", "direction": [-0.55, 0.75, 0.45]},
+  "layers": [{
+    "name": "staircase", "shape": "shape.png", "dark": "dark.png", "light": "light.png",
+    "displacement": "displacement.png", "displacement_mode": "relative",
+    "shadow": {"step": 0.002, "displacement_scale": 0.08, "quantum": 0.2, "thickness_scale": 0.3,
+               "film": 0.0, "gain": 60}
+  }]
+})", out);
+  }
+  {  // A torus whose inner ring is dark from ambient occlusion.
+    const fs::path d = fs::path(dir) / "torus_ao";
+    fs::create_directories(d);
+    write_image((d / "shape.png").string(), rasterise_shape(torus(0.24, 0.14), w, h, {0.5, 0.5}));
+    const float td[3] = {0.10f, 0.06f, 0.04f}, td2[3] = {0.14f, 0.08f, 0.05f};
+    const float tl[3] = {0.96f, 0.80f, 0.55f}, tl2[3] = {1.0f, 0.88f, 0.66f};
+    write_image((d / "dark.png").string(), painted_image(w, h, td, td2, 81));
+    write_image((d / "light.png").string(), painted_image(w, h, tl, tl2, 82));
+    write_image((d / "background.png").string(), background_image(w, h));
+    write_image((d / "environment.png").string(), environment_image(w, h));
+    write_scene_json(d, R"({
+  "format": "mock3d-scene/1",
+  "background": "background.png",
+  "environment": "environment.png",
+  "light": {"type": "directional", "direction": [0.0, 0.2, 1.0]},
+  "layers": [{
+    "name": "torus", "shape": "shape.png", "dark": "dark.png", "light": "light.png",
+    "ambient_occlusion": {"radius": 6, "spacing": 0.012, "gain": 2.5, "weights": "gaussian"},
+    "combine": {"mode": "product"}
+  }]
+})", out);
+  }
+  {  // Two layers: a glass ball in front refracts the painted box behind it.
+    const fs::path d = fs::path(dir) / "two_layers";
+    fs::create_directories(d);
+    write_image((d / "box_shape.png").string(), rasterise_shape(rounded_box(0.30, 0.22, 0.05, 0.05), w, h, {0.5, 0.42}));
+    write_image((d / "ball_shape.png").string(), rasterise_shape(sphere(0.17), w, h, {0.42, 0.56}));
+    const float bd[3] = {0.20f, 0.05f, 0.10f}, bd2[3] = {0.26f, 0.08f, 0.12f};
+    const float bl[3] = {0.95f, 0.45f, 0.35f}, bl2[3] = {1.0f, 0.60f, 0.45f};
+    Image box_dark = painted_image(w, h, bd, bd2, 91), box_light = painted_image(w, h, bl, bl2, 92);
+    // Stripes on the box, so that the refraction through the ball shows.
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u)
+        if (((u / 24) % 2) == 0)
+          for (int c = 0; c < 3; ++c) {
+            box_dark.at(u, v, c) *= 0.55f;
+            box_light.at(u, v, c) = 0.55f * box_light.at(u, v, c) + 0.45f;
+          }
+    write_image((d / "box_dark.png").string(), box_dark);
+    write_image((d / "box_light.png").string(), box_light);
+    const float gd[3] = {0.10f, 0.12f, 0.18f}, gl[3] = {0.85f, 0.92f, 1.0f};
+    write_image((d / "ball_dark.png").string(), with_alpha(painted_image(w, h, gd, gd, 93), 0.15f));
+    write_image((d / "ball_light.png").string(), with_alpha(painted_image(w, h, gl, gl, 94), 0.3f));
+    write_image((d / "background.png").string(), background_image(w, h));
+    write_image((d / "environment.png").string(), environment_image(w, h));
+    write_scene_json(d, R"({
+  "format": "mock3d-scene/1",
+  "background": "background.png",
+  "environment": "environment.png",
+  "light": {"type": "point", "position": [0.2, 0.9, 0.6]},
+  "layers": [
+    {"name": "box", "shape": "box_shape.png", "dark": "box_dark.png", "light": "box_light.png"},
+    {"name": "ball", "shape": "ball_shape.png", "dark": "ball_dark.png", "light": "ball_light.png",
+     "refraction": {"ior": 2.0, "depth": 0.6}, "reflection": {"offset": 0.3}, "fresnel": {}}
+  ]
+})", out);
+  }
+}
+
+}  // namespace
+
 std::string demo_scene_path(const std::string& dir) { return (fs::path(dir) / "demo" / "scene.json").string(); }
 
 std::vector<std::string> write_examples(const std::string& dir) {
@@ -274,6 +473,7 @@ std::vector<std::string> write_examples(const std::string& dir) {
   write_single(dir, "rounded_box", rounded_box(0.36, 0.26, 0.08, 0.08), {{0.20f, 0.10f, 0.06f}, {0.28f, 0.14f, 0.08f}, {0.92f, 0.66f, 0.40f}, {0.98f, 0.78f, 0.52f}}, 41, point, out);
   write_single(dir, "impossible_ring", impossible_ring(0.28, 0.12, 0.45), {{0.12f, 0.06f, 0.18f}, {0.18f, 0.08f, 0.24f}, {0.80f, 0.62f, 0.95f}, {0.90f, 0.76f, 1.00f}}, 51,
                R"({"type": "directional", "direction": [-0.5, 0.6, 0.62]})", out);
+  write_effect_examples(dir, out);
   return out;
 }
 

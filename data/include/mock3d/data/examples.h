@@ -27,6 +27,12 @@ ShapeFn rounded_box(double half_width, double half_height, double corner_radius,
 /// A ring whose normals also lean along the loop (an ever-ascending ramp): curl G != 0 in the ring.
 ShapeFn impossible_ring(double ring_radius, double tube_radius, double lean);
 
+/// A shape from a height field F(x, y) (scene units, > 0 inside) by its numerical gradient, with
+/// thickness T(x, y) in [0, 1].
+ShapeFn from_height(std::function<double(double, double)> height, std::function<double(double, double)> thickness);
+/// A bottle seen from the side: body, shoulder, neck (centred at 0, about 0.7 tall).
+ShapeFn bottle();
+
 /// Rasterises `shape` centred at `centre` (scene units) into a W x H encoded shape map (RGBA,
 /// Data: R, G = 0.5 (n + 1), B = T, A = coverage), `supersample`^2 samples per pixel.
 Image rasterise_shape(const ShapeFn& shape, int width, int height, glm::dvec2 centre, int supersample = 4);
