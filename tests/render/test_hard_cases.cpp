@@ -1,0 +1,183 @@
+// Hard cases that must stay numerically stable (SPEC §12), through every pass at once: AO,
+// shadows (with displacement), reflection, refraction, Fresnel. Each gets a finite, bounded result:
+// shading parameters in [0, 1], colours in [0, 1], nothing NaN.
+#include <cmath>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "mock3d/data/examples.h"
+#include "mock3d/render/reference.h"
+#include "mock3d/render/renderer.h"
+#include "render/render_test_util.h"
+#include "support/gl_fixture.h"
+
+namespace mock3d {
+namespace {
+
+Scene everything(const Light& light) {
+  Scene s = test::one_layer_scene(light);
+  Layer& l = s.layers[0];
+  l.ao.enabled = true;
+  l.ao.radius = 2;
+  l.shadow.enabled = true;
+  l.shadow.step = 1.0 / 64;
+  l.reflection.enabled = true;
+  l.reflection.gloss = 0.5;
+  l.refraction.enabled = true;
+  l.refraction.translucency = 1.0;
+  l.alpha = 0.5;
+  return s;
+}
+
+// Renders composite, shading and shadow views and checks every sample is finite and in [0, 1].
+void expect_bounded(const Scene& scene, const SceneAssets& assets, const std::string& what) {
+  render::Renderer r(test::gl_context());
+  r.set_scene(scene, assets);
+  for (render::View v : {render::View::Composite, render::View::Shading, render::View::Shadow}) {
+    const Image img = r.render({0, 0, std::nullopt, v});
+    for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+      const float x = img.pixels[i];
+      ASSERT_TRUE(std::isfinite(x) && x >= -1e-6f && x <= 1.0f + 1e-6f)
+          << what << ": view " << int(v) << " sample " << i << " (pixel " << i / std::size_t(img.channels) % std::size_t(img.width)
+          << ", " << i / std::size_t(img.channels) / std::size_t(img.width) << ") = " << x;
+    }
+  }
+}
+
+Image filled(int w, int h, float r, float g, float b, float a) {
+  Image img(w, h, 4);
+  for (std::size_t p = 0; p < img.pixel_count(); ++p) {
+    img.pixels[p * 4] = r;
+    img.pixels[p * 4 + 1] = g;
+    img.pixels[p * 4 + 2] = b;
+    img.pixels[p * 4 + 3] = a;
+  }
+  return img;
+}
+
+Light point(double x, double y, double z) {
+  Light l;
+  l.position = {x, y, z};
+  return l;
+}
+
+TEST(HardCases, PaintedVectorsLongerThanOneWithQualityOne) {
+  const Scene s = everything(point(0.2, 0.8, 0.5));  // quality 1 is the default
+  expect_bounded(s, test::assets_for(s, filled(24, 24, 1.0f, 1.0f, 0.5f, 1.0f)), "n0 = n1 = 1");
+  expect_bounded(s, test::assets_for(s, filled(24, 24, 0.0f, 1.0f, 0.5f, 1.0f)), "n0 = -1, n1 = 1");
+}
+
+TEST(HardCases, AllZeroAndAllFlatMapsAndZeroAndFullThickness) {
+  const Scene s = everything(point(0.2, 0.8, 0.5));
+  expect_bounded(s, test::assets_for(s, filled(16, 16, 0, 0, 0, 1)), "all-zero map with alpha");
+  expect_bounded(s, test::assets_for(s, filled(16, 16, 0.5f, 0.5f, 1.0f, 1)), "flat, full thickness");
+  expect_bounded(s, test::assets_for(s, filled(16, 16, 0.5f, 0.5f, 0.0f, 1)), "flat, zero thickness");
+}
+
+TEST(HardCases, PlainNormalMapWithN2Zero) {
+  Scene s = everything(point(0.2, 0.8, 0.5));
+  s.layers[0].shape_options.blue = BlueChannel::NormalZ;
+  expect_bounded(s, test::assets_for(s, filled(16, 16, 1.0f, 0.5f, 0.0f, 1)), "n = (1, 0, 0), n2 = 0");
+}
+
+TEST(HardCases, LightAboveOnBelowAndAtInfinity) {
+  const Image shape = data::rasterise_shape(data::sphere(0.4), 32, 32, {0.5, 0.5}, 1);
+  const double centre = (16 + 0.5) / 32, row = (32 - (16 + 0.5)) / 32;  // exactly above pixel (16, 16)
+  for (const Light& l : {point(centre, row, 0.5), point(0.3, 0.6, 0.0), point(0.3, 0.6, -0.4)}) {
+    const Scene s = everything(l);
+    expect_bounded(s, test::assets_for(s, shape), "point light z = " + std::to_string(l.position.z));
+  }
+  Light up;
+  up.type = LightType::Directional;
+  up.direction = {0, 0, 1};  // straight above every pixel: the closed form, no march direction
+  Light grazing = up;
+  grazing.direction = {1, 0, 0};  // on the plane, at infinity
+  for (const Light& l : {up, grazing}) {
+    const Scene s = everything(l);
+    expect_bounded(s, test::assets_for(s, shape), "directional");
+  }
+  // Straight above: c_S equals the closed form n_z (the film along the normal, tf / L_own).
+  Scene s = everything(up);
+  s.layers[0].ao.enabled = false;
+  render::Renderer r(test::gl_context());
+  const SceneAssets a = test::assets_for(s, shape);
+  r.set_scene(s, a);
+  const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+  EXPECT_NEAR(cs.at(16, 16, 0), a.layers[0].shape.normal.at(16, 16, 2), 1e-4);
+}
+
+TEST(HardCases, FilmZeroStepZeroAndNoQuantum) {
+  Scene s = everything(point(0.2, 0.8, 0.5));
+  s.layers[0].shadow.film = 0.0;
+  s.layers[0].remap.width = 0.0;
+  s.layers[0].shadow.quantum = 0.0;
+  const Image shape = data::rasterise_shape(data::torus(0.3, 0.15), 32, 32, {0.5, 0.5}, 1);
+  expect_bounded(s, test::assets_for(s, shape), "tf = 0, delta_c = 0, delta_z = 0");
+}
+
+TEST(HardCases, MarchOfThousandsOfSteps) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {1, 0.2, 0.05};  // grazing: the march runs to the image edge
+  Scene s = everything(l);
+  s.layers[0].shadow.step = 1.0 / 16384;  // 1/256 of a pixel at 64^2: up to ~16000 steps
+  s.layers[0].shadow.max_steps = 20000;
+  s.layers[0].reflection.enabled = s.layers[0].refraction.enabled = s.layers[0].ao.enabled = false;
+  const Image shape = data::rasterise_shape(data::sphere(0.45), 16, 16, {0.5, 0.5}, 1);
+  expect_bounded(s, test::assets_for(s, shape), "thousands of steps");
+}
+
+TEST(HardCases, SlopeBoundAndLargeCurlAndDisplacementStepsEverywhere) {
+  Scene s = everything(point(0.1, 0.9, 0.3));
+  s.layers[0].shape_options.n2_min = 0.001;  // slopes up to ~1000
+  Image rim = filled(32, 32, 1.0f, 0.5f, 0.5f, 1.0f);  // every pixel at the slope bound
+  expect_bounded(s, test::assets_for(s, rim), "slope bound");
+  // A vortex: curl G large everywhere.
+  Image vortex(32, 32, 4);
+  for (int v = 0; v < 32; ++v)
+    for (int u = 0; u < 32; ++u) {
+      const double x = (u - 15.5) / 16, y = (15.5 - v) / 16;
+      vortex.at(u, v, 0) = float(0.5 * (-y + 1));
+      vortex.at(u, v, 1) = float(0.5 * (x + 1));
+      vortex.at(u, v, 2) = 0.5f;
+      vortex.at(u, v, 3) = 1.0f;
+    }
+  expect_bounded(s, test::assets_for(s, vortex), "vortex");
+  // Displacement steps at every pixel (a checkerboard), relative and absolute.
+  Image checker(32, 32, 1);
+  for (int v = 0; v < 32; ++v)
+    for (int u = 0; u < 32; ++u) checker.at(u, v) = float((u + v) % 2);
+  for (DisplacementMode m : {DisplacementMode::Relative, DisplacementMode::Absolute}) {
+    Scene d = s;
+    d.layers[0].displacement_mode = m;
+    d.layers[0].shadow.quantum = 0.5;
+    SceneAssets a = test::assets_for(d, vortex);
+    attach_displacement(a.layers[0].shape, checker, m);
+    expect_bounded(d, a, "checkerboard displacement");
+  }
+}
+
+TEST(HardCases, NaNAndInfPixelsAreOutsideTheShape) {
+  Image shape = data::rasterise_shape(data::sphere(0.4), 16, 16, {0.5, 0.5}, 1);
+  shape.at(8, 8, 0) = std::nanf("");
+  shape.at(9, 8, 2) = INFINITY;
+  const Scene s = everything(point(0.2, 0.8, 0.5));
+  SceneAssets a = test::assets_for(s, shape);
+  EXPECT_EQ(a.layers[0].shape.nonfinite_pixels, 2u);
+  // As load_scene_assets does: the non-finite pixels become outside-D in the uploaded copy.
+  for (int u : {8, 9})
+    for (int c = 0; c < 4; ++c) a.layers[0].shape_encoded.at(u, 8, c) = c < 2 ? 0.5f : 0.0f;
+  expect_bounded(s, a, "NaN/Inf pixels");
+}
+
+TEST(HardCases, OneByOneOneByNAndNonSquare) {
+  const Scene s = everything(point(0.2, 0.8, 0.5));
+  expect_bounded(s, test::assets_for(s, filled(1, 1, 0.7f, 0.4f, 0.5f, 1)), "1x1");
+  expect_bounded(s, test::assets_for(s, filled(1, 37, 0.7f, 0.4f, 0.5f, 1)), "1x37");
+  expect_bounded(s, test::assets_for(s, filled(53, 1, 0.7f, 0.4f, 0.5f, 1)), "53x1");
+  expect_bounded(s, test::assets_for(s, data::rasterise_shape(data::torus(0.2, 0.1), 48, 20, {0.5, 0.2}, 1)), "48x20");
+}
+
+}  // namespace
+}  // namespace mock3d
