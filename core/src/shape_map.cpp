@@ -89,6 +89,20 @@ Image gradient_field(const ShapeMap& shape) {
   return g;
 }
 
+std::array<int, 4> domain_bounds(const ShapeMap& s) {
+  int u0 = s.width, v0 = s.height, u1 = -1, v1 = -1;
+  for (int v = 0; v < s.height; ++v)
+    for (int u = 0; u < s.width; ++u)
+      if (s.inside(u, v)) {
+        u0 = std::min(u0, u);
+        v0 = std::min(v0, v);
+        u1 = std::max(u1, u);
+        v1 = std::max(v1, v);
+      }
+  if (u1 < 0) return {0, 0, 0, 0};
+  return {u0, v0, u1 + 1, v1 + 1};
+}
+
 Image encode_shape_map(const Image& normal, const Image& thickness, const Image& coverage) {
   if (normal.channels < 2 || thickness.channels < 1 || coverage.channels < 1 || normal.width != thickness.width ||
       normal.height != thickness.height || normal.width != coverage.width || normal.height != coverage.height)

@@ -22,6 +22,7 @@ uniform int u_disp_mode;
 uniform int u_back_mirror;
 uniform float u_back_k;
 uniform float u_gain;
+uniform vec4 u_box;           // the domain's bounding box in output pixels
 layout(location = 0) out vec4 o_shadow;
 layout(location = 1) out vec4 o_detail;
 
@@ -29,7 +30,7 @@ void main() {
   vec2 px = gl_FragCoord.xy;
   vec2 p = pixel_to_scene(px, vec2(grid_size()));
   ShadowParams P = ShadowParams(u_s0, u_s1, u_s2, u_film, u_n2min, u_quantum, u_step, u_max_steps, u_disp_mode,
-                                u_back_mirror, u_back_k);
+                                u_back_mirror, u_back_k, u_box);
   vec4 cs = vec4(1.0);
   o_detail = vec4(0.0);
   for (int k = 0; k < kMaxLights; ++k) {

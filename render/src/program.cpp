@@ -157,6 +157,9 @@ void Program::set(const std::string& n, float x, float y) { glUniform2f(slot(n, 
 void Program::set(const std::string& n, float x, float y, float z) {
   glUniform3f(slot(n, GL_FLOAT_VEC3, 1).location, x, y, z);
 }
+void Program::set(const std::string& n, float x, float y, float z, float w) {
+  glUniform4f(slot(n, GL_FLOAT_VEC4, 1).location, x, y, z, w);
+}
 void Program::set(const std::string& n, int x) { glUniform1i(slot(n, GL_INT, 1).location, x); }
 void Program::set_array(const std::string& n, const std::vector<int>& v) {
   glUniform1iv(slot(n, GL_INT, int(v.size())).location, GLsizei(v.size()), v.data());

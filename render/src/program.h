@@ -44,6 +44,7 @@ class Program {
   void set(const std::string& name, float x);
   void set(const std::string& name, float x, float y);
   void set(const std::string& name, float x, float y, float z);
+  void set(const std::string& name, float x, float y, float z, float w);
   void set(const std::string& name, int x);
   void set_array(const std::string& name, const std::vector<int>& v);
   void set_array(const std::string& name, const std::vector<float>& v);

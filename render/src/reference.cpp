@@ -115,6 +115,13 @@ Image premultiplied(const Image& in, BlendSpace blend) {
 
 int wrap_code(Wrap w) { return w == Wrap::Clamp ? 0 : w == Wrap::Mirror ? 1 : 2; }
 
+// The domain's bounding box in output pixels with one pixel of margin, as the GPU pass gets it.
+vec4 domain_box(const ShapeMap& sm, int w, int h) {
+  const std::array<int, 4> b = domain_bounds(sm);
+  return vec4(double(b[0]) / sm.width * w - 1.0, double(b[1]) / sm.height * h - 1.0, double(b[2]) / sm.width * w + 1.0,
+              double(b[3]) / sm.height * h + 1.0);
+}
+
 }  // namespace
 
 Image reference_render(const Scene& scene, const SceneAssets& assets, const RenderOptions& options,
@@ -190,7 +197,8 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
     if (L.shadow.enabled) {
       const Shadow& s = L.shadow;
       const glsl::ShadowParams SP{s.normal_scale, s.displacement_scale, s.thickness_scale, s.film, o.n2_min, s.quantum,
-                                  s.step, s.max_steps, disp, s.back == BackSide::Mirror ? 1 : 0, s.back_mirror};
+                                  s.step, s.max_steps, disp, s.back == BackSide::Mirror ? 1 : 0, s.back_mirror,
+                                  domain_box(A.shape, w, h)};
       P.shadow = Image(w, h, 4, 1.0f);
       P.detail = Image(w, h, 4);
       parallel_rows(h, threads, [&](int v) {

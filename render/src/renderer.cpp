@@ -64,6 +64,7 @@ struct LayerGpu {
   int images = 0, axes = 1, per_axis = 2;
   bool has_alpha = false;
   bool opaque = false;
+  double box[4] = {0, 0, 1, 1};  ///< the domain's bounding box as fractions of the map (u0, v0, u1, v1)
   // Cached passes at the current output size, with the key they were computed for.
   Texture g_normal, g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;
   Framebuffer fb_geometry, fb_ao, fb_shadow, fb_shade;
@@ -248,6 +249,8 @@ struct Renderer::Impl {
       shadow.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
       shadow.set("u_back_k", float(s.back_mirror));
       shadow.set("u_gain", float(s.gain));
+      // One pixel of margin for bilinear footprints and resampling.
+      shadow.set("u_box", float(g.box[0] * w - 1), float(g.box[1] * h - 1), float(g.box[2] * w + 1), float(g.box[3] * h + 1));
       shadow.texture("g_geo", g.g_geo.id());
       shadow.texture("g_aux", g.g_aux.id());
       shadow.draw();
@@ -393,6 +396,8 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     g.axes = layer.controls.axes;
     g.per_axis = layer.controls.per_axis();
     g.opaque = layer_is_opaque(layer, la);
+    const std::array<int, 4> b = domain_bounds(la.shape);
+    for (int k = 0; k < 4; ++k) g.box[k] = double(b[std::size_t(k)]) / (k % 2 == 0 ? la.shape.width : la.shape.height);
     if (g.per_axis < 2) fail(scene.source_path, "layers[" + std::to_string(i) + "].controls: not K^axes images");
     m.layers.push_back(std::move(g));
   }

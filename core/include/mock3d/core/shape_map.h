@@ -1,6 +1,7 @@
 #pragma once
 // mock3d::ShapeMap — a decoded shape map (SPEC §1, seed §4.2): unit normals, thickness, domain,
 // optional displacement, all at the resolution of the encoded image, row 0 on top.
+#include <array>
 #include <cstddef>
 #include <string>
 
@@ -58,6 +59,10 @@ void attach_displacement(ShapeMap& shape, const Image& displacement, Displacemen
 /// The gradient field G = -(n_x, n_y) / n_z (2 channels, scene units per scene unit, y up),
 /// (0, 0) outside D. |G| is bounded by sqrt(1 - n2_min^2) / n2_min of the decode.
 Image gradient_field(const ShapeMap& shape);
+
+/// The domain's bounding box in texels, half-open: (u0, v0, u1, v1) with u0 <= u < u1 for every
+/// u of a pixel inside D; (0, 0, 0, 0) when D is empty.
+std::array<int, 4> domain_bounds(const ShapeMap& shape);
 
 /// Encodes unit normals + thickness (+ coverage as alpha) back into a 4-channel Data image, the
 /// inverse of decode_shape_map with default options (what bakers and sketch tools write).

@@ -126,7 +126,10 @@ struct ShadowParams {
   int disp_mode;    // 0 none, 1 relative, 2 absolute
   int back_mirror;  // 0 parallel back, 1 mirrored flattened back
   real back_k;
+  vec4 box;         // the domain's bounding box in pixels (u0, v0, u1, v1): nothing outside it occludes
 };
+
+bool in_box(vec2 q, vec4 box) { return q.x >= box.x && q.y >= box.y && q.x <= box.z && q.y <= box.w; }
 
 // The light as seen from one pixel: the projected direction, how far along it the light is, and
 // how fast the ray rises (height per scene unit along the projected line).
@@ -222,7 +225,7 @@ vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
     real s = P.step * real(i);
     if (s > ray.dist) break;
     vec2 q = pos + step_px * real(i);
-    if (!in_grid(q)) break;
+    if (!in_grid(q) || !in_box(q, P.box)) break;  // beyond the domain's box nothing can occlude
     real ray_h = h0 + s * rise;
     Surface cur = sample_surface(q, 1.0e-4, 0.25);
     real margin = -1.0;

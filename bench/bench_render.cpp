@@ -1,0 +1,337 @@
+// Accuracy against time for the renderer's quality knobs, and the cost of each effect, cold and
+// after a light move. Writes the "render" section of docs/performance.md and
+// docs/render-accuracy-time.png. Not a test: it measures this machine.
+//
+//   mock3d-bench-render [--out DIR] [--quick]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bench_support.h"
+#include "mock3d/core/image.h"
+#include "mock3d/core/text_file.h"
+#include <glm/geometric.hpp>
+#include "mock3d/data/examples.h"
+#include "mock3d/render/reference.h"
+#include "mock3d/render/renderer.h"
+
+using namespace mock3d;
+using bench::fmt;
+
+namespace {
+
+struct Errors {
+  double mean = 0, p99 = 0;
+};
+
+Errors errors(const Image& a, const Image& b, int channels) {
+  std::vector<double> d;
+  for (std::size_t p = 0; p < a.pixel_count(); ++p)
+    for (int c = 0; c < channels; ++c)
+      d.push_back(std::fabs(double(a.pixels[p * std::size_t(a.channels) + std::size_t(c)]) -
+                            double(b.pixels[p * std::size_t(b.channels) + std::size_t(c)])));
+  std::sort(d.begin(), d.end());
+  Errors e;
+  for (double x : d) e.mean += x;
+  e.mean /= double(d.size());
+  e.p99 = d[std::size_t(double(d.size() - 1) * 0.99)];
+  return e;
+}
+
+struct Bench {
+  Scene scene;
+  SceneAssets assets;
+};
+
+Bench torus_scene(int n) {
+  Bench b;
+  Light l;
+  l.position = {0.12, 0.85, 0.3};
+  b.scene.lights = {l};
+  b.scene.background = {"", {0.9, 0.88, 0.82, 1}};
+  Layer layer;
+  layer.shape = "(generated torus)";
+  layer.controls.images = {ColourSource{}, ColourSource{}};
+  b.scene.layers = {layer};
+  LayerAssets la;
+  la.shape_encoded = data::rasterise_shape(data::torus(0.27, 0.13), n, n, {0.5, 0.5}, 2);
+  la.shape = decode_shape_map(la.shape_encoded);
+  const float d0[3] = {0.08f, 0.12f, 0.14f}, d1[3] = {0.12f, 0.16f, 0.18f};
+  const float l0[3] = {0.60f, 0.90f, 0.80f}, l1[3] = {0.72f, 0.96f, 0.86f};
+  la.controls = {data::painted_image(n, n, d0, d1, 1), data::painted_image(n, n, l0, l1, 2)};
+  for (Image& c : la.controls)
+    for (std::size_t p = 0; p < c.pixel_count(); ++p) c.pixels[p * 4 + 3] = 0.7f;  // let the optics show
+  b.assets.layers = {la};
+  b.assets.background = data::background_image(n, n);
+  b.assets.environment = data::environment_image(n, n);
+  b.assets.width = b.assets.height = n;
+  return b;
+}
+
+void enable_all(Layer& l) {
+  l.ao.enabled = true;
+  l.shadow.enabled = true;
+  l.reflection.enabled = true;
+  l.refraction.enabled = true;
+  l.reflection.gloss = 0.2;
+  l.refraction.translucency = 0.5;
+}
+
+Image render_once(render::Renderer& r, const Bench& b, render::View view, double* ms, bool cold) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (cold) r.set_scene(b.scene, b.assets);
+  Image out = r.render({0, 0, std::nullopt, view});
+  *ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool cold, bool move_light) {
+  std::vector<double> t;
+  r.set_scene(b.scene, b.assets);
+  r.render();
+  for (int i = 0; i < repeats; ++i) {
+    double ms = 0;
+    if (move_light) {
+      std::vector<Light> lights = b.scene.lights;
+      lights[0].position.x += 0.01 * (i + 1);
+      const auto t0 = std::chrono::steady_clock::now();
+      r.render({0, 0, lights, render::View::Composite});
+      ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      render_once(r, b, render::View::Composite, &ms, cold);
+    }
+    t.push_back(ms);
+  }
+  return bench::median(t);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out_dir = "docs";
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out_dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else {
+      std::fprintf(stderr, "usage: mock3d-bench-render [--out DIR] [--quick]\n");
+      return 2;
+    }
+  }
+  const int repeats = quick ? 2 : 5;
+  auto context = render::create_headless_context();
+  render::Renderer r(*context);
+  std::string md;
+  md += "## Renderer: accuracy against time, and what each effect costs\n\n";
+  md += fmt("Machine: %s; GPU: %s. Medians of %d runs after a warm-up; llvmpipe timings vary up to 2x between identical "
+            "runs, so compare ratios within a table.\n\n",
+            bench::machine_description().c_str(), context->description().c_str(), repeats);
+
+  std::vector<std::string> plot_rows;  // "label time_ms mean_error"
+  const std::vector<int> sizes = quick ? std::vector<int>{256} : std::vector<int>{512, 2048};
+
+  // 1. March step. Error of c (the shading parameter) and of the colour against a converged
+  //    render with a step of 1/8 pixel.
+  md += "### Shadow march step\n\nTorus, point light low on the left; shadows, film tf = 0.004. Error against the same "
+        "render with a much finer step (1/8 pixel at 512^2, 1/2 pixel at 2048^2, where finer would take an hour on this "
+        "machine). c is the shading parameter in [0, 1]; colour errors are in 8-bit levels (x 255). Steps are in output "
+        "pixels; the scene file gives them in scene units (1 px = 1/512 at 512^2).\n\n";
+  std::vector<std::vector<std::string>> rows;
+  for (int n : sizes) {
+    Bench b = torus_scene(n);
+    b.scene.layers[0].shadow.enabled = true;
+    b.scene.layers[0].shadow.max_steps = 65536;
+    const double ref_px = n >= 2048 ? 0.5 : 0.125;  // a 1/8-pixel march at 2048^2 would take an hour here
+    b.scene.layers[0].shadow.step = ref_px / n;
+    r.set_scene(b.scene, b.assets);
+    const Image ref_c = r.render({0, 0, std::nullopt, render::View::Shading});
+    const Image ref_rgb = r.render();
+    const std::vector<double> steps = n >= 2048 ? std::vector<double>{8.0, 4.0, 2.0, 1.0} : std::vector<double>{4.0, 2.0, 1.0, 0.5, 0.25};
+    for (double px : steps) {
+      b.scene.layers[0].shadow.step = px / n;
+      r.set_scene(b.scene, b.assets);
+      const Image c = r.render({0, 0, std::nullopt, render::View::Shading});
+      const Image rgb = r.render();
+      const double ms = median_render_ms(r, b, n >= 2048 ? std::max(1, repeats - 2) : repeats, false, true);
+      const Errors ec = errors(c, ref_c, 1), ergb = errors(rgb, ref_rgb, 3);
+      rows.push_back({fmt("%d^2", n), fmt("%g px (ref %g px)", px, ref_px), fmt("%.4f", ec.mean), fmt("%.4f", ec.p99), fmt("%.2f", ergb.mean * 255),
+                      fmt("%.1f", ergb.p99 * 255), fmt("%.0f", ms)});
+      plot_rows.push_back(fmt("step_%gpx_%d %.2f %.6f", px, n, ms, ec.mean));
+      std::fprintf(stderr, "step %g px at %d: %.0f ms, mean err %.4f\n", px, n, ms, ec.mean);
+    }
+  }
+  md += bench::markdown_table({"size", "step", "mean err c", "p99 err c", "mean err colour", "p99 err colour", "ms (light move)"}, rows);
+
+  // 2. AO window and spacing, against M = 12 at the same spacing.
+  md += "\n### Ambient occlusion window\n\nError of A against M = 12 at the same spacing (scene units); time of the AO "
+        "pass alone (cold render minus a render without AO).\n\n";
+  rows.clear();
+  for (int n : sizes) {
+    Bench b = torus_scene(n);
+    for (double spacing : {1.0 / 256, 1.0 / 64}) {
+      b.scene.layers[0].ao = {true, 12, spacing, 1.0, false};
+      r.set_scene(b.scene, b.assets);
+      const Image ref = r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
+      for (int M : {1, 2, 4, 8}) {
+        b.scene.layers[0].ao.radius = M;
+        r.set_scene(b.scene, b.assets);
+        const Image a = r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
+        double ao_ms = 0;
+        {
+          std::vector<double> t;
+          for (int i = 0; i < repeats; ++i) {
+            r.set_scene(b.scene, b.assets);
+            r.render();
+            for (const auto& p : r.stats().passes)
+              if (p.name == "ambient_occlusion") t.push_back(p.gpu_ms);
+          }
+          ao_ms = bench::median(t);
+        }
+        const Errors e = errors(a, ref, 1);
+        rows.push_back({fmt("%d^2", n), fmt("1/%.0f", 1 / spacing), fmt("%d (%d taps)", M, (2 * M + 1) * (2 * M + 1)),
+                        fmt("%.4f", e.mean), fmt("%.4f", e.p99), fmt("%.1f", ao_ms)});
+        plot_rows.push_back(fmt("ao_M%d_%d %.2f %.6f", M, n, ao_ms, e.mean));
+        std::fprintf(stderr, "AO M=%d spacing 1/%.0f at %d: %.1f ms\n", M, 1 / spacing, n, ao_ms);
+      }
+    }
+  }
+  md += bench::markdown_table({"size", "spacing", "M", "mean err A", "p99 err A", "AO pass ms"}, rows);
+
+  // 3. Film thickness against step: the film term against n . l (what it stands for).
+  md += "\n### Thin film against march step\n\nThe film term c_S (no cast shadow: gain 0) should equal n . l on a "
+        "sphere lit by a directional light; mean |c_S - n.l| over lit pixels away from the rim, at 512^2 (256^2 "
+        "with --quick).\n\n";
+  rows.clear();
+  {
+    const int n = quick ? 256 : 512;
+    Bench b = torus_scene(n);
+    b.assets.layers[0].shape_encoded = data::rasterise_shape(data::sphere(0.4), n, n, {0.5, 0.5}, 2);
+    b.assets.layers[0].shape = decode_shape_map(b.assets.layers[0].shape_encoded);
+    Light l;
+    l.type = LightType::Directional;
+    l.direction = {0.6, 0.3, 0.74};
+    b.scene.lights = {l};
+    b.scene.layers[0].shadow.enabled = true;
+    b.scene.layers[0].shadow.gain = 0.0;
+    const glm::dvec3 ld = l.direction / std::sqrt(glm::dot(l.direction, l.direction));
+    for (double film : {0.001, 0.004, 0.016}) {
+      std::vector<std::string> row{fmt("%g", film)};
+      for (double px : {2.0, 1.0, 0.5}) {
+        b.scene.layers[0].shadow.film = film;
+        b.scene.layers[0].shadow.step = px / n;
+        r.set_scene(b.scene, b.assets);
+        const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+        const ShapeMap& s = b.assets.layers[0].shape;
+        double sum = 0;
+        int k = 0;
+        for (int v = 0; v < n; ++v)
+          for (int u = 0; u < n; ++u) {
+            if (s.coverage.at(u, v) < 1) continue;
+            const glm::dvec3 nn(s.normal.at(u, v, 0), s.normal.at(u, v, 1), s.normal.at(u, v, 2));
+            const double nl = glm::dot(nn, ld);
+            if (nl < 0.1 || nn.z < 0.2) continue;
+            sum += std::fabs(double(cs.at(u, v, 0)) - nl);
+            ++k;
+          }
+        row.push_back(fmt("%.4f", sum / std::max(k, 1)));
+      }
+      rows.push_back(row);
+    }
+  }
+  md += bench::markdown_table({"film tf (scene units)", "step 2 px", "step 1 px", "step 1/2 px"}, rows);
+
+  // 4. Float (GPU) against double (CPU reference), same scene and parameters, small image.
+  md += "\n### Float against double\n\nThe GPU renders in float; the CPU reference runs the same shared kernels in "
+        "double. Full effect stack, 96^2, per pass.\n\n";
+  rows.clear();
+  {
+    Bench b = torus_scene(96);
+    enable_all(b.scene.layers[0]);
+    b.scene.layers[0].shadow.step = 1.0 / 96;
+    r.set_scene(b.scene, b.assets);
+    std::vector<render::ReferencePasses> ref;
+    double cpu_ms = 0;
+    Image cpu;
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      cpu = render::reference_render(b.scene, b.assets, {}, &ref);
+      cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    double gpu_ms = 0;
+    const Image gpu = render_once(r, b, render::View::Composite, &gpu_ms, true);
+    const Errors ea = errors(r.render({0, 0, std::nullopt, render::View::AmbientOcclusion}), ref[0].ao, 1);
+    const Errors es = errors(r.render({0, 0, std::nullopt, render::View::Shadow}), ref[0].shadow, 1);
+    const Errors ec = errors(r.render({0, 0, std::nullopt, render::View::Shading}), ref[0].shade, 1);
+    const Errors eo = errors(gpu, cpu, 3);
+    rows.push_back({"A (AO)", fmt("%.2e", ea.mean), fmt("%.2e", ea.p99)});
+    rows.push_back({"c_S (shadow)", fmt("%.2e", es.mean), fmt("%.2e", es.p99)});
+    rows.push_back({"c", fmt("%.2e", ec.mean), fmt("%.2e", ec.p99)});
+    rows.push_back({"colour", fmt("%.2e", eo.mean), fmt("%.2e", eo.p99)});
+    md += bench::markdown_table({"quantity", "mean |float - double|", "p99"}, rows);
+    md += fmt("\nTime at 96^2: GPU (llvmpipe, float) %.0f ms cold, CPU reference (double, all cores) %.0f ms.\n", gpu_ms, cpu_ms);
+  }
+
+  // 5. What each effect costs, cold and after a light move.
+  md += "\n### Cost of each effect\n\nTorus scene; \"cold\" uploads the scene and renders every pass, \"light move\" "
+        "renders again with the light moved (decode and AO come from the cache). Ratios are to the diffuse-only "
+        "render at the same size.\n\n";
+  rows.clear();
+  struct Config {
+    const char* name;
+    bool ao, shadow, optics;
+  };
+  const Config configs[] = {{"diffuse only", false, false, false},
+                            {"+ ambient occlusion", true, false, false},
+                            {"+ shadows", false, true, false},
+                            {"+ reflection, refraction, Fresnel, gloss, translucency", false, false, true},
+                            {"full stack", true, true, true}};
+  for (int n : sizes) {
+    double base = 0;
+    for (const Config& c : configs) {
+      Bench b = torus_scene(n);
+      Layer& l = b.scene.layers[0];
+      l.ao.enabled = c.ao;
+      l.shadow.enabled = c.shadow;
+      l.reflection.enabled = l.refraction.enabled = c.optics;
+      if (c.optics) {
+        l.reflection.gloss = 0.2;
+        l.refraction.translucency = 0.5;
+      }
+      const int reps = n >= 2048 && c.shadow ? std::max(1, repeats - 2) : repeats;
+      const double cold = median_render_ms(r, b, reps, true, false);
+      const double moved = median_render_ms(r, b, reps, false, true);
+      if (base == 0) base = cold;
+      rows.push_back({fmt("%d^2", n), c.name, fmt("%.0f", cold), fmt("%.0f", moved), fmt("%.2f", cold / base),
+                      fmt("%.2f", moved / cold)});
+      std::fprintf(stderr, "%s at %d: cold %.0f ms, light move %.0f ms\n", c.name, n, cold, moved);
+    }
+  }
+  md += bench::markdown_table({"size", "effects", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold"}, rows);
+
+  // Plot: error against time, log-log, one point per setting.
+  const std::string dat = out_dir + "/render-accuracy-time.dat";
+  {
+    std::string text = "# label time_ms mean_error\n";
+    for (const auto& row : plot_rows) text += row + "\n";
+    write_text_file(dat, text);
+  }
+  const std::string png = out_dir + "/render-accuracy-time.png";
+  const std::string script = out_dir + "/render-accuracy-time.gp";
+  write_text_file(script, "set terminal pngcairo size 960,600\nset output '" + png + "'\nset logscale xy\n"
+                  "set xlabel 'time (ms, median)'\nset ylabel 'mean absolute error'\nset grid\n"
+                  "set title 'mock3d renderer: accuracy against time (" + std::string(quick ? "quick run" : "512^2 and 2048^2") + ")' noenhanced\n"
+                  "set key top right noenhanced\n"
+                  "plot '" + dat + "' using 2:($3 + 1e-6):(stringcolumn(1)) with labels point pt 7 offset char 0.8,0.6 font ',7' noenhanced notitle\n");
+  const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
+  if (std::system(cmd.c_str()) == 0) md += "\n![accuracy against time](render-accuracy-time.png)\n";
+  std::remove(script.c_str());
+  bench::write_section(out_dir + "/performance.md", "render", md);
+  std::printf("%s/performance.md (section render)\n", out_dir.c_str());
+  return 0;
+}
