@@ -18,7 +18,7 @@ inline ProgramInterface decode_program() {
 inline ProgramInterface ao_program() {
   return {"ambient_occlusion", "fullscreen.vert", "ao.frag",
           {{"u_radius", GL_INT}, {"u_spacing_px", GL_FLOAT}, {"u_gaussian", GL_INT}},
-          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
+          {{"g_aux", GL_SAMPLER_2D}},
           1};
 }
 

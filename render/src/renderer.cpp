@@ -190,7 +190,6 @@ struct Renderer::Impl {
       ao.set("u_radius", a.radius);
       ao.set("u_spacing_px", float(a.spacing * std::max(w, h)));
       ao.set("u_gaussian", a.gaussian ? 1 : 0);
-      ao.texture("g_geo", g.g_geo.id());
       ao.texture("g_aux", g.g_aux.id());
       ao.draw();
     });

@@ -87,6 +87,22 @@ real boundary_fraction(vec2 inside_pos, vec2 outside_pos) {
 // Ambient occlusion: A = sum_w w (n_xy(p + o) - n_xy(p)) . o_hat / sum_w w over the samples of a
 // (2M + 1)^2 window with spacing `spacing_px` pixels that fall inside the domain. Flat: 0; convex
 // (a dome): > 0; concave: < 0. Weights: uniform, or Gaussian with sigma = M / 2 samples.
+// (coverage, n_x, n_y) at a continuous position: bilinear when the 2x2 footprint is inside the
+// domain, else the nearest texel (so normals never mix with the outside). Four fetches.
+vec3 sample_normal_xy(vec2 pos) {
+  vec2 q = pos - vec2(0.5, 0.5);
+  ivec2 i0 = ivec2(int(floor(q.x)), int(floor(q.y)));
+  vec2 f = q - vec2(real(i0.x), real(i0.y));
+  vec4 a00 = texel_aux(i0), a10 = texel_aux(i0 + ivec2(1, 0));
+  vec4 a01 = texel_aux(i0 + ivec2(0, 1)), a11 = texel_aux(i0 + ivec2(1, 1));
+  if (min(min(a00.x, a10.x), min(a01.x, a11.x)) <= 0.0) {
+    vec4 a = texel_aux(texel_of(pos));
+    return vec3(a.x, a.z, a.w);
+  }
+  vec4 a = mix(mix(a00, a10, f.x), mix(a01, a11, f.x), f.y);
+  return vec3(a.x, a.z, a.w);
+}
+
 real ao_mean(vec2 pos, int M, real spacing_px, bool gaussian) {
   vec4 centre = texel_aux(texel_of(pos));
   if (centre.x <= 0.0) return 0.0;
@@ -99,13 +115,11 @@ real ao_mean(vec2 pos, int M, real spacing_px, bool gaussian) {
       if (i == 0 && j == 0) continue;
       vec2 q = pos + vec2(real(i), real(j)) * spacing_px;
       if (!in_grid(q)) continue;
-      Surface s = sample_surface(q, 1.0e9, 1.0e9);
-      if (s.cov <= 0.0) continue;
-      vec4 a = texel_aux(texel_of(q));
-      vec2 n = vec2(a.z, a.w);
+      vec3 s = sample_normal_xy(q);
+      if (s.x <= 0.0) continue;
       vec2 o = normalize(vec2(real(i), real(-j)));  // pixel offset (i, j) is scene (i, -j)
       real w = gaussian ? exp(-real(i * i + j * j) / (2.0 * sigma * sigma)) : 1.0;
-      sum = sum + w * dot(n - np, o);
+      sum = sum + w * dot(vec2(s.y, s.z) - np, o);
       wsum = wsum + w;
     }
   }
