@@ -187,7 +187,8 @@ real own_height(vec2 pos, LightRay ray, ShadowParams P) {
       integral = integral + dot(cur.g, ray.dir) * P.step * boundary_fraction(q_cur, q);
       break;
     }
-    Surface prev = sample_surface(q, 1.0e-4, 0.25);
+    Surface prev = surface_from(vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 0.0));
+    if (texel_aux(texel_of(q)).x > 0.0) prev = sample_surface(q, 1.0e-4, 0.25);
     if (prev.cov <= 0.0) {
       // The line entered the domain between q and q_cur: integrate from the silhouette.
       integral = integral + dot(cur.g, ray.dir) * P.step * boundary_fraction(q_cur, q);
@@ -241,7 +242,10 @@ vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
     vec2 q = pos + step_px * real(i);
     if (!in_grid(q) || !in_box(q, P.box)) break;  // beyond the domain's box nothing can occlude
     real ray_h = h0 + s * rise;
-    Surface cur = sample_surface(q, 1.0e-4, 0.25);
+    // Outside the domain (the nearest texel uncovered) one fetch decides: sample_surface would
+    // fall back to that same texel and find coverage 0.
+    Surface cur = surface_from(vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 0.0));
+    if (texel_aux(texel_of(q)).x > 0.0) cur = sample_surface(q, 1.0e-4, 0.25);
     real margin = -1.0;
     if (cur.cov > 0.0) {
       if (!prev_in) {
