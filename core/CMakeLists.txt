@@ -10,7 +10,9 @@ add_library(mock3d_core
   src/json_reader.cpp
   src/scene.cpp
   src/scene_file.cpp
-  src/scene_assets.cpp)
+  src/scene_assets.cpp
+  src/mesh.cpp
+  src/mesh_bake.cpp)
 add_library(mock3d::core ALIAS mock3d_core)
 target_include_directories(mock3d_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mock3d_core

@@ -7,7 +7,8 @@ add_library(mock3d_render
   src/shader_source.cpp
   src/egl_context.cpp
   src/glfw_context.cpp
-  src/renderer.cpp)
+  src/renderer.cpp
+  src/bake.cpp)
 add_library(mock3d::render ALIAS mock3d_render)
 target_include_directories(mock3d_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -16,4 +17,5 @@ target_link_libraries(mock3d_render
   PRIVATE PkgConfig::EPOXY glfw mock3d::warnings mock3d::sanitizers)
 mock3d_embed_shaders(mock3d_render
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/core/include
-  STAGES fullscreen.vert decode.frag shade.frag composite.frag blit.frag)
+  STAGES fullscreen.vert decode.frag shade.frag composite.frag blit.frag
+         bake.vert bake_front.frag bake_peel.frag bake_resolve.frag)

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   mock3d::app::register_render(app);
   mock3d::app::register_demo(app);
   mock3d::app::register_make_examples(app);
+  mock3d::app::register_bake(app);
+  mock3d::app::register_make_mesh(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -175,7 +175,7 @@ void Program::texture(const std::string& n, GLuint tex) {
   it->second.bound = tex;
 }
 
-void Program::draw() {
+void Program::bind_for_draw() {
   for (const auto& [n, s] : uniforms_)
     if (!s.set) fail("program " + decl_.name, "draw with uniform " + n + " never set");
   use();
@@ -184,11 +184,29 @@ void Program::draw() {
     glActiveTexture(GLenum(GL_TEXTURE0 + s.unit));
     glBindTexture(s.type == GL_SAMPLER_2D_ARRAY ? GL_TEXTURE_2D_ARRAY : GL_TEXTURE_2D, s.bound);
   }
+}
+
+void Program::finish_draw() {
+  for (auto& [n, s] : samplers_) s.bound = 0;  // samplers are bound per draw
+  check_gl(("drawing " + decl_.name).c_str());
+}
+
+void Program::draw() {
+  bind_for_draw();
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
-  for (auto& [n, s] : samplers_) s.bound = 0;  // samplers are bound per draw
-  check_gl(("drawing " + decl_.name).c_str());
+  finish_draw();
+}
+
+void Program::draw_triangles(GLuint vao, int vertex_count) {
+  if (vao == 0 || vertex_count < 0 || vertex_count % 3 != 0)
+    fail("program " + decl_.name, "draw_triangles needs a vertex array and a multiple of 3 vertices");
+  bind_for_draw();
+  glBindVertexArray(vao);
+  glDrawArrays(GL_TRIANGLES, 0, vertex_count);
+  glBindVertexArray(0);
+  finish_draw();
 }
 
 }  // namespace mock3d::render

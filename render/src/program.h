@@ -54,6 +54,9 @@ class Program {
   /// Draws a full-viewport triangle into the bound framebuffer, after checking that every
   /// declared uniform has been set and every sampler bound.
   void draw();
+  /// Draws `vertex_count` vertices of `vao` (its attribute layout is the vertex stage's) as
+  /// triangles into the bound framebuffer, with the same checks as draw().
+  void draw_triangles(GLuint vao, int vertex_count);
 
  private:
   struct Slot {
@@ -64,6 +67,8 @@ class Program {
   };
   Slot& slot(const std::string& name, GLenum type, int count);
   void use();
+  void bind_for_draw();   ///< the checks of draw(), then binds the program and its samplers
+  void finish_draw();     ///< unbinds the samplers (they are bound per draw) and checks GL errors
 
   ProgramInterface decl_;
   GLuint id_ = 0;

@@ -23,6 +23,7 @@ using glm::min;
 namespace {
 #include "mock3d/core/glsl/shape.glsl"
 #include "mock3d/core/glsl/shading.glsl"
+#include "mock3d/core/glsl/bake.glsl"
 }  // namespace
 #pragma GCC diagnostic pop
 #undef INOUT

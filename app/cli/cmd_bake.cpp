@@ -1,0 +1,237 @@
+// `mock3d bake`: meshes -> shape maps + absolute displacement + a scene that renders them
+// (SPEC §9, docs/baking.md); `mock3d make-mesh`: the generated example meshes as OBJ files.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "commands.h"
+#include "mock3d/core/error.h"
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/mesh.h"
+#include "mock3d/core/mesh_bake.h"
+#include "mock3d/core/scene_assets.h"
+#include "mock3d/core/scene_file.h"
+#include "mock3d/core/text_file.h"
+#include "mock3d/data/meshes.h"
+#include "mock3d/modeling/mesh_import.h"
+#include "mock3d/render/bake.h"
+#include "mock3d/render/renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace mock3d::app {
+namespace {
+
+struct BakeArgs {
+  std::vector<std::string> meshes;
+  std::string output, displacement, scene, render, size = "512", rotate, up = "y", thickness = "first";
+  int supersample = 2;
+  double margin = 0.05, thickness_scale = 1.0, crease = 60.0;
+  bool stats = false;
+};
+
+/// "y:30,x:-20" -> the rotations applied in that order (degrees, right-handed, scene axes).
+glm::dmat3 parse_rotation(const std::string& text) {
+  glm::dmat3 r(1.0);
+  if (text.empty()) return r;
+  std::stringstream s(text);
+  std::string part;
+  while (std::getline(s, part, ',')) {
+    const auto colon = part.find(':');
+    if (colon != 1 || std::string("xyzXYZ").find(part[0]) == std::string::npos)
+      fail("--rotate", "\"" + part + "\" is not AXIS:DEGREES (e.g. y:30,x:-20)");
+    double degrees = 0.0;
+    try {
+      std::size_t used = 0;
+      degrees = std::stod(part.substr(2), &used);
+      if (used != part.size() - 2) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      fail("--rotate", "\"" + part.substr(2) + "\" is not a number of degrees");
+    }
+    r = axis_rotation(part[0], degrees) * r;
+  }
+  return r;
+}
+
+void parse_bake_size(const std::string& text, int& w, int& h) {
+  if (text.find('x') != std::string::npos) return parse_size(text, "--size", w, h);
+  try {
+    std::size_t used = 0;
+    w = h = std::stoi(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    fail("--size", "\"" + text + "\" is not a size like 512 or 640x480");
+  }
+  if (w < 1 || w > 16384) fail("--size", "sizes are 1 to 16384 pixels per side");
+}
+
+/// `base` with "-suffix" before its extension: out/shape.png + "displacement" -> out/shape-displacement.png
+std::string sibling(const std::string& base, const std::string& suffix, const std::string& ext) {
+  const fs::path p(base);
+  return (p.parent_path() / (p.stem().string() + "-" + suffix + ext)).string();
+}
+
+std::string relative_to(const std::string& path, const std::string& dir) {
+  return fs::proximate(fs::absolute(path), fs::absolute(dir.empty() ? "." : dir)).generic_string();
+}
+
+void write_data_map(const std::string& path, const Image& image) {
+  const std::string ext = fs::path(path).extension().string();
+  WriteOptions w;
+  if (ext == ".exr" || ext == ".EXR") w.format = SampleFormat::Float;
+  else if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG") fail(path, "data maps need 16-bit PNG, TIFF or EXR, not JPEG");
+  else w.format = SampleFormat::U16;
+  write_image(path, image, w);
+}
+
+struct LayerOutput {
+  std::string mesh, shape, displacement;
+  double front_z = 0.0;  ///< the mesh's nearest z, for the back-to-front layer order
+};
+
+Scene baked_scene(std::vector<LayerOutput> layers, const std::string& scene_path) {
+  std::stable_sort(layers.begin(), layers.end(), [](const LayerOutput& a, const LayerOutput& b) { return a.front_z < b.front_z; });
+  const std::string dir = fs::path(scene_path).parent_path().string();
+  Scene s;
+  s.background = {"", {0.80, 0.83, 0.88, 1.0}};
+  Light light;
+  light.type = LightType::Directional;
+  light.direction = {-0.45, 0.55, 0.70};  // from the upper left, in front
+  s.lights = {light};
+  for (const LayerOutput& o : layers) {
+    Layer l;
+    l.name = fs::path(o.mesh).stem().string();
+    l.shape = relative_to(o.shape, dir);
+    l.displacement = relative_to(o.displacement, dir);
+    l.displacement_mode = DisplacementMode::Absolute;
+    l.controls.images = {ColourSource{"", {0.12, 0.11, 0.17, 1.0}}, ColourSource{"", {0.95, 0.83, 0.66, 1.0}}};
+    s.layers.push_back(l);
+  }
+  return s;
+}
+
+void render_scene(render::GLContext& context, const std::string& scene_path, const std::string& output) {
+  const Scene scene = load_scene(scene_path);
+  const SceneAssets assets = load_scene_assets(scene);
+  render::Renderer renderer(context);
+  renderer.set_scene(scene, assets);
+  write_image(output, renderer.render());
+}
+
+void run_bake(const BakeArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (a.output.empty()) fail("-o", "give the shape map to write, e.g. -o shape.png");
+  if (a.meshes.size() > 1 && !a.displacement.empty())
+    fail("--displacement", "with several meshes each layer's displacement map is named after its shape map");
+  BakeOptions opt;
+  parse_bake_size(a.size, opt.width, opt.height);
+  opt.supersample = a.supersample;
+  opt.thickness_scale = a.thickness_scale;
+  if (a.thickness != "first" && a.thickness != "farthest") fail("--thickness", "\"" + a.thickness + "\" is not first or farthest");
+  opt.thickness = a.thickness == "first" ? ThicknessMode::FirstLayer : ThicknessMode::Farthest;
+  check_bake_options(opt);
+  if (a.up != "y" && a.up != "z") fail("--up", "\"" + a.up + "\" is not y or z");
+  const glm::dmat3 orient = parse_rotation(a.rotate) * up_axis_to_y(a.up == "z" ? UpAxis::Z : UpAxis::Y);
+
+  // Import and orient every mesh; one fit for all, so their relative placement survives.
+  modeling::MeshImportOptions import;
+  import.crease_degrees = a.crease;
+  std::vector<Mesh> meshes;
+  MeshBounds all;
+  for (const std::string& path : a.meshes) {
+    modeling::ImportedMesh in = modeling::import_mesh(path, import);
+    if (in.degenerate_removed > 0)
+      std::fprintf(stderr, "mock3d: note: %s: %zu degenerate face(s) skipped\n", path.c_str(), in.degenerate_removed);
+    transform_mesh(in.mesh, orient, glm::dvec3(0.0));
+    const MeshBounds b = mesh_bounds(in.mesh);
+    if (!all.valid) all = b;
+    all.min = glm::min(all.min, b.min);
+    all.max = glm::max(all.max, b.max);
+    meshes.push_back(std::move(in.mesh));
+  }
+  const MeshFit fit = fit_to_unit_cube(all, {opt.width, opt.height, a.margin});
+  const auto t_imported = Clock::now();
+
+  auto context = render::create_headless_context();
+  render::MeshBaker baker(*context);
+  const std::string ext = fs::path(a.output).extension().string();
+  std::vector<LayerOutput> outputs;
+  double bake_ms = 0.0;
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    apply_fit(meshes[i], fit);
+    LayerOutput o;
+    o.mesh = a.meshes[i];
+    o.shape = meshes.size() == 1 ? a.output : sibling(a.output, std::to_string(i + 1), ext);
+    o.displacement = !a.displacement.empty() ? a.displacement : sibling(o.shape, "displacement", ext);
+    o.front_z = mesh_bounds(meshes[i]).max.z;
+    const BakedMaps maps = baker.bake(meshes[i], opt);
+    bake_ms += baker.stats().total_ms;
+    write_data_map(o.shape, maps.shape);
+    write_data_map(o.displacement, maps.displacement);
+    std::printf("%s\n%s\n", o.shape.c_str(), o.displacement.c_str());
+    if (a.stats)
+      std::fprintf(stderr, "%s: %zu triangles, %dx%d, %d sample(s)/pixel: bake %.1f ms (draw %.1f, readback %.1f, finish %.1f)\n",
+                   o.mesh.c_str(), baker.stats().triangles, opt.width, opt.height, baker.stats().samples,
+                   baker.stats().total_ms, baker.stats().draw_ms, baker.stats().readback_ms, baker.stats().finish_ms);
+    outputs.push_back(o);
+  }
+  const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
+  save_scene(baked_scene(outputs, scene_path), scene_path);
+  std::printf("%s\n", scene_path.c_str());
+  if (!a.render.empty()) {
+    render_scene(*context, scene_path, a.render);
+    std::printf("%s\n", a.render.c_str());
+  }
+  if (a.stats) {
+    auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
+    std::fprintf(stderr, "device: %s\nfit: scale %.6g, offset (%.4g, %.4g, %.4g)\n", context->description().c_str(), fit.scale,
+                 fit.offset.x, fit.offset.y, fit.offset.z);
+    std::fprintf(stderr, "import %.1f ms, bake %.1f ms, whole command %.1f ms\n", ms(t_imported - t0), bake_ms, ms(Clock::now() - t0));
+  }
+}
+
+}  // namespace
+
+void register_bake(CLI::App& app) {
+  auto a = std::make_shared<BakeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bake", "Bake meshes (OBJ, PLY, STL, glTF, FBX, ...) into shape maps with absolute displacement and a scene");
+  cmd->add_option("mesh", a->meshes, "Mesh file(s); several give one layer each, fitted together")->required();
+  cmd->add_option("-o,--output", a->output, "Shape map to write (16-bit .png/.tif, or float .exr)")->required();
+  cmd->add_option("--size", a->size, "Output size N or WxH in pixels")->capture_default_str();
+  cmd->add_option("--supersample", a->supersample, "K: K x K samples per pixel (1 to 16)")->capture_default_str();
+  cmd->add_option("--up", a->up, "Up axis of the file: y (OBJ, glTF, Blender's default export) or z (its -Y faces you)")
+      ->capture_default_str();
+  cmd->add_option("--rotate", a->rotate, "Rotations AXIS:DEGREES applied in order, right-handed, e.g. y:30,x:-20 "
+                                         "(x:-30 tilts the top toward you)");
+  cmd->add_option("--margin", a->margin, "Free border around the fitted mesh, scene units")->capture_default_str();
+  cmd->add_option("--thickness", a->thickness, "first (first surface behind the front) or farthest")->capture_default_str();
+  cmd->add_option("--thickness-scale", a->thickness_scale, "T = scale x thickness in scene units, clamped to 1")
+      ->capture_default_str();
+  cmd->add_option("--crease", a->crease, "Degrees: where a file has no normals, smooth across gentler edges only")
+      ->capture_default_str();
+  cmd->add_option("--displacement", a->displacement, "Displacement map to write (default: <output>-displacement)");
+  cmd->add_option("--scene", a->scene, "Scene file to write (default: <output>-scene.json)");
+  cmd->add_option("--render", a->render, "Also render the scene with its default colours to this image");
+  cmd->add_flag("--stats", a->stats, "Print the device and timings");
+  cmd->callback([a] { run_bake(*a); });
+}
+
+void register_make_mesh(CLI::App& app) {
+  auto name = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  std::string names;
+  for (const std::string& n : data::example_mesh_names()) names += (names.empty() ? "" : ", ") + n;
+  CLI::App* cmd = app.add_subcommand("make-mesh", "Write a generated example mesh as an OBJ file (to try `mock3d bake` on)");
+  cmd->add_option("name", *name, "One of " + names)->required();
+  cmd->add_option("-o,--output", *out, "OBJ file to write")->required();
+  cmd->callback([name, out] {
+    write_text_file(*out, mesh_to_obj(data::example_mesh(*name)));
+    std::printf("%s\n", out->c_str());
+  });
+}
+
+}  // namespace mock3d::app

@@ -1,0 +1,142 @@
+// `mock3d make-mesh` and `mock3d bake` end to end: the files written, their formats, the scene
+// that `mock3d render` renders as a lit version of the mesh, the options' conventions, and errors.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/scene_file.h"
+#include "mock3d/core/shape_map.h"
+#include "mock3d/core/text_file.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace mock3d {
+namespace {
+
+// A folder of its own: run_cli() starts from a fresh temp_dir() of the test each time.
+std::string work_dir() {
+  const std::string dir = test::temp_dir() + "-work";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Image read_data(const std::string& path) {
+  ReadOptions o;
+  o.role = ImageRole::Data;
+  return read_image(path, o);
+}
+
+TEST(BakeCli, BakesAGeneratedMeshIntoFilesThatRenderAsTheLitMesh) {
+  const std::string dir = work_dir();
+  ASSERT_EQ(test::run_cli("make-mesh sphere -o '" + dir + "/sphere.obj'").status, 0);
+  const auto r = test::run_cli("bake '" + dir + "/sphere.obj' -o '" + dir + "/sphere.png' --size 64 --supersample 2 --render '" +
+                               dir + "/render.png'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"sphere.png", "sphere-displacement.png", "sphere-scene.json", "render.png"})
+    EXPECT_NE(r.out.find(dir + "/" + f), std::string::npos) << f << " not reported: " << r.out;
+
+  const ImageHeader shape = probe_image(dir + "/sphere.png"), disp = probe_image(dir + "/sphere-displacement.png");
+  EXPECT_EQ(shape.channels, 4);
+  EXPECT_EQ(shape.bits, 16);
+  EXPECT_EQ(disp.channels, 1);
+  EXPECT_EQ(disp.bits, 16);
+  EXPECT_EQ(shape.width, 64);
+
+  const Scene scene = load_scene(dir + "/sphere-scene.json");
+  ASSERT_EQ(scene.layers.size(), 1u);
+  EXPECT_EQ(scene.layers[0].shape, "sphere.png");
+  EXPECT_EQ(scene.layers[0].displacement, "sphere-displacement.png");
+  EXPECT_EQ(scene.layers[0].displacement_mode, DisplacementMode::Absolute);
+
+  // The decoded file is a hemisphere: the pixel at the centre faces the viewer, the front depth
+  // there is the sphere's nearest point, the rim has fractional alpha.
+  const ShapeMap m = decode_shape_map(read_data(dir + "/sphere.png"));
+  EXPECT_GT(m.normal.at(32, 32, 2), 0.99f);
+  EXPECT_GT(m.normal.at(32, 10, 1), 0.5f);  // upper part faces up (Y+)
+  EXPECT_GT(m.normal.at(54, 32, 0), 0.5f);  // right part faces right
+  EXPECT_NEAR(read_data(dir + "/sphere-displacement.png").at(32, 32), 0.95, 0.01);  // margin 0.05
+  int fractional = 0;
+  for (int v = 0; v < 64; ++v)
+    for (int u = 0; u < 64; ++u) fractional += m.coverage.at(u, v) > 0 && m.coverage.at(u, v) < 1;
+  EXPECT_GT(fractional, 50);
+
+  // Rendered with the scene's light from the upper left: that side is lighter than the lower
+  // right, and the corners show the background.
+  const auto again = test::run_cli("render '" + dir + "/sphere-scene.json' -o '" + dir + "/again.png'");
+  ASSERT_EQ(again.status, 0) << again.err;
+  const Image img = read_image(dir + "/again.png");
+  auto luma = [&](int u, int v) { return img.at(u, v, 0) + img.at(u, v, 1) + img.at(u, v, 2); };
+  EXPECT_GT(luma(20, 20), luma(44, 44) + 0.5f);
+  EXPECT_NEAR(img.at(1, 1, 0), 0.80, 0.01);
+  EXPECT_EQ(read_image(dir + "/render.png").pixels, img.pixels);  // --render is the same render
+}
+
+TEST(BakeCli, RotateUpAxisAndSeveralMeshesFollowTheDocumentedConventions) {
+  const std::string dir = work_dir();
+  // A Z-up file: a quad facing -Y (the front in Blender) tilted so its normal also leans to +Z.
+  write_text_file(dir + "/ramp.obj", "v -1 0 -1\nv 1 0 -1\nv 1 1 1\nv -1 1 1\nf 1 2 3\nf 1 3 4\n");
+  // Normal of the file's quad: (0, -2, 1)/sqrt 5 (facing -y and +z). With --up z it becomes
+  // (0, 1, 2)/sqrt 5 in scene space: facing up, G = 0.5 (1 + 1/sqrt 5).
+  auto green_at_centre = [&](const std::string& args) {
+    const auto r = test::run_cli("bake '" + dir + "/ramp.obj' -o '" + dir + "/ramp.png' --size 16 --supersample 1 " + args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const Image m = read_data(dir + "/ramp.png");
+    return std::pair<float, float>{m.at(8, 8, 0), m.at(8, 8, 1)};
+  };
+  const auto [r_up, g_up] = green_at_centre("--up z");
+  EXPECT_NEAR(g_up, 0.5 * (1 + 1 / std::sqrt(5.0)), 1e-4);
+  EXPECT_NEAR(r_up, 0.5, 1e-4);
+  // The same quad read Y-up faces down (n_y = -2/sqrt 5); --rotate x:-90 stands it up again.
+  EXPECT_NEAR(green_at_centre("").second, 0.5 * (1 - 2 / std::sqrt(5.0)), 1e-4);
+  EXPECT_NEAR(green_at_centre("--rotate x:-90").second, 0.5 * (1 + 1 / std::sqrt(5.0)), 1e-4);
+  // Rotations apply in order: x:-90 then y:30 turns the upward normal (0, 1, 2)/sqrt 5 into
+  // (1, 1, sqrt 3)/sqrt 5: now also facing right.
+  const auto [r_turned, g_turned] = green_at_centre("--rotate x:-90,y:30");
+  EXPECT_NEAR(r_turned, 0.5 * (1 + 1 / std::sqrt(5.0)), 1e-4);
+  EXPECT_NEAR(g_turned, 0.5 * (1 + 1 / std::sqrt(5.0)), 1e-4);
+
+  // Two meshes: one layer each, fitted together, back to front.
+  ASSERT_EQ(test::run_cli("make-mesh box -o '" + dir + "/box.obj'").status, 0);
+  write_text_file(dir + "/front.obj", "v -0.2 -0.2 2\nv 0.2 -0.2 2\nv 0 0.2 2\nf 1 2 3\n");
+  const auto r = test::run_cli("bake '" + dir + "/front.obj' '" + dir + "/box.obj' -o '" + dir + "/two.png' --size 32");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Scene scene = load_scene(dir + "/two-scene.json");
+  ASSERT_EQ(scene.layers.size(), 2u);
+  EXPECT_EQ(scene.layers[0].shape, "two-2.png");  // the box is behind the triangle at z = 2
+  EXPECT_EQ(scene.layers[1].shape, "two-1.png");
+  EXPECT_EQ(scene.layers[1].displacement, "two-1-displacement.png");
+  const Image tri = read_data(dir + "/two-1-displacement.png"), box = read_data(dir + "/two-2-displacement.png");
+  EXPECT_GT(tri.at(16, 16), box.at(16, 16));  // one fit: the triangle stays in front
+  EXPECT_EQ(test::run_cli("render '" + dir + "/two-scene.json' -o '" + dir + "/two-render.png'").status, 0);
+}
+
+TEST(BakeCli, BadInputExitsWithOneLineNamingTheCause) {
+  const std::string dir = work_dir();
+  write_text_file(dir + "/empty.obj", "");
+  ASSERT_EQ(test::run_cli("make-mesh torus -o '" + dir + "/t.obj'").status, 0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"bake '" + dir + "/empty.obj' -o '" + dir + "/x.png'", dir + "/empty.obj: empty"},
+      {"bake '" + dir + "/missing.obj' -o '" + dir + "/x.png'", "no such file"},
+      {"bake '" + dir + "/t.obj' -o '" + dir + "/x.png' --thickness deepest", "--thickness"},
+      {"bake '" + dir + "/t.obj' -o '" + dir + "/x.png' --rotate q:10", "--rotate"},
+      {"bake '" + dir + "/t.obj' -o '" + dir + "/x.png' --up w", "--up"},
+      {"bake '" + dir + "/t.obj' -o '" + dir + "/x.png' --supersample 0", "supersample"},
+      {"bake '" + dir + "/t.obj' -o '" + dir + "/x.jpg'", "JPEG"},
+      {"make-mesh teapot -o '" + dir + "/x.obj'", "teapot"}};
+  for (const auto& [args, why] : cases) {
+    const auto r = test::run_cli(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("mock3d: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/x.png"));
+}
+
+}  // namespace
+}  // namespace mock3d

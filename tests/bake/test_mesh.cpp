@@ -1,0 +1,251 @@
+// The mesh type, its fit into the unit cube, rotations, the generated meshes and import through
+// assimp (formats, degenerate and non-manifold input, refused files).
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "mock3d/core/error.h"
+#include "mock3d/core/mesh.h"
+#include "mock3d/core/text_file.h"
+#include "mock3d/data/meshes.h"
+#include "mock3d/modeling/mesh_import.h"
+#include "support/test_support.h"
+
+namespace mock3d {
+namespace {
+
+void expect_vec_near(const glm::dvec3& a, const glm::dvec3& b, double tol, const std::string& what) {
+  EXPECT_NEAR(a.x, b.x, tol) << what;
+  EXPECT_NEAR(a.y, b.y, tol) << what;
+  EXPECT_NEAR(a.z, b.z, tol) << what;
+}
+
+TEST(Mesh, FitCentresAndScalesUniformlyIntoTheFrame) {
+  Mesh m = data::box({-3, 10, 2}, {1, 12, 2.5});  // 4 x 2 x 0.5, off-centre
+  for (const auto& frame : {BakeFrame{100, 100, 0.05}, BakeFrame{200, 100, 0.05}, BakeFrame{64, 128, 0.0}}) {
+    const MeshFit fit = fit_to_unit_cube(mesh_bounds(m), frame);
+    Mesh f = m;
+    apply_fit(f, fit);
+    const MeshBounds b = mesh_bounds(f);
+    const double s = std::max(frame.width, frame.height);
+    const glm::dvec3 extent(frame.width / s, frame.height / s, 1.0);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(b.min[a], frame.margin - 1e-12) << "axis " << a;
+      EXPECT_LE(b.max[a], extent[a] - frame.margin + 1e-12) << "axis " << a;
+      EXPECT_NEAR(b.centre()[a], 0.5 * extent[a], 1e-12) << "centred on axis " << a;
+    }
+    // Uniform: the aspect of the bounds is kept, and the tightest axis touches the margin.
+    EXPECT_NEAR(b.size().x / b.size().y, 2.0, 1e-12);
+    EXPECT_NEAR(b.size().x / b.size().z, 8.0, 1e-12);
+    const double room_x = extent.x - 2 * frame.margin, room_y = extent.y - 2 * frame.margin;
+    EXPECT_NEAR(fit.scale, std::min(room_x / 4.0, std::min(room_y / 2.0, (1 - 2 * frame.margin) / 0.5)), 1e-12);
+  }
+}
+
+TEST(Mesh, FitOfAFlatMeshUsesTheOtherAxesAndAPointIsRefused) {
+  Mesh quad;
+  quad.positions = {{0, 0, 5}, {2, 0, 5}, {2, 1, 5}, {0, 1, 5}};
+  quad.faces = {{0, 1, 2}, {0, 2, 3}};
+  const MeshFit fit = fit_to_unit_cube(mesh_bounds(quad), {10, 10, 0.0});
+  EXPECT_NEAR(fit.scale, 0.5, 1e-12);
+  EXPECT_NEAR(fit.apply({0, 0, 5}).z, 0.5, 1e-12);  // flat in z: at the middle of the cube
+  Mesh point;
+  point.positions = {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
+  point.faces = {{0, 1, 2}};
+  EXPECT_THROW(fit_to_unit_cube(mesh_bounds(point), {10, 10, 0.0}), Error);
+  EXPECT_THROW(fit_to_unit_cube(MeshBounds{}, {10, 10, 0.0}), Error);
+}
+
+TEST(Mesh, RotationsAreRightHandedAndZUpTurnsTheFileFrontTowardTheViewer) {
+  // About x, +y turns toward +z; about y, +z toward +x; about z, +x toward +y.
+  expect_vec_near(axis_rotation('x', 90) * glm::dvec3(0, 1, 0), {0, 0, 1}, 1e-12, "x");
+  expect_vec_near(axis_rotation('y', 90) * glm::dvec3(0, 0, 1), {1, 0, 0}, 1e-12, "y");
+  expect_vec_near(axis_rotation('z', 90) * glm::dvec3(1, 0, 0), {0, 1, 0}, 1e-12, "z");
+  // A Z-up file: its +Z becomes image-up, its -Y (the front in Blender) faces the viewer.
+  expect_vec_near(up_axis_to_y(UpAxis::Z) * glm::dvec3(0, 0, 1), {0, 1, 0}, 1e-12, "up");
+  expect_vec_near(up_axis_to_y(UpAxis::Z) * glm::dvec3(0, -1, 0), {0, 0, 1}, 1e-12, "front");
+  EXPECT_THROW(axis_rotation('w', 10), Error);
+}
+
+TEST(Mesh, TransformKeepsNormalsPerpendicularToTheSurface) {
+  Mesh m = data::box({0, 0, 0}, {1, 1, 1});
+  const glm::dmat3 shear(2, 0, 0, 0.5, 1, 0, 0, 0, 3);  // non-uniform: needs the inverse transpose
+  transform_mesh(m, shear, {1, 2, 3});
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const glm::dvec3 g = face_normal(m, f);
+    for (std::uint32_t i : m.faces[f]) EXPECT_NEAR(glm::dot(m.normals[i], g), 1.0, 1e-12) << "face " << f;
+  }
+}
+
+TEST(Mesh, DegenerateFacesAreRemovedAndCornerNormalsFollowTheWinding) {
+  Mesh m = data::box({0, 0, 0}, {1, 1, 1});
+  const std::size_t good = m.faces.size();
+  m.positions.push_back({0.5, 0.5, 0.5});
+  m.positions.push_back({NAN, 0, 0});
+  const auto c = std::uint32_t(m.positions.size() - 2), nan = c + 1;
+  m.faces.push_back({0, 0, 1});       // repeated index
+  m.faces.push_back({0, 1, 99});      // out of range
+  m.faces.push_back({0, nan, 1});     // non-finite vertex
+  m.faces.push_back({c, c, c});
+  m.positions.push_back({2, 0, 1});  // collinear with vertices 0 = (0, 0, 1) and 1 = (1, 0, 1): zero area
+  m.faces.push_back({0, 1, std::uint32_t(m.positions.size() - 1)});
+  EXPECT_EQ(remove_degenerate_faces(m), 5u);
+  EXPECT_EQ(m.faces.size(), good);
+
+  // Normals stored inverted on one face still come out agreeing with its winding.
+  for (std::uint32_t i : m.faces[0]) m.normals[i] = -m.normals[i];
+  const std::vector<glm::dvec3> n = oriented_corner_normals(m);
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) EXPECT_GT(glm::dot(n[3 * f + std::size_t(k)], face_normal(m, f)), 0.99) << "face " << f;
+}
+
+TEST(GeneratedMeshes, AreClosedOutwardAndTheIcosphereInradiusBoundsItsFaces) {
+  for (int level : {0, 2, 4}) {
+    const Mesh s = data::icosphere(2.0, level);
+    EXPECT_EQ(s.faces.size(), 20u << (2 * level));
+    const double rin = data::icosphere_inradius(2.0, level);
+    EXPECT_LT(rin, 2.0);
+    for (std::size_t f = 0; f < s.faces.size(); ++f) {
+      const glm::dvec3 centroid = (s.positions[s.faces[f][0]] + s.positions[s.faces[f][1]] + s.positions[s.faces[f][2]]) / 3.0;
+      ASSERT_GT(glm::dot(face_normal(s, f), centroid), 0.0) << "level " << level << " face " << f << " winds inward";
+      ASSERT_GE(glm::dot(face_normal(s, f), s.positions[s.faces[f][0]]), rin - 1e-12);
+    }
+  }
+  for (const std::string& name : data::example_mesh_names()) {
+    const Mesh m = data::example_mesh(name);
+    const glm::dvec3 c = mesh_bounds(m).centre();
+    double signed_volume = 0;  // divergence theorem: > 0 for outward winding
+    for (const auto& f : m.faces)
+      signed_volume += glm::dot(m.positions[f[0]] - c, glm::cross(m.positions[f[1]] - c, m.positions[f[2]] - c)) / 6.0;
+    EXPECT_GT(signed_volume, 0.0) << name;
+  }
+  EXPECT_THROW(data::example_mesh("teapot"), Error);
+}
+
+// --- import -------------------------------------------------------------------------------------
+
+std::string ply_of(const Mesh& m) {
+  std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.positions.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(m.faces.size()) +
+                  "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : m.positions) s += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  return s;
+}
+
+std::string stl_of(const Mesh& m) {
+  std::string s = "solid generated\n";
+  for (std::size_t i = 0; i < m.faces.size(); ++i) {
+    const glm::dvec3 n = face_normal(m, i);
+    s += "facet normal " + std::to_string(n.x) + " " + std::to_string(n.y) + " " + std::to_string(n.z) + "\nouter loop\n";
+    for (std::uint32_t k : m.faces[i])
+      s += "vertex " + std::to_string(m.positions[k].x) + " " + std::to_string(m.positions[k].y) + " " +
+           std::to_string(m.positions[k].z) + "\n";
+    s += "endloop\nendfacet\n";
+  }
+  return s + "endsolid generated\n";
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (unsigned(uint8_t(bytes[i])) << 16) | (unsigned(uint8_t(bytes[i + 1])) << 8) | uint8_t(bytes[i + 2]);
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = unsigned(uint8_t(bytes[i])) << 16;
+    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (unsigned(uint8_t(bytes[i])) << 16) | (unsigned(uint8_t(bytes[i + 1])) << 8);
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+// A glTF 2.0 file with its buffer embedded as a data URI (positions float, indices uint32).
+std::string gltf_of(const Mesh& m) {
+  std::string buf;
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  for (const auto& p : m.positions) {
+    const float xyz[3] = {float(p.x), float(p.y), float(p.z)};
+    buf.append(reinterpret_cast<const char*>(xyz), sizeof(xyz));
+    lo = glm::min(lo, glm::vec3(p));
+    hi = glm::max(hi, glm::vec3(p));
+  }
+  const std::size_t index_offset = buf.size();
+  for (const auto& f : m.faces) buf.append(reinterpret_cast<const char*>(f.data()), 12);
+  auto num = [](double x) { return std::to_string(x); };
+  return std::string("{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],") +
+         "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}]," +
+         "\"buffers\":[{\"byteLength\":" + std::to_string(buf.size()) + ",\"uri\":\"data:application/octet-stream;base64," +
+         base64(buf) + "\"}]," + "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(index_offset) +
+         "},{\"buffer\":0,\"byteOffset\":" + std::to_string(index_offset) + ",\"byteLength\":" +
+         std::to_string(buf.size() - index_offset) + "}]," + "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" +
+         std::to_string(m.positions.size()) + ",\"type\":\"VEC3\",\"min\":[" + num(lo.x) + "," + num(lo.y) + "," + num(lo.z) +
+         "],\"max\":[" + num(hi.x) + "," + num(hi.y) + "," + num(hi.z) + "]}," +
+         "{\"bufferView\":1,\"componentType\":5125,\"count\":" + std::to_string(m.faces.size() * 3) + ",\"type\":\"SCALAR\"}]}";
+}
+
+TEST(MeshImport, ObjPlyStlAndGltfOfOneMeshAgree) {
+  const std::string dir = test::temp_dir();
+  const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"box.obj", mesh_to_obj(box)}, {"box.ply", ply_of(box)}, {"box.stl", stl_of(box)}, {"box.gltf", gltf_of(box)}};
+  for (const auto& [name, text] : files) {
+    write_text_file(dir + "/" + name, text);
+    const modeling::ImportedMesh in = modeling::import_mesh(dir + "/" + name);
+    EXPECT_EQ(in.mesh.faces.size(), 12u) << name;
+    const MeshBounds b = mesh_bounds(in.mesh);
+    expect_vec_near(b.min, {-1, -0.5, 0}, 1e-5, name);
+    expect_vec_near(b.max, {2, 0.5, 0.25}, 1e-5, name);
+    // Where the file has no normals the generated ones keep the box's faces flat (crease angle).
+    const std::vector<glm::dvec3> n = oriented_corner_normals(in.mesh);
+    for (std::size_t f = 0; f < in.mesh.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k)
+        ASSERT_NEAR(glm::dot(n[3 * f + std::size_t(k)], face_normal(in.mesh, f)), 1.0, 1e-4) << name << " face " << f;
+  }
+}
+
+TEST(MeshImport, DegenerateAndNonManifoldInputIsTolerated) {
+  const std::string dir = test::temp_dir();
+  // Two triangles sharing an edge, a third "fin" on the same edge (non-manifold), an exact
+  // duplicate, a zero-area sliver, and a line element.
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0.5 0.5 1\nv 2 0 0\n"
+      "f 1 2 3\nf 2 4 3\nf 2 3 5\nf 1 2 3\nf 1 2 6\nl 1 4\n";
+  write_text_file(dir + "/bad.obj", obj);
+  const modeling::ImportedMesh in = modeling::import_mesh(dir + "/bad.obj");
+  EXPECT_EQ(in.mesh.faces.size(), 4u);  // the sliver dropped, the rest kept
+  EXPECT_GE(in.degenerate_removed, 1u);
+}
+
+TEST(MeshImport, MissingEmptyUnreadableAndFacelessFilesAreRefusedNamingTheFile) {
+  const std::string dir = test::temp_dir();
+  write_text_file(dir + "/empty.obj", "");
+  write_text_file(dir + "/garbage.glb", "this is not a binary glTF file at all");
+  write_text_file(dir + "/points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  write_text_file(dir + "/flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {{dir + "/missing.obj", "no such file"},
+                                                                  {dir + "/empty.obj", "empty"},
+                                                                  {dir + "/garbage.glb", "cannot read"},
+                                                                  {dir + "/points.obj", "no triangles"},
+                                                                  {dir + "/flat.obj", ""}};
+  for (const auto& [path, why] : cases) {
+    try {
+      modeling::import_mesh(path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind(path, 0), 0u) << msg;  // names the file first
+      EXPECT_NE(msg.find(why), std::string::npos) << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mock3d
