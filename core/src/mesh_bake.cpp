@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "mock3d/core/error.h"
-#include "mock3d/core/shape_map.h"
 
 namespace mock3d {
 
@@ -31,21 +30,29 @@ BakedMaps finish_bake(const BakeAccumulation& acc, const BakeOptions& options) {
   m.thickness = Image(w, h, 1);
   m.coverage = Image(w, h, 1);
   m.displacement = Image(w, h, 1);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const double count = double(nc.at(u, v, 3));
-      double n[3] = {0.0, 0.0, 1.0};
-      if (count > 0.0) {
-        const double sx = double(nc.at(u, v, 0)), sy = double(nc.at(u, v, 1)), sz = double(nc.at(u, v, 2));
-        const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
-        if (len > 1e-12) n[0] = sx / len, n[1] = sy / len, n[2] = sz / len;
-        m.coverage.at(u, v) = float(std::min(count / acc.samples, 1.0));
-        m.thickness.at(u, v) = float(std::clamp(options.thickness_scale * double(td.at(u, v, 0)) / count, 0.0, 1.0));
-        m.displacement.at(u, v) = float(std::clamp(double(td.at(u, v, 1)) / count, 0.0, 1.0));
-      }
-      for (int c = 0; c < 3; ++c) m.normal.at(u, v, c) = float(n[c]);
+  m.shape = Image(w, h, 4);
+  for (std::size_t p = 0; p < nc.pixel_count(); ++p) {
+    const float* sums = &nc.pixels[4 * p];
+    const float* td_p = &td.pixels[4 * p];
+    float* n = &m.normal.pixels[3 * p];
+    float* shape = &m.shape.pixels[4 * p];
+    const double count = double(sums[3]);
+    n[0] = 0.0f, n[1] = 0.0f, n[2] = 1.0f;
+    if (count > 0.0) {
+      const double sx = double(sums[0]), sy = double(sums[1]), sz = double(sums[2]);
+      const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
+      if (len > 1e-12) n[0] = float(sx / len), n[1] = float(sy / len), n[2] = float(sz / len);
+      m.coverage.pixels[p] = float(std::min(count / acc.samples, 1.0));
+      m.thickness.pixels[p] = float(std::clamp(options.thickness_scale * double(td_p[0]) / count, 0.0, 1.0));
+      m.displacement.pixels[p] = float(std::clamp(double(td_p[1]) / count, 0.0, 1.0));
     }
-  m.shape = encode_shape_map(m.normal, m.thickness, m.coverage);
+    // The encoding of encode_shape_map (mock3d/core/shape_map.h), written in the same pass.
+    const bool inside = m.coverage.pixels[p] > 0.0f;
+    shape[0] = inside ? 0.5f * (n[0] + 1.0f) : 0.5f;
+    shape[1] = inside ? 0.5f * (n[1] + 1.0f) : 0.5f;
+    shape[2] = inside ? m.thickness.pixels[p] : 0.0f;
+    shape[3] = m.coverage.pixels[p];
+  }
   return m;
 }
 
