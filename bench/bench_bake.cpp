@@ -4,6 +4,7 @@
 // DIR/performance.md (DIR from --out, default docs).
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,20 @@ struct Row {
   int size, K;
   double total_ms, draw_ms, readback_ms, finish_ms;
 };
+
+// The 1-minute load average (other work on the machine inflates every figure).
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string first;
+  in >> first;
+  return first.empty() ? "unknown" : first;
+}
+
+// Median time to allocate and first touch 64 MiB (one 2048^2 RGBA float image): on virtual
+// machines page faults can dominate the CPU side of a large bake (readback, finish).
+double first_touch_ms() {
+  return bench::median_ms([] { std::vector<float> v(std::size_t(2048) * 2048 * 4, 1.0f); }, 5);
+}
 
 Mesh benchmark_mesh() {
   Mesh m = data::torus(1.0, 0.42, 224, 224);  // 100352 triangles
@@ -56,6 +71,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) out = argv[++i];
   const Mesh mesh = benchmark_mesh();
+  const std::string load_before = load_average();
   auto context = render::create_headless_context();
   render::MeshBaker baker(*context);
 
@@ -75,6 +91,7 @@ int main(int argc, char** argv) {
   apply_fit(fitted, fit_to_unit_cube(mesh_bounds(mesh), {512, 512, 0.05}));
   const double cpu_ms = bench::median_ms([&] { modeling::raycast_bake(fitted, o); }, 3);
   std::fprintf(stderr, "CPU reference 512^2: %.1f ms\n", cpu_ms);
+  const double touch_ms = first_touch_ms();
 
   std::string body =
       "### Mesh bake (`mock3d bake`)\n\n"
@@ -86,7 +103,10 @@ int main(int argc, char** argv) {
       "\n" +
       bench::fmt("CPU reference ray caster (`modeling::raycast_bake`, one thread, double), same mesh at 512 x 512, K = 1: "
                  "%.0f ms.\n\n", cpu_ms) +
-      "Device: " + context->description() + ".  \nMachine: " + bench::machine_description() + ".\n";
+      bench::fmt("Allocating and first touching 64 MiB (one 2048 x 2048 RGBA float image) takes %.0f ms here: at 2048 x 2048 "
+                 "the readback (128 MiB) and the finish (160 MiB of maps) are mostly that, not arithmetic.\n\n", touch_ms) +
+      "Device: " + context->description() + ".  \nMachine: " + bench::machine_description() + "; load average " +
+      load_before + " before and " + load_average() + " after the runs (identical runs on llvmpipe vary up to 2x).\n";
   bench::write_section(out + "/performance.md", "bake", body);
   std::printf("%s/performance.md\n", out.c_str());
   return 0;

@@ -143,9 +143,15 @@ void Framebuffer::bind() const {
 Image read_texture(const Texture& texture, int channels, Encoding encoding) {
   Framebuffer f = Framebuffer::with({&texture});
   f.bind();
-  std::vector<float> rgba(std::size_t(texture.width()) * std::size_t(texture.height()) * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
+  if (channels == 4) {  // straight into the image: no second buffer, no copy
+    Image out(texture.width(), texture.height(), 4, 0.0f, encoding);
+    glReadPixels(0, 0, texture.width(), texture.height(), GL_RGBA, GL_FLOAT, out.pixels.data());
+    check_gl("reading back a render target");
+    return out;
+  }
+  std::vector<float> rgba(std::size_t(texture.width()) * std::size_t(texture.height()) * 4);
   glReadPixels(0, 0, texture.width(), texture.height(), GL_RGBA, GL_FLOAT, rgba.data());
   check_gl("reading back a render target");
   Image out(texture.width(), texture.height(), channels, 0.0f, encoding);

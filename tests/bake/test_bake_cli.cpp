@@ -106,14 +106,17 @@ TEST(BakeCli, RotateUpAxisAndSeveralMeshesFollowTheDocumentedConventions) {
   // Two meshes: one layer each, fitted together, back to front.
   write_text_file(dir + "/box.obj", mesh_to_obj(data::example_mesh("box")));
   write_text_file(dir + "/front.obj", "v -0.2 -0.2 2\nv 0.2 -0.2 2\nv 0 0.2 2\nf 1 2 3\n");
-  const auto r = test::run_cli("bake '" + dir + "/front.obj' '" + dir + "/box.obj' -o '" + dir + "/two.png' --size 32");
+  // Written as float EXR this time (-o .exr), data maps without quantisation.
+  const auto r = test::run_cli("bake '" + dir + "/front.obj' '" + dir + "/box.obj' -o '" + dir + "/two.exr' --size 32");
   ASSERT_EQ(r.status, 0) << r.err;
   const Scene scene = load_scene(dir + "/two-scene.json");
   ASSERT_EQ(scene.layers.size(), 2u);
-  EXPECT_EQ(scene.layers[0].shape, "two-2.png");  // the box is behind the triangle at z = 2
-  EXPECT_EQ(scene.layers[1].shape, "two-1.png");
-  EXPECT_EQ(scene.layers[1].displacement, "two-1-displacement.png");
-  const Image tri = read_data(dir + "/two-1-displacement.png"), box = read_data(dir + "/two-2-displacement.png");
+  EXPECT_EQ(scene.layers[0].shape, "two-2.exr");  // the box is behind the triangle at z = 2
+  EXPECT_EQ(scene.layers[1].shape, "two-1.exr");
+  EXPECT_EQ(scene.layers[1].displacement, "two-1-displacement.exr");
+  EXPECT_TRUE(probe_image(dir + "/two-1.exr").is_float);
+  EXPECT_EQ(probe_image(dir + "/two-1.exr").bits, 32);
+  const Image tri = read_data(dir + "/two-1-displacement.exr"), box = read_data(dir + "/two-2-displacement.exr");
   EXPECT_GT(tri.at(16, 16), box.at(16, 16));  // one fit: the triangle stays in front
   EXPECT_EQ(load_scene_assets(scene).layers.size(), 2u);  // loadable as the renderer loads it
 }

@@ -106,6 +106,8 @@ void SlabOverBaseBakesItsOwnThicknessAndFarthestTheStack(Baker baker) {
   const BakedMaps first = test::bake_with(baker, mesh, o);
   o.thickness = ThicknessMode::Farthest;
   const BakedMaps farthest = test::bake_with(baker, mesh, o);
+  o.thickness_scale = 4.0;
+  const BakedMaps scaled = test::bake_with(baker, mesh, o);  // farthest, times 4, clamped to 1
   const glm::dvec2 slab_centre(0.5, 0.5);
   const glm::dvec2 base_only = slab_centre + glm::dvec2(0.75, -0.75) * fit.scale;  // mesh (0.75, -0.75): base alone
   for (const auto& [where, expect_first, expect_farthest] :
@@ -113,6 +115,7 @@ void SlabOverBaseBakesItsOwnThicknessAndFarthestTheStack(Baker baker) {
     const int u = int(where.x * 64), v = int((1 - where.y) * 64);
     EXPECT_NEAR(first.thickness.at(u, v), expect_first * fit.scale, 1e-5) << "first layer at (" << u << ", " << v << ")";
     EXPECT_NEAR(farthest.thickness.at(u, v), expect_farthest * fit.scale, 1e-5) << "farthest at (" << u << ", " << v << ")";
+    EXPECT_NEAR(scaled.thickness.at(u, v), std::min(4 * expect_farthest * fit.scale, 1.0), 4e-5) << "scaled at (" << u << ", " << v << ")";
   }
   // Everywhere over the slab, first-layer thickness is the slab's.
   int slab_pixels = 0;
