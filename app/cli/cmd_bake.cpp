@@ -120,12 +120,7 @@ void render_scene(render::GLContext& context, const std::string& scene_path, con
   write_image(output, renderer.render());
 }
 
-void run_bake(const BakeArgs& a) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  if (a.output.empty()) fail("-o", "give the shape map to write, e.g. -o shape.png");
-  if (a.meshes.size() > 1 && !a.displacement.empty())
-    fail("--displacement", "with several meshes each layer's displacement map is named after its shape map");
+BakeOptions bake_options(const BakeArgs& a) {
   BakeOptions opt;
   parse_bake_size(a.size, opt.width, opt.height);
   opt.supersample = a.supersample;
@@ -133,10 +128,13 @@ void run_bake(const BakeArgs& a) {
   if (a.thickness != "first" && a.thickness != "farthest") fail("--thickness", "\"" + a.thickness + "\" is not first or farthest");
   opt.thickness = a.thickness == "first" ? ThicknessMode::FirstLayer : ThicknessMode::Farthest;
   check_bake_options(opt);
+  return opt;
+}
+
+/// Imports and orients every mesh and fits them all with one fit, so they keep their places.
+std::vector<Mesh> load_meshes(const BakeArgs& a, const BakeOptions& opt, MeshFit& fit) {
   if (a.up != "y" && a.up != "z") fail("--up", "\"" + a.up + "\" is not y or z");
   const glm::dmat3 orient = parse_rotation(a.rotate) * up_axis_to_y(a.up == "z" ? UpAxis::Z : UpAxis::Y);
-
-  // Import and orient every mesh; one fit for all, so their relative placement survives.
   modeling::MeshImportOptions import;
   import.crease_degrees = a.crease;
   std::vector<Mesh> meshes;
@@ -147,37 +145,51 @@ void run_bake(const BakeArgs& a) {
       std::fprintf(stderr, "mock3d: note: %s: %zu degenerate face(s) skipped\n", path.c_str(), in.degenerate_removed);
     transform_mesh(in.mesh, orient, glm::dvec3(0.0));
     const MeshBounds b = mesh_bounds(in.mesh);
-    if (!all.valid) all = b;
-    all.min = glm::min(all.min, b.min);
-    all.max = glm::max(all.max, b.max);
+    all.min = all.valid ? glm::min(all.min, b.min) : b.min;
+    all.max = all.valid ? glm::max(all.max, b.max) : b.max;
+    all.valid = true;
     meshes.push_back(std::move(in.mesh));
   }
-  const MeshFit fit = fit_to_unit_cube(all, {opt.width, opt.height, a.margin});
+  fit = fit_to_unit_cube(all, {opt.width, opt.height, a.margin});
+  for (Mesh& m : meshes) apply_fit(m, fit);
+  return meshes;
+}
+
+/// Bakes mesh `i` of the command line (already fitted) and writes its two maps; returns what the scene needs of them.
+LayerOutput bake_layer(render::MeshBaker& baker, const Mesh& mesh, const BakeOptions& opt, const BakeArgs& a, std::size_t i) {
+  const std::string ext = fs::path(a.output).extension().string();
+  LayerOutput o;
+  o.mesh = a.meshes[i];
+  o.shape = a.meshes.size() == 1 ? a.output : sibling(a.output, std::to_string(i + 1), ext);
+  o.displacement = !a.displacement.empty() ? a.displacement : sibling(o.shape, "displacement", ext);
+  o.front_z = mesh_bounds(mesh).max.z;
+  const BakedMaps maps = baker.bake(mesh, opt);
+  write_data_map(o.shape, maps.shape);
+  write_data_map(o.displacement, maps.displacement);
+  std::printf("%s\n%s\n", o.shape.c_str(), o.displacement.c_str());
+  const render::BakeStats& st = baker.stats();
+  if (a.stats)
+    std::fprintf(stderr, "%s: %zu triangles, %dx%d, %d sample(s)/pixel: bake %.1f ms (passes %.1f, readback %.1f, finish %.1f)\n",
+                 o.mesh.c_str(), st.triangles, opt.width, opt.height, st.samples, st.total_ms, st.draw_ms, st.readback_ms,
+                 st.finish_ms);
+  return o;
+}
+
+void run_bake(const BakeArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (a.output.empty()) fail("-o", "give the shape map to write, e.g. -o shape.png");
+  if (a.meshes.size() > 1 && !a.displacement.empty())
+    fail("--displacement", "with several meshes each layer's displacement map is named after its shape map");
+  const BakeOptions opt = bake_options(a);
+  MeshFit fit;
+  const std::vector<Mesh> meshes = load_meshes(a, opt, fit);
   const auto t_imported = Clock::now();
 
   auto context = render::create_headless_context();
   render::MeshBaker baker(*context);
-  const std::string ext = fs::path(a.output).extension().string();
   std::vector<LayerOutput> outputs;
-  double bake_ms = 0.0;
-  for (std::size_t i = 0; i < meshes.size(); ++i) {
-    apply_fit(meshes[i], fit);
-    LayerOutput o;
-    o.mesh = a.meshes[i];
-    o.shape = meshes.size() == 1 ? a.output : sibling(a.output, std::to_string(i + 1), ext);
-    o.displacement = !a.displacement.empty() ? a.displacement : sibling(o.shape, "displacement", ext);
-    o.front_z = mesh_bounds(meshes[i]).max.z;
-    const BakedMaps maps = baker.bake(meshes[i], opt);
-    bake_ms += baker.stats().total_ms;
-    write_data_map(o.shape, maps.shape);
-    write_data_map(o.displacement, maps.displacement);
-    std::printf("%s\n%s\n", o.shape.c_str(), o.displacement.c_str());
-    if (a.stats)
-      std::fprintf(stderr, "%s: %zu triangles, %dx%d, %d sample(s)/pixel: bake %.1f ms (draw %.1f, readback %.1f, finish %.1f)\n",
-                   o.mesh.c_str(), baker.stats().triangles, opt.width, opt.height, baker.stats().samples,
-                   baker.stats().total_ms, baker.stats().draw_ms, baker.stats().readback_ms, baker.stats().finish_ms);
-    outputs.push_back(o);
-  }
+  for (std::size_t i = 0; i < meshes.size(); ++i) outputs.push_back(bake_layer(baker, meshes[i], opt, a, i));
   const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
   save_scene(baked_scene(outputs, scene_path), scene_path);
   std::printf("%s\n", scene_path.c_str());
@@ -189,7 +201,7 @@ void run_bake(const BakeArgs& a) {
     auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
     std::fprintf(stderr, "device: %s\nfit: scale %.6g, offset (%.4g, %.4g, %.4g)\n", context->description().c_str(), fit.scale,
                  fit.offset.x, fit.offset.y, fit.offset.z);
-    std::fprintf(stderr, "import %.1f ms, bake %.1f ms, whole command %.1f ms\n", ms(t_imported - t0), bake_ms, ms(Clock::now() - t0));
+    std::fprintf(stderr, "import %.1f ms, whole command %.1f ms\n", ms(t_imported - t0), ms(Clock::now() - t0));
   }
 }
 

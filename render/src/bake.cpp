@@ -186,6 +186,7 @@ const BakeStats& MeshBaker::stats() const { return impl_->stats; }
 BakeAccumulation MeshBaker::accumulate(const Mesh& fitted, const BakeOptions& o) {
   check_bake_options(o);
   Impl& m = *impl_;
+  m.context.make_current();
   m.stats = {};
   const auto t0 = Clock::now();
   const MeshBuffer mesh(fitted);
