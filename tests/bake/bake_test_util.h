@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the mesh bake tests: both bakers behind one call, fitting, and analytic checks.
+// Shared code of the mesh bake tests: both bakers behind one call, fitting, and analytic checks.
 #include <cmath>
 #include <string>
 
