@@ -107,6 +107,15 @@ Scene baked_scene(std::vector<LayerOutput> layers, const std::string& scene_path
     l.displacement = relative_to(o.displacement, dir);
     l.displacement_mode = DisplacementMode::Absolute;
     l.controls.images = {ColourSource{"", {0.12, 0.11, 0.17, 1.0}}, ColourSource{"", {0.95, 0.83, 0.66, 1.0}}};
+    // Shadows from the baked front depth, unquantised, as the height source (not the normals):
+    // Z in [-1, 1] spans the unit cube's depth, so s1 = 0.5 gives heights in scene units, and the
+    // baked thickness is already in scene units (s2 = 1).
+    l.shadow.enabled = true;
+    l.shadow.normal_scale = 0.0;
+    l.shadow.displacement_scale = 0.5;
+    l.shadow.thickness_scale = 1.0;
+    l.shadow.quantum = 0.0;
+    l.ao.enabled = true;
     s.layers.push_back(l);
   }
   return s;
