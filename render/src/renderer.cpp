@@ -99,6 +99,7 @@ struct Renderer::Impl {
   std::vector<LayerGpu> layers;
   Texture background, environment;
   bool environment_mipped = false;
+  double pending_env_mips_ms = -1;  ///< mips built at upload, reported with the next render
   int scene_w = 0, scene_h = 0;
   bool has_scene = false;
 
@@ -401,7 +402,12 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     m.layers.push_back(std::move(g));
   }
   m.background = Texture::from_image(prepare_colour(assets.background, scene.blend), true);
+  const auto t_env = Clock::now();
   m.environment = Texture::from_image(prepare_colour(assets.environment, scene.blend), m.plan.environment_mips);
+  if (m.plan.environment_mips) {
+    glFinish();
+    m.pending_env_mips_ms = ms_since(t_env);
+  }
   m.environment_mipped = m.plan.environment_mips;
   glBindTexture(GL_TEXTURE_2D, m.environment.id());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -452,6 +458,10 @@ Image Renderer::render(const RenderOptions& options) {
   if (!m.has_scene) fail("render", "no scene set");
   const auto t_start = Clock::now();
   m.stats.passes.clear();
+  if (m.pending_env_mips_ms >= 0) {  // built at upload: reported once, with the first render
+    m.stats.passes.push_back({"environment_mips", 1, m.pending_env_mips_ms, 0});
+    m.pending_env_mips_ms = -1;
+  }
   const int w = options.width > 0 ? options.width : m.scene_w;
   const int h = options.height > 0 ? options.height : m.scene_h;
   m.ensure_targets(w, h);
