@@ -26,9 +26,31 @@ std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) fail(path, "no such file");
   if (fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
-  auto in = OIIO::ImageInput::open(path);
+  // Deliver alpha as the file stores it: without this hint OpenImageIO premultiplies the colour
+  // of unassociated-alpha files (PNG, TIFF, TGA) by alpha on read.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) fail(path, "cannot read image: " + one_line(OIIO::geterror()));
   return in;
+}
+
+// True when the file holds alpha-premultiplied (associated) colour, as OpenEXR always does.
+bool stores_associated_alpha(const OIIO::ImageInput& in) {
+  const OIIO::ImageSpec& spec = in.spec();
+  return spec.alpha_channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
+}
+
+// Straight <-> premultiplied alpha for the colour channels of an image with alpha last (2 or 4
+// channels). Dividing leaves pixels with alpha 0 unchanged.
+void multiply_alpha(Image& image, bool divide) {
+  if (image.channels != 2 && image.channels != 4) return;
+  const int alpha = image.channels - 1;
+  for (std::size_t p = 0; p < image.pixel_count(); ++p) {
+    float* px = &image.pixels[p * std::size_t(image.channels)];
+    if (divide && !(px[alpha] > 0.0f)) continue;
+    for (int c = 0; c < alpha; ++c) px[c] = divide ? px[c] / px[alpha] : px[c] * px[alpha];
+  }
 }
 
 ImageHeader header_of(const OIIO::ImageInput& in) {
@@ -83,7 +105,10 @@ Image read_image(const std::string& path, const ReadOptions& options) {
     const std::string why = one_line(in->geterror());
     fail(path, "cannot read pixels (truncated or corrupt file?): " + why);
   }
+  const bool associated = stores_associated_alpha(*in);
   in->close();
+  // In memory alpha is straight (docs/conventions.md); data maps stay exactly as stored.
+  if (associated && options.role == ImageRole::Colour) multiply_alpha(image, true);
 
   if (options.role == ImageRole::Data) {
     image.encoding = Encoding::Data;
@@ -125,7 +150,10 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
   const bool integer = type == OIIO::TypeDesc::UINT8 || type == OIIO::TypeDesc::UINT16;
 
   OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
-  if (image.channels == 4 || image.channels == 2) spec.alpha_channel = image.channels - 1;
+  if (image.channels == 4 || image.channels == 2) {
+    spec.alpha_channel = image.channels - 1;
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // store straight alpha, do not divide by it
+  }
   if (image.encoding == Encoding::Data) {
     spec.erase_attribute("oiio:ColorSpace");  // data maps carry no colour chunk (no gAMA/sRGB)
   } else {
@@ -133,7 +161,10 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
   }
   if (fmt == "png") spec.attribute("png:compressionLevel", 6);
 
-  std::vector<float> samples(image.pixels);
+  Image samples_image = image;
+  // OpenEXR always stores premultiplied colour (and ignores oiio:UnassociatedAlpha).
+  if (is_exr && image.encoding != Encoding::Data) multiply_alpha(samples_image, false);
+  std::vector<float>& samples = samples_image.pixels;
   for (float& x : samples) {
     if (!std::isfinite(x)) x = 0.0f;
     if (integer) x = std::clamp(x, 0.0f, 1.0f);

@@ -7,6 +7,7 @@
 //  - `encoding` says what the numbers mean: Data (shape, thickness, displacement maps, never
 //    colour-managed), SRGB (colour as stored by paint programs, the default for colour inputs)
 //    or Linear (colour in linear light). Conversions are explicit (see colour.h).
+//  - a 4th (or, with 2 channels, 2nd) channel is alpha, straight (not premultiplied).
 // Views for OpenCV and Eigen that share the pixels live in image_cv.h and image_eigen.h.
 #include <cstddef>
 #include <vector>

@@ -7,6 +7,10 @@
 //  - Integer files are normalised to [0, 1]; float files (EXR, float TIFF) are read as stored.
 //  - ImageRole::Colour images come back Encoding::SRGB (or Linear for float files and files that
 //    say so); ImageRole::Data images come back Encoding::Data, never colour-managed.
+//  - Alpha is straight (unassociated) in memory, as PNG and PSD store it. Colour read from a file
+//    that stores premultiplied colour (OpenEXR, TIFF with associated alpha) is divided by alpha;
+//    colour written to OpenEXR is multiplied by it (PNG and TIFF are written straight). Data maps
+//    are read and written exactly as stored.
 //  - Writes go to a temporary file beside the target and are renamed over it only when complete,
 //    so a failed write never destroys an existing file.
 // Every failure is a mock3d::Error naming the file.
