@@ -28,6 +28,13 @@ Image to_rgba(const Image& in) {
   return out;
 }
 
+// The scene-file key of control image k: "dark" / "light" for one axis of two images (the form
+// scene_to_json writes), else "controls.images[k]".
+std::string control_key(const Controls& controls, std::size_t k) {
+  if (controls.axes == 1 && controls.images.size() == 2) return k == 0 ? "dark" : "light";
+  return "controls.images[" + std::to_string(k) + "]";
+}
+
 // Colour images: RGBA, non-finite samples -> 0 (documented in docs/conventions.md).
 Image load_colour(const Scene& scene, const ColourSource& src, const std::string& key) {
   if (!src.is_image()) return constant_image(src.constant);
@@ -103,7 +110,7 @@ SceneAssets load_scene_assets(const Scene& scene) {
       }
     }
     for (std::size_t k = 0; k < layer.controls.images.size(); ++k) {
-      const std::string ckey = key + ".controls[" + std::to_string(k) + "]";
+      const std::string ckey = key + "." + control_key(layer.controls, k);
       Image c = load_colour(scene, layer.controls.images[k], ckey);
       if (!layer.controls.images[k].is_image()) {
         Image full(w, h, 4, 0.0f, c.encoding);
