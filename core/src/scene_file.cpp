@@ -29,9 +29,8 @@ glm::dvec4 parse_hex(const std::string& s, const ObjectReader& r, const std::str
 }
 
 // A colour source: "file.png", "#rrggbb", [r, g, b] or [r, g, b, a] (sRGB-encoded, in [0, 1]).
-ColourSource parse_colour(ObjectReader& r, const std::string& key, const ColourSource& fallback) {
-  const json* j = r.raw(key);
-  if (!j) return fallback;
+// Errors name `key` inside r's object (a key or an array element such as "images[2]").
+ColourSource colour_value(const json* j, const ObjectReader& r, const std::string& key) {
   ColourSource c;
   if (j->is_string()) {
     const std::string s = j->get<std::string>();
@@ -50,6 +49,11 @@ ColourSource parse_colour(ObjectReader& r, const std::string& key, const ColourS
     return c;
   }
   r.error(key, "must be an image path, a \"#rrggbb\" colour or an array of 3 or 4 numbers in [0, 1]");
+}
+
+ColourSource parse_colour(ObjectReader& r, const std::string& key, const ColourSource& fallback) {
+  const json* j = r.raw(key);
+  return j ? colour_value(j, r, key) : fallback;
 }
 
 Light parse_light(const json& j, const std::string& file, const std::string& path) {
@@ -208,12 +212,8 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
     l.controls.axes = o.integer("axes", 1, 1, 4);
     const json* imgs = o.raw("images");
     if (!imgs || !imgs->is_array()) o.error("images", "must be an array of K^axes colour sources (K >= 2)");
-    json wrapper = json::object();
-    for (std::size_t i = 0; i < imgs->size(); ++i) {
-      wrapper["x"] = (*imgs)[i];
-      ObjectReader e(wrapper, file, o.where("images[" + std::to_string(i) + "]"));
-      l.controls.images.push_back(parse_colour(e, "x", {}));
-    }
+    for (std::size_t i = 0; i < imgs->size(); ++i)
+      l.controls.images.push_back(colour_value(&(*imgs)[i], o, "images[" + std::to_string(i) + "]"));
     if (l.controls.per_axis() < 2)
       o.error("images", std::to_string(imgs->size()) + " images do not make K^" + std::to_string(l.controls.axes) +
                             " with K >= 2 (one axis: 2, 3, 4... images; two axes: 4, 9, 16...)");
