@@ -29,7 +29,7 @@ function(mock3d_add_tests name folder)
                        PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-mock3d_add_tests(core core LIBS mock3d::data)
+mock3d_add_tests(core core LIBS mock3d::data OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 mock3d_add_tests(render render LIBS mock3d::render mock3d::data)
 mock3d_add_tests(modeling modeling LIBS mock3d::modeling mock3d::data)
 mock3d_add_tests(capture capture LIBS mock3d::capture)
