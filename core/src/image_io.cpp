@@ -35,10 +35,13 @@ std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
   return in;
 }
 
-// True when the file holds alpha-premultiplied (associated) colour, as OpenEXR always does.
-bool stores_associated_alpha(const OIIO::ImageInput& in) {
+// True when the pixels delivered hold alpha-premultiplied (associated) colour, as OpenEXR always
+// does. PSD's merged image comes back straight with the hint, but OpenImageIO 2.4 tags only the
+// last subimage's spec as such, so PSD is named here.
+bool stores_associated_alpha(OIIO::ImageInput& in) {
   const OIIO::ImageSpec& spec = in.spec();
-  return spec.alpha_channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
+  if (spec.alpha_channel < 0 || std::string(in.format_name()) == "psd") return false;
+  return spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
 }
 
 // Straight <-> premultiplied alpha for the colour channels of an image with alpha last (2 or 4
