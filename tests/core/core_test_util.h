@@ -105,25 +105,62 @@ inline std::vector<std::string> png_chunk_types(const std::vector<std::uint8_t>&
   return types;
 }
 
-/// A minimal 8-bit PSD (Photoshop) file of `image` (3 channels RGB or 4 with alpha, samples in
-/// [0, 1]): header, empty colour-mode, resource and layer sections, then the merged image as raw
-/// (uncompressed) planar channels. Adobe's "Photoshop File Formats Specification", version 1.
+inline std::uint8_t to_u8(float x) { return std::uint8_t(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); }
+
+/// A minimal 8-bit RGB PSD (Photoshop) file of `image` (3 channels, or 4 with straight alpha;
+/// samples in [0, 1]), after Adobe's "Photoshop File Formats Specification", raw (uncompressed)
+/// channels throughout. With 3 channels: header, empty sections, the merged image. With 4: one
+/// full-canvas layer holding the image, and a merged image that is, as Photoshop writes it,
+/// matted against white with its alpha as a 4th channel (layer count -1 says so).
 inline std::vector<std::uint8_t> minimal_psd(const Image& image) {
+  const int w = image.width, h = image.height;
+  const bool alpha = image.channels == 4;
   std::vector<std::uint8_t> b = {'8', 'B', 'P', 'S'};
   put_be(b, 1, 2);  // version
   put_be(b, 0, 6);  // reserved
   put_be(b, std::uint64_t(image.channels), 2);
-  put_be(b, std::uint64_t(image.height), 4);
-  put_be(b, std::uint64_t(image.width), 4);
+  put_be(b, std::uint64_t(h), 4);
+  put_be(b, std::uint64_t(w), 4);
   put_be(b, 8, 2);  // bits per channel
   put_be(b, 3, 2);  // colour mode: RGB
   put_be(b, 0, 4);  // colour mode data length
   put_be(b, 0, 4);  // image resources length
-  put_be(b, 0, 4);  // layer and mask information length
+  if (!alpha) {
+    put_be(b, 0, 4);  // layer and mask information length
+  } else {
+    const std::uint64_t plane = std::uint64_t(w) * std::uint64_t(h);
+    std::vector<std::uint8_t> info;  // layer info, after its length
+    put_be(info, 0xFFFF, 2);         // layer count -1: the merged image's 4th channel is its alpha
+    for (int edge : {0, 0, h, w}) put_be(info, std::uint64_t(edge), 4);  // top, left, bottom, right
+    put_be(info, 4, 2);
+    for (int id : {0xFFFF, 0, 1, 2}) {  // transparency (-1), R, G, B
+      put_be(info, std::uint64_t(id), 2);
+      put_be(info, 2 + plane, 4);
+    }
+    info.insert(info.end(), {'8', 'B', 'I', 'M', 'n', 'o', 'r', 'm', 255, 0, 0, 0});
+    put_be(info, 12, 4);  // extra data: no mask, no blending ranges, empty name padded to 4
+    put_be(info, 0, 4);
+    put_be(info, 0, 4);
+    put_be(info, 0, 4);
+    for (int c : {3, 0, 1, 2}) {
+      put_be(info, 0, 2);  // raw
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) info.push_back(to_u8(image.at(u, v, c)));
+    }
+    if (info.size() % 2) info.push_back(0);
+    put_be(b, 4 + info.size() + 4, 4);  // layer and mask information length
+    put_be(b, info.size(), 4);
+    b.insert(b.end(), info.begin(), info.end());
+    put_be(b, 0, 4);  // global layer mask info length
+  }
   put_be(b, 0, 2);  // image data: raw
   for (int c = 0; c < image.channels; ++c)
-    for (int v = 0; v < image.height; ++v)
-      for (int u = 0; u < image.width; ++u) b.push_back(std::uint8_t(std::lround(image.at(u, v, c) * 255.0f)));
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const float a = alpha ? image.at(u, v, 3) : 1.0f;
+        const float x = image.at(u, v, c);
+        b.push_back(to_u8(c == 3 ? x : a * x + (1.0f - a)));  // matted against white
+      }
   return b;
 }
 

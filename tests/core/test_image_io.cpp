@@ -153,6 +153,22 @@ TEST(ImageIo, ReadsTheMergedImageOfAMinimalPsd) {
   expect_close(back, im, 0.5 / 255 + 1e-6);
 }
 
+TEST(ImageIo, ReadsTheStraightMergedImageOfAPsdWithTransparency) {
+  Image im = pattern(6, 4, 4, Encoding::SRGB);
+  for (std::size_t p = 0; p < im.pixel_count(); ++p) im.pixels[p * 4 + 3] = 0.25f + 0.75f * float(p % 4) / 3.0f;
+  const std::string path = test::temp_dir() + "/layered.psd";
+  test::write_bytes(path, test::minimal_psd(im));
+  const Image back = read_image(path);
+  ASSERT_EQ(back.channels, 4);
+  for (int v = 0; v < im.height; ++v)
+    for (int u = 0; u < im.width; ++u) {
+      const float a = im.at(u, v, 3);
+      ASSERT_NEAR(back.at(u, v, 3), a, 0.5 / 255 + 1e-6) << "pixel (" << u << ", " << v << ")";
+      for (int c = 0; c < 3; ++c)  // un-matting divides the 8-bit rounding by alpha
+        ASSERT_NEAR(back.at(u, v, c), im.at(u, v, c), 1.5 / 255 / double(a)) << "pixel (" << u << ", " << v << ") channel " << c;
+    }
+}
+
 // Colour above alpha is where premultiplication shows: straight 0.8 at alpha 0.25 would be
 // clamped (divided on write) or scaled to 0.2 (multiplied on read).
 Image straight_rgba(Encoding encoding) {
