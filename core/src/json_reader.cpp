@@ -54,6 +54,13 @@ bool ObjectReader::has(const std::string& key) {
   return object_.contains(key);
 }
 
+void ObjectReader::require(const std::string& key, const std::string& what) {
+  if (has(key)) return;
+  for (auto it = object_.begin(); it != object_.end(); ++it)
+    if (edit_distance(it.key(), key) < 3) error(it.key(), "unknown key (did you mean \"" + key + "\"?)");
+  error(key, what);
+}
+
 const json* ObjectReader::raw(const std::string& key) {
   known_.insert(key);
   auto it = object_.find(key);

@@ -22,6 +22,10 @@ class ObjectReader {
   ObjectReader(const json& object, std::string file, std::string path);
 
   bool has(const std::string& key);
+  /// Marks `key` known; when it is absent, fails — naming a present key that looks like a
+  /// misspelling of it ("shpe: unknown key (did you mean \"shape\"?)") if there is one, else
+  /// with "<key>: <what>".
+  void require(const std::string& key, const std::string& what);
   const json* raw(const std::string& key);  ///< marks the key known; null when absent
 
   double number(const std::string& key, double fallback, double lo, double hi);

@@ -184,7 +184,7 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
   ObjectReader r(j, file, path);
   Layer l;
   l.name = r.string("name", "");
-  if (!r.has("shape")) r.error("shape", "missing: every layer needs a shape map");
+  r.require("shape", "missing: every layer needs a shape map");
   l.shape = r.string("shape", "");
   if (l.shape.empty()) r.error("shape", "empty path");
 
@@ -260,7 +260,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   s.source_path = source;
   s.base_dir = base_dir;
 
-  if (!r.has("format")) r.error("format", std::string("missing; a scene file starts with \"format\": \"") + kSceneFormat + "\"");
+  r.require("format", std::string("missing; a scene file starts with \"format\": \"") + kSceneFormat + "\"");
   const std::string format = r.string("format", "");
   if (format != kSceneFormat)
     r.error("format", "\"" + format + "\" is not supported; this version reads \"" + kSceneFormat + "\"");
@@ -285,6 +285,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     for (std::size_t i = 0; i < many->size(); ++i) s.lights.push_back(parse_light((*many)[i], source, "lights[" + std::to_string(i) + "]"));
   }
 
+  r.require("layers", "missing: a scene needs a non-empty array of layers");
   const json* layers = r.raw("layers");
   if (!layers || !layers->is_array() || layers->empty()) r.error("layers", "must be a non-empty array of layers");
   for (std::size_t i = 0; i < layers->size(); ++i) s.layers.push_back(parse_layer((*layers)[i], source, "layers[" + std::to_string(i) + "]"));
