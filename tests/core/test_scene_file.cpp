@@ -228,6 +228,10 @@ TEST(SceneFile, UnknownKeysNameFileKeyPathAndASuggestion) {
       {with(R"(, "remap": {"widht": 0.5})"), "layers[0].remap.widht", "width"},
       {with(R"(, "shape_options": {"flipx": true})"), "layers[0].shape_options.flipx", "flip_x"},
       {with(R"(, "controls": {"axis": 1, "images": ["a.png", "b.png"]})"), "layers[0].controls.axis", "axes"},
+      // A misspelt required key is named as such, not reported as missing.
+      {R"({"format": "mock3d-scene/1", "layers": [{"shpe": "s.png", "dark": "#000000"}]})", "layers[0].shpe", "shape"},
+      {R"({"formt": "mock3d-scene/1", "layers": [{"shape": "s.png"}]})", "formt", "format"},
+      {R"({"format": "mock3d-scene/1", "layer": [{"shape": "s.png"}]})", "layer", "layers"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.json);
