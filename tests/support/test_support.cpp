@@ -20,7 +20,11 @@ std::string temp_dir() {
   for (char& c : name)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.') c = '_';
   const fs::path dir = fs::path(MOCK3D_BINARY_DIR) / "test-tmp" / (name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  static std::string current;  // emptied on the first call of each test only, so files survive later calls
+  if (current != dir.string()) {
+    fs::remove_all(dir);
+    current = dir.string();
+  }
   fs::create_directories(dir);
   return dir.string();
 }

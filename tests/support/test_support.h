@@ -9,7 +9,8 @@
 
 namespace mock3d::test {
 
-/// A fresh, empty folder under the build tree, unique to the running test.
+/// A folder under the build tree, unique to the running test: empty on the test's first call,
+/// the same folder (files kept) on later calls, including those run_cli() makes.
 std::string temp_dir();
 
 struct CommandResult {
