@@ -1,0 +1,239 @@
+// The `mock3d` program through its command line: help everywhere, a scene written by hand as a
+// user would from docs/scene-format.md renders, and bad input fails with status != 0 and one
+// line on stderr naming the cause, never destroying an existing output file.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/text_file.h"
+#include "mock3d/data/examples.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace mock3d {
+namespace {
+
+using test::run_cli;
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+// Expects a failed run whose stderr is exactly one "mock3d: error: ..." line containing `parts`.
+void expect_one_line_failure(const test::CommandResult& r, std::initializer_list<std::string> parts) {
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err.rfind("mock3d: error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line: " << r.err;
+  for (const auto& p : parts) EXPECT_NE(r.err.find(p), std::string::npos) << "\"" << p << "\" missing in: " << r.err;
+}
+
+std::vector<std::uint8_t> bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> files_in(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A 64 x 64 sphere (radius 0.35 of the image, centred) as ball.png, and the scene a user would
+// write by hand: a point light to the upper left, constant dark and light colours, a grey
+// background. `misspell` renames "shape" to "shpe".
+constexpr float kDark[3] = {0.1f, 0.1f, 0.3f}, kLight[3] = {1.0f, 0.8f, 0.5f}, kBackground = 0.5f;
+
+std::string write_hand_scene(const std::string& dir, bool misspell = false) {
+  write_image(dir + "/ball.png", data::rasterise_shape(data::sphere(0.35), 64, 64, {0.5, 0.5}, 2));
+  const std::string scene = std::string(R"({
+  "format": "mock3d-scene/1",
+  "background": [0.5, 0.5, 0.5],
+  "light": {"type": "point", "position": [0.1, 0.9, 0.5]},
+  "layers": [
+    {
+      ")") + (misspell ? "shpe" : "shape") + R"(": "ball.png",
+      "dark": [0.1, 0.1, 0.3],
+      "light": [1.0, 0.8, 0.5]
+    }
+  ]
+}
+)";
+  write_text_file(dir + "/scene.json", scene);
+  return dir + "/scene.json";
+}
+
+TEST(Cli, HelpForEveryCommandExitsZero) {
+  for (const char* args : {"--help", "render --help", "demo --help", "make-examples --help"}) {
+    SCOPED_TRACE(args);
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, RendersAHandWrittenScene) {
+  const std::string dir = test::temp_dir();
+  const std::string scene = write_hand_scene(dir);
+  const std::string out = dir + "/out.png";
+  const auto r = run_cli("render " + quote(scene) + " -o " + quote(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(out), std::string::npos) << "the path written is printed: " << r.out;
+  const Image img = read_image(out);
+  ASSERT_EQ(img.width, 64);
+  ASSERT_EQ(img.height, 64);
+  // Outside the sphere the background is unchanged (8-bit output: within one step).
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(2, 2, c), kBackground, 1.0 / 255) << "corner, channel " << c;
+  // Inside: within the hull of dark and light, per channel (encoded space, the default), lit on
+  // the side toward the light (upper left) and dark on the far side.
+  for (int v = 12; v < 52; ++v)
+    for (int u = 12; u < 52; ++u) {
+      if (std::hypot(u + 0.5 - 32, v + 0.5 - 32) > 20) continue;
+      for (int c = 0; c < 3; ++c) {
+        const float lo = std::min(kDark[c], kLight[c]) - 1.0f / 255, hi = std::max(kDark[c], kLight[c]) + 1.0f / 255;
+        ASSERT_GE(img.at(u, v, c), lo) << "pixel (" << u << ", " << v << ") channel " << c;
+        ASSERT_LE(img.at(u, v, c), hi) << "pixel (" << u << ", " << v << ") channel " << c;
+      }
+    }
+  EXPECT_GT(img.at(22, 22, 0), 0.8f) << "the side facing the light is near the light colour";
+  EXPECT_LT(img.at(44, 44, 0), 0.3f) << "the far side is near the dark colour";
+}
+
+TEST(Cli, MisspelledKeyFailsNamingIt) {
+  const std::string dir = test::temp_dir();
+  const std::string scene = write_hand_scene(dir, true);
+  const auto r = run_cli("render " + quote(scene) + " -o " + quote(dir + "/out.png"));
+  expect_one_line_failure(r, {scene, "layers[0].shpe", "unknown key", "did you mean \"shape\""});
+  EXPECT_FALSE(fs::exists(dir + "/out.png"));
+}
+
+TEST(Cli, MissingSceneFails) {
+  const std::string dir = test::temp_dir();
+  const auto r = run_cli("render " + quote(dir + "/none.json") + " -o " + quote(dir + "/out.png"));
+  expect_one_line_failure(r, {dir + "/none.json", "no such file"});
+}
+
+TEST(Cli, BadSizeFails) {
+  const std::string dir = test::temp_dir();
+  const std::string scene = write_hand_scene(dir);
+  for (const char* size : {"12x", "abc", "0x64", "64x64x2", "20000x20"}) {
+    SCOPED_TRACE(size);
+    const auto r = run_cli("render " + quote(scene) + " -o " + quote(dir + "/out.png") + " --size " + size);
+    expect_one_line_failure(r, {"--size"});
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out.png"));
+}
+
+TEST(Cli, BadLightFails) {
+  const std::string dir = test::temp_dir();
+  const std::string scene = write_hand_scene(dir);
+  for (const char* light : {"1,2", "1,2,3,4", "a,b,c", "1,,2"}) {
+    SCOPED_TRACE(light);
+    const auto r = run_cli("render " + quote(scene) + " -o " + quote(dir + "/out.png") + " --light " + quote(light));
+    expect_one_line_failure(r, {"--light"});
+  }
+  const auto r = run_cli("render " + quote(scene) + " -o " + quote(dir + "/out.png") + " --light-dir 0,0,0");
+  expect_one_line_failure(r, {"--light-dir", "zero"});
+}
+
+TEST(Cli, LightOptionMovesTheHighlight) {
+  const std::string dir = test::temp_dir();
+  const std::string scene = write_hand_scene(dir);
+  const auto r = run_cli("render " + quote(scene) + " -o " + quote(dir + "/right.png") + " --light 0.9,0.5,0.5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image img = read_image(dir + "/right.png");
+  EXPECT_GT(img.at(50, 32, 0), img.at(14, 32, 0)) << "lit from the right, the right side is brighter";
+}
+
+TEST(Cli, OutputIntoAMissingFolderFails) {
+  const std::string dir = test::temp_dir();
+  const std::string scene = write_hand_scene(dir);
+  const auto r = run_cli("render " + quote(scene) + " -o " + quote(dir + "/no/such/out.png"));
+  expect_one_line_failure(r, {dir + "/no/such/out.png", "does not exist"});
+}
+
+// An existing output survives every failure, and no temporary file is left beside it.
+TEST(Cli, ExistingOutputSurvivesAFailedRender) {
+  const std::string dir = test::temp_dir();
+  const std::string good = write_hand_scene(dir);
+  fs::create_directories(dir + "/out");
+  const std::string out = dir + "/out/render.png";
+  ASSERT_EQ(run_cli("render " + quote(good) + " -o " + quote(out) + " --size 32x32").status, 0);
+  const auto before = bytes_of(out);
+  const auto files = files_in(dir + "/out");
+
+  const std::string bad = dir + "/bad.json";
+  write_text_file(bad, R"({"format": "mock3d-scene/1", "layers": [{"shape": "ball.png", "alpah": 1}]})");
+  expect_one_line_failure(run_cli("render " + quote(bad) + " -o " + quote(out)), {"alpah"});
+  expect_one_line_failure(run_cli("render " + quote(good) + " -o " + quote(out) + " --size 0x0"), {"--size"});
+  write_text_file(dir + "/missing_image.json", R"({"format": "mock3d-scene/1", "layers": [{"shape": "gone.png"}]})");
+  expect_one_line_failure(run_cli("render " + quote(dir + "/missing_image.json") + " -o " + quote(out)), {"gone.png"});
+  EXPECT_EQ(bytes_of(out), before) << "the existing output changed";
+  EXPECT_EQ(files_in(dir + "/out"), files) << "a temporary file was left behind";
+
+  // A failure at the very end, in the write itself: an extension no writer knows.
+  const std::string odd = dir + "/out/render.nosuchformat";
+  fs::copy_file(out, odd);
+  expect_one_line_failure(run_cli("render " + quote(good) + " -o " + quote(odd)), {odd, "cannot write this format"});
+  EXPECT_EQ(bytes_of(odd), before);
+  EXPECT_EQ(files_in(dir + "/out").size(), files.size() + 1);
+}
+
+TEST(Cli, NanPixelsWarnAndRender) {
+  const std::string dir = test::temp_dir();
+  Image shape = data::rasterise_shape(data::sphere(0.35), 32, 32, {0.5, 0.5}, 1);
+  shape.at(16, 16, 0) = std::nanf("");
+  {  // through OpenImageIO directly: write_image never writes non-finite samples
+    auto o = OIIO::ImageOutput::create(dir + "/nan.exr");
+    ASSERT_TRUE(o);
+    ASSERT_TRUE(o->open(dir + "/nan.exr", OIIO::ImageSpec(32, 32, 4, OIIO::TypeDesc::FLOAT)));
+    ASSERT_TRUE(o->write_image(OIIO::TypeDesc::FLOAT, shape.pixels.data()));
+    ASSERT_TRUE(o->close());
+  }
+  write_text_file(dir + "/scene.json", R"({"format": "mock3d-scene/1", "background": "#000000",
+      "layers": [{"shape": "nan.exr", "dark": "#ffffff", "light": "#ffffff"}]})");
+  const auto r = run_cli("render " + quote(dir + "/scene.json") + " -o " + quote(dir + "/out.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 pixel(s) with NaN/Inf (first at 16,16)"), std::string::npos) << r.err;
+  const Image img = read_image(dir + "/out.png");
+  EXPECT_EQ(img.at(16, 16, 0), 0.0f) << "the NaN pixel is outside the shape: background";
+  EXPECT_EQ(img.at(15, 16, 0), 1.0f) << "its neighbour is shaded";
+}
+
+// The complete example of docs/scene-format.md, with the images it names made here.
+TEST(Cli, TheDocumentedCompleteExampleRenders) {
+  const std::string doc = read_text_file(std::string(MOCK3D_SOURCE_DIR) + "/docs/scene-format.md");
+  const auto marker = doc.find("<!-- complete-example -->");
+  ASSERT_NE(marker, std::string::npos);
+  const auto start = doc.find("```json\n", marker);
+  const auto end = doc.find("```", start + 8);
+  ASSERT_NE(start, std::string::npos);
+  const std::string json = doc.substr(start + 8, end - start - 8);
+
+  const std::string dir = test::temp_dir();
+  write_text_file(dir + "/scene.json", json);
+  const float dark_a[3] = {0.1f, 0.05f, 0.15f}, dark_b[3] = {0.2f, 0.1f, 0.2f};
+  const float light_a[3] = {0.9f, 0.6f, 0.4f}, light_b[3] = {1.0f, 0.8f, 0.6f};
+  write_image(dir + "/ball_shape.png", data::rasterise_shape(data::sphere(0.3), 256, 192, {0.35, 0.4}));
+  write_image(dir + "/ball_dark.png", data::painted_image(256, 192, dark_a, dark_b, 1));
+  write_image(dir + "/ball_light.png", data::painted_image(256, 192, light_a, light_b, 2));
+  write_image(dir + "/ball_height.png", Image(256, 192, 1, 0.5f));
+  write_image(dir + "/ring_shape.png", data::rasterise_shape(data::torus(0.12, 0.05), 128, 96, {0.75, 0.35}));
+  write_image(dir + "/paper.png", data::background_image(128, 96));
+  const std::string out = dir + "/example.png";
+  const auto r = run_cli("render " + quote(dir + "/scene.json") + " -o " + quote(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image img = read_image(out);
+  EXPECT_EQ(img.width, 512);
+  EXPECT_EQ(img.height, 384);
+  EXPECT_GT(test::max_abs_diff(img, Image(512, 384, 4, img.at(0, 0, 0), img.encoding)), 0.3) << "a flat image";
+}
+
+}  // namespace
+}  // namespace mock3d
