@@ -149,8 +149,14 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     x.offset = o.number("offset", x.offset, 0.0, 10.0);
     x.light_follow = o.number("light_follow", x.light_follow, -10.0, 10.0);
     if (const json* g = o.raw("gloss")) {
-      if (g->is_string()) x.gloss_image = g->get<std::string>();
-      else x.gloss = o.number("gloss", 0.0, 0.0, 1.0);
+      if (g->is_string()) {
+        x.gloss_image = g->get<std::string>();
+        if (x.gloss_image.empty()) o.error("gloss", "empty path");
+      } else if (g->is_number()) {
+        x.gloss = o.number("gloss", 0.0, 0.0, 1.0);
+      } else {
+        o.error("gloss", "must be a roughness in [0, 1] or an image path");
+      }
     }
     x.wrap = parse_wrap(o);
     o.finish();
@@ -166,6 +172,8 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     o.finish();
   }
   if (const json* j = r.raw("fresnel")) {
+    if (!j->is_number() && !j->is_object())
+      r.error("fresnel", "must be a constant in [0, 1] or an object with \"sensitivity\", \"minus\", \"plus\"");
     if (j->is_number()) {
       const json wrapped{{"fresnel", *j}};
       ObjectReader o(wrapped, file, r.path());
@@ -242,6 +250,43 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
 json colour_json(const ColourSource& c) {
   if (c.is_image()) return c.path;
   return json::array({c.constant.r, c.constant.g, c.constant.b, c.constant.a});
+}
+
+// The blocks of the effects, every parameter but "enabled" (scene_to_json decides that).
+json ao_json(const AmbientOcclusion& a) {
+  return {{"radius", a.radius}, {"spacing", a.spacing}, {"gain", a.gain}, {"weights", a.gaussian ? "gaussian" : "uniform"}};
+}
+json shadow_json(const Shadow& x) {
+  return {{"step", x.step},
+          {"max_steps", x.max_steps},
+          {"normal_scale", x.normal_scale},
+          {"displacement_scale", x.displacement_scale},
+          {"thickness_scale", x.thickness_scale},
+          {"film", x.film},
+          {"gain", x.gain},
+          {"quantum", x.quantum},
+          {"back", x.back == BackSide::Mirror ? "mirror" : "parallel"},
+          {"back_mirror", x.back_mirror}};
+}
+json combine_json(const Combination& c) {
+  const char* mode = c.mode == Combine::Product ? "product" : c.mode == Combine::Mean ? "mean" : "geometric";
+  return {{"mode", mode}, {"weights", {c.weight_diffuse, c.weight_ao, c.weight_shadow}}};
+}
+json reflection_json(const Reflection& x) {
+  json r = {{"offset", x.offset}, {"light_follow", x.light_follow}, {"wrap", wrap_name(x.wrap)}};
+  if (!x.gloss_image.empty()) r["gloss"] = x.gloss_image;
+  else r["gloss"] = x.gloss;
+  return r;
+}
+json refraction_json(const Refraction& x) {
+  return {{"ior", x.ior}, {"depth", x.depth}, {"translucency", x.translucency}, {"wrap", wrap_name(x.wrap)}};
+}
+json fresnel_json(const Fresnel& f) {
+  if (f.constant >= 0) return f.constant;
+  json minus = json::array(), plus = json::array();
+  for (const auto& p : f.minus) minus.push_back({p[0], p[1]});
+  for (const auto& p : f.plus) plus.push_back({p[0], p[1]});
+  return {{"sensitivity", f.sensitivity}, {"minus", minus}, {"plus", plus}};
 }
 
 }  // namespace
@@ -350,39 +395,23 @@ std::string scene_to_json(const Scene& s) {
     o["remap"] = {{"center", l.remap.center}, {"width", l.remap.width}, {"bands", l.remap.bands}};
     o["alpha"] = l.alpha;
     if (l.resample) o["resample"] = true;
-    if (l.ao.enabled)
-      o["ambient_occlusion"] = {{"radius", l.ao.radius}, {"spacing", l.ao.spacing}, {"gain", l.ao.gain},
-                                {"weights", l.ao.gaussian ? "gaussian" : "uniform"}};
-    if (l.shadow.enabled) {
-      const Shadow& x = l.shadow;
-      o["shadow"] = {{"step", x.step}, {"max_steps", x.max_steps}, {"normal_scale", x.normal_scale},
-                     {"displacement_scale", x.displacement_scale}, {"thickness_scale", x.thickness_scale},
-                     {"film", x.film}, {"gain", x.gain}, {"quantum", x.quantum},
-                     {"back", x.back == BackSide::Mirror ? "mirror" : "parallel"}, {"back_mirror", x.back_mirror}};
-    }
-    if (l.ao.enabled || l.shadow.enabled || l.combine.mode != Combine::Product)
-      o["combine"] = {{"mode", l.combine.mode == Combine::Product ? "product" : l.combine.mode == Combine::Mean ? "mean" : "geometric"},
-                      {"weights", {l.combine.weight_diffuse, l.combine.weight_ao, l.combine.weight_shadow}}};
-    if (l.reflection.enabled) {
-      const Reflection& x = l.reflection;
-      o["reflection"] = {{"offset", x.offset}, {"light_follow", x.light_follow}, {"wrap", wrap_name(x.wrap)}};
-      if (!x.gloss_image.empty()) o["reflection"]["gloss"] = x.gloss_image;
-      else o["reflection"]["gloss"] = x.gloss;
-    }
-    if (l.refraction.enabled) {
-      const Refraction& x = l.refraction;
-      o["refraction"] = {{"ior", x.ior}, {"depth", x.depth}, {"translucency", x.translucency}, {"wrap", wrap_name(x.wrap)}};
-    }
-    if (l.reflection.enabled || l.refraction.enabled) {
-      if (l.fresnel.constant >= 0) {
-        o["fresnel"] = l.fresnel.constant;
-      } else {
-        json minus = json::array(), plus = json::array();
-        for (const auto& p : l.fresnel.minus) minus.push_back({p[0], p[1]});
-        for (const auto& p : l.fresnel.plus) plus.push_back({p[0], p[1]});
-        o["fresnel"] = {{"sensitivity", l.fresnel.sensitivity}, {"minus", minus}, {"plus", plus}};
-      }
-    }
+    // An effect's block is written when the effect is on, and also when it is off but has
+    // parameters of its own (then with "enabled": false), so that saving keeps every setting.
+    // combine and fresnel have no switch: they are written when in use or not at their defaults.
+    auto effect = [&o](const char* key, bool enabled, json value, const json& defaults) {
+      if (!enabled && value == defaults) return;
+      if (!enabled) value["enabled"] = false;
+      o[key] = std::move(value);
+    };
+    auto setting = [&o](const char* key, bool in_use, json value, const json& defaults) {
+      if (in_use || value != defaults) o[key] = std::move(value);
+    };
+    effect("ambient_occlusion", l.ao.enabled, ao_json(l.ao), ao_json({}));
+    effect("shadow", l.shadow.enabled, shadow_json(l.shadow), shadow_json({}));
+    setting("combine", l.ao.enabled || l.shadow.enabled, combine_json(l.combine), combine_json({}));
+    effect("reflection", l.reflection.enabled, reflection_json(l.reflection), reflection_json({}));
+    effect("refraction", l.refraction.enabled, refraction_json(l.refraction), refraction_json({}));
+    setting("fresnel", l.reflection.enabled || l.refraction.enabled, fresnel_json(l.fresnel), fresnel_json({}));
     layers.push_back(o);
   }
   j["layers"] = layers;
