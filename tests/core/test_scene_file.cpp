@@ -50,6 +50,14 @@ Scene every_key_scene() {
   a.remap = {0.125, 0.25, 4};
   a.alpha = 0.5;
   a.resample = true;
+  a.ao = {true, 6, 0.01, 2.5, true};
+  a.shadow = {true, 0.002, 900, 0.5, 0.25, 0.3, 0.01, 12.0, 0.05, BackSide::Mirror, 0.3};
+  a.combine = {Combine::Mean, 0.5, 0.25, 2.0};
+  a.reflection = {true, 0.3, -0.2, 0.0, "rough.png", Wrap::Repeat};
+  a.refraction = {true, 1.25, 0.75, 0.5, Wrap::Clamp};
+  a.fresnel.sensitivity = 2.0;
+  a.fresnel.minus = {{0.0, 0.1}, {0.5, 0.2}, {1.0, 0.9}};
+  a.fresnel.plus = {{0.0, 0.3}, {1.0, 1.0}};
 
   Layer b;
   b.shape = "/abs/other.png";
@@ -57,6 +65,12 @@ Scene every_key_scene() {
   b.displacement = "d.png";
   b.displacement_mode = DisplacementMode::Relative;
   b.controls.images = {ColourSource{"dark.png", {}}, ColourSource{"", {1.0, 0.0, 0.0, 1.0}}};
+  b.shadow.step = 0.02;  // switched off, with a setting of its own that saving must keep
+  b.ao.radius = 2;
+  b.combine.mode = Combine::Geometric;
+  b.reflection = {true, 0.5, 0.5, 0.25, "", Wrap::Clamp};
+  b.refraction.ior = 0.75;
+  b.fresnel.constant = 0.7;
   s.layers = {a, b};
   return s;
 }
@@ -65,6 +79,45 @@ void expect_same_colour(const ColourSource& a, const ColourSource& b, const std:
   EXPECT_EQ(a.path, b.path) << what;
   if (a.is_image()) return;
   for (int i = 0; i < 4; ++i) EXPECT_EQ(a.constant[i], b.constant[i]) << what << " component " << i;
+}
+
+void expect_same_effects(const Layer& a, const Layer& b) {
+  EXPECT_EQ(a.ao.enabled, b.ao.enabled);
+  EXPECT_EQ(a.ao.radius, b.ao.radius);
+  EXPECT_EQ(a.ao.spacing, b.ao.spacing);
+  EXPECT_EQ(a.ao.gain, b.ao.gain);
+  EXPECT_EQ(a.ao.gaussian, b.ao.gaussian);
+  const Shadow &s = a.shadow, &t = b.shadow;
+  EXPECT_EQ(s.enabled, t.enabled);
+  EXPECT_EQ(s.step, t.step);
+  EXPECT_EQ(s.max_steps, t.max_steps);
+  EXPECT_EQ(s.normal_scale, t.normal_scale);
+  EXPECT_EQ(s.displacement_scale, t.displacement_scale);
+  EXPECT_EQ(s.thickness_scale, t.thickness_scale);
+  EXPECT_EQ(s.film, t.film);
+  EXPECT_EQ(s.gain, t.gain);
+  EXPECT_EQ(s.quantum, t.quantum);
+  EXPECT_EQ(s.back, t.back);
+  EXPECT_EQ(s.back_mirror, t.back_mirror);
+  EXPECT_EQ(a.combine.mode, b.combine.mode);
+  EXPECT_EQ(a.combine.weight_diffuse, b.combine.weight_diffuse);
+  EXPECT_EQ(a.combine.weight_ao, b.combine.weight_ao);
+  EXPECT_EQ(a.combine.weight_shadow, b.combine.weight_shadow);
+  EXPECT_EQ(a.reflection.enabled, b.reflection.enabled);
+  EXPECT_EQ(a.reflection.offset, b.reflection.offset);
+  EXPECT_EQ(a.reflection.light_follow, b.reflection.light_follow);
+  EXPECT_EQ(a.reflection.gloss, b.reflection.gloss);
+  EXPECT_EQ(a.reflection.gloss_image, b.reflection.gloss_image);
+  EXPECT_EQ(a.reflection.wrap, b.reflection.wrap);
+  EXPECT_EQ(a.refraction.enabled, b.refraction.enabled);
+  EXPECT_EQ(a.refraction.ior, b.refraction.ior);
+  EXPECT_EQ(a.refraction.depth, b.refraction.depth);
+  EXPECT_EQ(a.refraction.translucency, b.refraction.translucency);
+  EXPECT_EQ(a.refraction.wrap, b.refraction.wrap);
+  EXPECT_EQ(a.fresnel.sensitivity, b.fresnel.sensitivity);
+  EXPECT_EQ(a.fresnel.minus, b.fresnel.minus);
+  EXPECT_EQ(a.fresnel.plus, b.fresnel.plus);
+  EXPECT_EQ(a.fresnel.constant, b.fresnel.constant);
 }
 
 void expect_same_scene(const Scene& x, const Scene& y) {
@@ -104,6 +157,7 @@ void expect_same_scene(const Scene& x, const Scene& y) {
     EXPECT_EQ(a.remap.bands, b.remap.bands);
     EXPECT_EQ(a.alpha, b.alpha);
     EXPECT_EQ(a.resample, b.resample);
+    expect_same_effects(a, b);
   }
 }
 
@@ -232,6 +286,13 @@ TEST(SceneFile, UnknownKeysNameFileKeyPathAndASuggestion) {
       {R"({"format": "mock3d-scene/1", "layers": [{"shpe": "s.png", "dark": "#000000"}]})", "layers[0].shpe", "shape"},
       {R"({"formt": "mock3d-scene/1", "layers": [{"shape": "s.png"}]})", "formt", "format"},
       {R"({"format": "mock3d-scene/1", "layer": [{"shape": "s.png"}]})", "layer", "layers"},
+      {with(R"(, "shadow": {"stpe": 0.01})"), "layers[0].shadow.stpe", "step"},
+      {with(R"(, "ambient_occlusion": {"raduis": 3})"), "layers[0].ambient_occlusion.raduis", "radius"},
+      {with(R"(, "reflection": {"ofset": 0.2})"), "layers[0].reflection.ofset", "offset"},
+      {with(R"(, "refraction": {"iro": 1.2})"), "layers[0].refraction.iro", "ior"},
+      {with(R"(, "fresnel": {"plsu": [[0, 0], [1, 1]]})"), "layers[0].fresnel.plsu", "plus"},
+      {with(R"(, "combine": {"mod": "mean"})"), "layers[0].combine.mod", "mode"},
+      {with(R"(, "shadows": {})"), "layers[0].shadows", "shadow"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.json);
@@ -283,6 +344,24 @@ TEST(SceneFile, BadValuesGiveOneLineErrorsNamingTheKey) {
       {with(R"(, "dark": "#12345g")"), {"layers[0].dark", "#rrggbb"}},
       {with(R"(, "dark": 3)"), {"layers[0].dark", "image path"}},
       {with(R"(, "controls": {"images": ["a.png", [2, 0, 0]]})"), {"layers[0].controls.images[1]", "[0, 1]"}},
+      {with(R"(, "ambient_occlusion": {"radius": 0})"), {"layers[0].ambient_occlusion.radius", "out of range [1, 32]"}},
+      {with(R"(, "ambient_occlusion": {"weights": "box"})"), {"layers[0].ambient_occlusion.weights", "\"uniform\", \"gaussian\""}},
+      {with(R"(, "shadow": {"step": 0})"), {"layers[0].shadow.step", "out of range"}},
+      {with(R"(, "shadow": {"enabled": "yes"})"), {"layers[0].shadow.enabled", "true or false"}},
+      {with(R"(, "shadow": {"back": "front"})"), {"layers[0].shadow.back", "\"parallel\", \"mirror\""}},
+      {with(R"(, "combine": {"weights": [0, 0, 0]})"), {"layers[0].combine.weights", "positive"}},
+      {with(R"(, "combine": {"mode": "max"})"), {"layers[0].combine.mode", "\"product\", \"mean\", \"geometric\""}},
+      {with(R"(, "reflection": {"wrap": "tile"})"), {"layers[0].reflection.wrap", "\"clamp\", \"mirror\", \"repeat\""}},
+      {with(R"(, "reflection": {"gloss": 2})"), {"layers[0].reflection.gloss", "out of range"}},
+      {with(R"(, "reflection": {"gloss": true})"), {"layers[0].reflection.gloss", "image path"}},
+      {with(R"(, "reflection": {"gloss": ""})"), {"layers[0].reflection.gloss", "empty path"}},
+      {with(R"(, "refraction": {"ior": 3})"), {"layers[0].refraction.ior", "out of range [0.5, 2]"}},
+      {with(R"(, "fresnel": 1.5)"), {"layers[0].fresnel", "out of range [0, 1]"}},
+      {with(R"(, "fresnel": {"minus": [[0, 0]]})"), {"layers[0].fresnel.minus", "2 to 8 points"}},
+      {with(R"(, "fresnel": {"minus": [[0.5, 0], [0.2, 1]]})"), {"layers[0].fresnel.minus", "increasing t"}},
+      {with(R"(, "fresnel": {"plus": [[0, 0], [1, 2]]})"), {"layers[0].fresnel.plus", "point 1", "[0, 1]"}},
+      {with(R"(, "fresnel": {"plus": [[0, 0], 1]})"), {"layers[0].fresnel.plus", "point 1 must be [t, f]"}},
+      {with(R"(, "fresnel": "strong")"), {"layers[0].fresnel", "must be"}},
       {with("", R"("size": [100.5, 20], )"), {"size", "whole pixels"}},
       {with("", R"("size": [0, 20], )"), {"size", "out of range"}},
       {with("", R"("blend": "srgb", )"), {"blend", "\"encoded\", \"linear\""}},
