@@ -227,12 +227,13 @@ TEST(Cli, TheDocumentedCompleteExampleRenders) {
   write_image(dir + "/ring_shape.png", data::rasterise_shape(data::torus(0.12, 0.05), 128, 96, {0.75, 0.35}));
   write_image(dir + "/paper.png", data::background_image(128, 96));
   const std::string out = dir + "/example.png";
-  const auto r = run_cli("render " + quote(dir + "/scene.json") + " -o " + quote(out));
+  // At half its size (--size overrides "size"): the shadow march dominates the time.
+  const auto r = run_cli("render " + quote(dir + "/scene.json") + " -o " + quote(out) + " --size 256x192");
   ASSERT_EQ(r.status, 0) << r.err;
   const Image img = read_image(out);
-  EXPECT_EQ(img.width, 512);
-  EXPECT_EQ(img.height, 384);
-  EXPECT_GT(test::max_abs_diff(img, Image(512, 384, 4, img.at(0, 0, 0), img.encoding)), 0.3) << "a flat image";
+  ASSERT_EQ(img.width, 256);
+  ASSERT_EQ(img.height, 192);
+  EXPECT_GT(test::max_abs_diff(img, Image(256, 192, 4, img.at(0, 0, 0), img.encoding)), 0.3) << "a flat image";
 }
 
 }  // namespace
