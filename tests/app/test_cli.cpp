@@ -1,14 +1,14 @@
 // The `mock3d` program through its command line: help everywhere, a scene written by hand as a
 // user would from docs/scene-format.md renders, and bad input fails with status != 0 and one
 // line on stderr naming the cause, never destroying an existing output file.
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
-
-#include <OpenImageIO/imageio.h>
-#include <gtest/gtest.h>
 
 #include "mock3d/core/image_io.h"
 #include "mock3d/core/text_file.h"
@@ -22,7 +22,9 @@ namespace {
 
 using test::run_cli;
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
 
 // Expects a failed run whose stderr is exactly one "mock3d: error: ..." line containing `parts`.
 void expect_one_line_failure(const test::CommandResult& r, std::initializer_list<std::string> parts) {
@@ -57,7 +59,8 @@ std::string write_hand_scene(const std::string& dir, bool misspell = false) {
   "light": {"type": "point", "position": [0.1, 0.9, 0.5]},
   "layers": [
     {
-      ")") + (misspell ? "shpe" : "shape") + R"(": "ball.png",
+      ")") + (misspell ? "shpe" : "shape") +
+                            R"(": "ball.png",
       "dark": [0.1, 0.1, 0.3],
       "light": [1.0, 0.8, 0.5]
     }

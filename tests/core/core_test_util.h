@@ -1,6 +1,8 @@
 #pragma once
 // Helpers for core's tests: checking one-line Errors, reading files as bytes, hand-made image
 // files (PNG chunks, a minimal PSD) for formats or headers OpenImageIO will not write.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,8 +12,6 @@
 #include <iterator>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "mock3d/core/error.h"
 #include "mock3d/core/image.h"
@@ -31,7 +31,8 @@ std::string expect_error(F&& f, std::initializer_list<std::string> parts) {
     message = e.what();
   }
   EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
-  for (const std::string& p : parts) EXPECT_NE(message.find(p), std::string::npos) << "\"" << p << "\" missing in: " << message;
+  for (const std::string& p : parts)
+    EXPECT_NE(message.find(p), std::string::npos) << "\"" << p << "\" missing in: " << message;
   return message;
 }
 
@@ -68,7 +69,8 @@ inline std::uint32_t crc32(const std::uint8_t* data, std::size_t n) {
 }
 
 /// Appends a PNG chunk (length, type, data, CRC) to `png`.
-inline void append_png_chunk(std::vector<std::uint8_t>& png, const std::string& type, const std::vector<std::uint8_t>& data) {
+inline void append_png_chunk(std::vector<std::uint8_t>& png, const std::string& type,
+                             const std::vector<std::uint8_t>& data) {
   put_be(png, data.size(), 4);
   std::vector<std::uint8_t> body(type.begin(), type.end());
   body.insert(body.end(), data.begin(), data.end());
@@ -79,7 +81,8 @@ inline void append_png_chunk(std::vector<std::uint8_t>& png, const std::string& 
 /// A syntactically valid PNG whose IHDR declares width x height at `bit_depth` bits, colour type
 /// `colour_type` (2 = RGB, 6 = RGBA), followed by one tiny IDAT and IEND. Its pixels cannot be
 /// decoded (the IDAT is far too short): only its header is meant to be read.
-inline std::vector<std::uint8_t> png_with_header(std::uint32_t width, std::uint32_t height, int bit_depth, int colour_type) {
+inline std::vector<std::uint8_t> png_with_header(std::uint32_t width, std::uint32_t height, int bit_depth,
+                                                 int colour_type) {
   std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   std::vector<std::uint8_t> ihdr;
   put_be(ihdr, width, 4);
@@ -105,7 +108,9 @@ inline std::vector<std::string> png_chunk_types(const std::vector<std::uint8_t>&
   return types;
 }
 
-inline std::uint8_t to_u8(float x) { return std::uint8_t(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); }
+inline std::uint8_t to_u8(float x) {
+  return std::uint8_t(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f));
+}
 
 /// A minimal 8-bit RGB PSD (Photoshop) file of `image` (3 channels, or 4 with straight alpha;
 /// samples in [0, 1]), after Adobe's "Photoshop File Formats Specification", raw (uncompressed)

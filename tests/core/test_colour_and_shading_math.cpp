@@ -1,10 +1,10 @@
 // colour.h (the sRGB transfer function and explicit conversions) and the shading math shared with
 // the shaders (glsl_math.h): the cartoon/smooth remap and the tensor-product Bezier weights.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "core/core_test_util.h"
 #include "mock3d/core/colour.h"
@@ -177,7 +177,8 @@ TEST(Bezier, AxisZeroVariesSlowest) {
 }
 
 TEST(Bezier, ParametersOutsideTheUnitIntervalAreClamped) {
-  EXPECT_EQ(glsl::control_weight(1, glm::dvec4(1.7, 0, 0, 0), 1, 3), glsl::control_weight(1, glm::dvec4(1, 0, 0, 0), 1, 3));
+  EXPECT_EQ(glsl::control_weight(1, glm::dvec4(1.7, 0, 0, 0), 1, 3),
+            glsl::control_weight(1, glm::dvec4(1, 0, 0, 0), 1, 3));
   EXPECT_EQ(glsl::control_weight(0, glm::dvec4(-2, 0, 0, 0), 1, 3), 1.0);
 }
 

@@ -1,14 +1,13 @@
 // Image files through image_io: round trips per format with the tolerance each format allows,
 // colour metadata (data maps untagged, colour images tagged sRGB), PSD reads, and bad input:
 // missing, directory, zero-byte, truncated and oversized files, and writes that fail.
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-
-#include <OpenImageIO/imageio.h>
-#include <gtest/gtest.h>
 
 #include "core/core_test_util.h"
 #include "mock3d/core/image_io.h"
@@ -46,7 +45,8 @@ Image smooth(int w, int h) {
 }
 
 // Writes `im` as dir/name and reads it back.
-Image round_trip(const Image& im, const std::string& dir, const std::string& name, SampleFormat format, ImageRole role) {
+Image round_trip(const Image& im, const std::string& dir, const std::string& name, SampleFormat format,
+                 ImageRole role) {
   const std::string path = dir + "/" + name;
   write_image(path, im, {format});
   return read_image(path, {role, {}});
@@ -101,7 +101,8 @@ TEST(ImageIo, ExrFloatIsExactAndHalfWithinItsPrecision) {
   const Image half = round_trip(im, dir, "h.exr", SampleFormat::Auto, ImageRole::Data);
   ASSERT_EQ(half.pixels.size(), im.pixels.size());
   for (std::size_t i = 0; i < im.pixels.size(); ++i)
-    ASSERT_NEAR(half.pixels[i], im.pixels[i], std::fabs(double(im.pixels[i])) * std::ldexp(1.0, -11) + 1e-7) << "sample " << i;
+    ASSERT_NEAR(half.pixels[i], im.pixels[i], std::fabs(double(im.pixels[i])) * std::ldexp(1.0, -11) + 1e-7)
+        << "sample " << i;
 }
 
 TEST(ImageIo, ExrColourReadsAsLinearLight) {
@@ -165,7 +166,8 @@ TEST(ImageIo, ReadsTheStraightMergedImageOfAPsdWithTransparency) {
       const float a = im.at(u, v, 3);
       ASSERT_NEAR(back.at(u, v, 3), a, 0.5 / 255 + 1e-6) << "pixel (" << u << ", " << v << ")";
       for (int c = 0; c < 3; ++c)  // un-matting divides the 8-bit rounding by alpha
-        ASSERT_NEAR(back.at(u, v, c), im.at(u, v, c), 1.5 / 255 / double(a)) << "pixel (" << u << ", " << v << ") channel " << c;
+        ASSERT_NEAR(back.at(u, v, c), im.at(u, v, c), 1.5 / 255 / double(a))
+            << "pixel (" << u << ", " << v << ") channel " << c;
     }
 }
 
@@ -198,7 +200,8 @@ TEST(ImageIo, AlphaIsStraightInMemoryAndInPngAndTiffFiles) {
       const std::string path = dir + "/" + name;
       write_image(path, im, {SampleFormat::U16});
       expect_close(stored_samples(path), im, 0.5 / 65535 + 1e-7);
-      expect_close(read_image(path, {e == Encoding::Data ? ImageRole::Data : ImageRole::Colour, {}}), im, 0.5 / 65535 + 1e-7);
+      expect_close(read_image(path, {e == Encoding::Data ? ImageRole::Data : ImageRole::Colour, {}}), im,
+                   0.5 / 65535 + 1e-7);
     }
 }
 
@@ -287,7 +290,8 @@ class FailedWrite : public ::testing::Test {
     before = pattern(5, 5, 3, Encoding::SRGB);
   }
   void expect_untouched(const std::string& path, const std::vector<std::string>& files_before) {
-    EXPECT_EQ(test::list_dir(fs::path(path).parent_path().string()), files_before) << "files changed (temporary left behind?)";
+    EXPECT_EQ(test::list_dir(fs::path(path).parent_path().string()), files_before)
+        << "files changed (temporary left behind?)";
     const Image now = read_image(path);
     EXPECT_EQ(test::max_abs_diff(now, before), 0.0) << "the existing file changed";
   }
@@ -338,7 +342,8 @@ TEST_F(FailedWrite, ReadOnlyDirectoryKeepsTheExistingFile) {
 TEST_F(FailedWrite, ReadOnlySystemFolder) {
   // /proc refuses new files even for root.
   if (!fs::is_directory("/proc")) GTEST_SKIP() << "no /proc on this system";
-  expect_error([&] { write_image("/proc/mock3d-test.png", before); }, {"/proc/mock3d-test.png", "cannot open for writing"});
+  expect_error([&] { write_image("/proc/mock3d-test.png", before); },
+               {"/proc/mock3d-test.png", "cannot open for writing"});
   EXPECT_FALSE(fs::exists("/proc/mock3d-test.png"));
 }
 

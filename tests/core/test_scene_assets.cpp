@@ -1,11 +1,11 @@
 // Loading a scene's images (scene_assets.h): maps of one layer must agree in size unless the layer
 // says `resample`, errors name the scene key and the file, NaN pixels of an EXR shape map are a
 // documented finite result (outside the domain, counted), constants expand to the shape's size.
-#include <cmath>
-#include <filesystem>
-
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
 
 #include "core/core_test_util.h"
 #include "mock3d/core/image_io.h"
@@ -36,8 +36,10 @@ std::string write_scene(const std::string& dir, int control_w, int control_h, co
   write_image(dir + "/dark.png", colour(control_w, control_h, 0.1f, 0.1f, 0.2f));
   write_image(dir + "/light.png", colour(control_w, control_h, 0.9f, 0.8f, 0.7f));
   const std::string path = dir + "/scene.json";
-  write_text_file(path, R"({"format": "mock3d-scene/1", "layers": [{"shape": "shape.png", "dark": "dark.png", "light": "light.png")" +
-                            layer_extra + "}]}");
+  write_text_file(
+      path,
+      R"({"format": "mock3d-scene/1", "layers": [{"shape": "shape.png", "dark": "dark.png", "light": "light.png")" +
+          layer_extra + "}]}");
   return path;
 }
 
@@ -71,7 +73,8 @@ TEST(SceneAssets, MismatchedControlsOfAControlsArrayNameTheElement) {
   const std::string path = dir + "/k3.json";
   write_text_file(path, R"({"format": "mock3d-scene/1", "layers": [{"shape": "shape.png",
       "controls": {"images": ["dark.png", "small.png", "light.png"]}}]})");
-  expect_error([&] { load_scene_assets(load_scene(path)); }, {path + ": layers[0].controls.images[1]: ", "small.png", "8x8"});
+  expect_error([&] { load_scene_assets(load_scene(path)); },
+               {path + ": layers[0].controls.images[1]: ", "small.png", "8x8"});
 }
 
 TEST(SceneAssets, ResampleAcceptsOtherSizes) {
@@ -90,7 +93,8 @@ TEST(SceneAssets, MismatchedDisplacementNamesKeyAndFile) {
   const std::string dir = test::temp_dir();
   write_image(dir + "/z.png", Image(10, 10, 1, 0.5f));
   const std::string scene = write_scene(dir, 32, 24, R"(, "displacement": "z.png")");
-  expect_error([&] { load_scene_assets(load_scene(scene)); }, {scene + ": layers[0].displacement: ", "z.png", "10x10", "resample"});
+  expect_error([&] { load_scene_assets(load_scene(scene)); },
+               {scene + ": layers[0].displacement: ", "z.png", "10x10", "resample"});
   const std::string ok = write_scene(dir, 32, 24, R"(, "displacement": "z.png", "resample": true)");
   const SceneAssets a = load_scene_assets(load_scene(ok));
   EXPECT_EQ(a.layers[0].shape.displacement.width, 32);
@@ -101,9 +105,11 @@ TEST(SceneAssets, MissingImagesNameKeyAndFile) {
   const std::string dir = test::temp_dir();
   const std::string scene = write_scene(dir, 32, 24);
   std::filesystem::remove(dir + "/light.png");
-  expect_error([&] { load_scene_assets(load_scene(scene)); }, {scene + ": layers[0].light: ", "light.png", "no such file"});
+  expect_error([&] { load_scene_assets(load_scene(scene)); },
+               {scene + ": layers[0].light: ", "light.png", "no such file"});
   std::filesystem::remove(dir + "/shape.png");
-  expect_error([&] { load_scene_assets(load_scene(scene)); }, {scene + ": layers[0].shape: ", "shape.png", "no such file"});
+  expect_error([&] { load_scene_assets(load_scene(scene)); },
+               {scene + ": layers[0].shape: ", "shape.png", "no such file"});
 }
 
 TEST(SceneAssets, ConstantsExpandToTheShapesSize) {
@@ -136,7 +142,7 @@ TEST(SceneAssets, NanPixelsInAnExrShapeMapAreOutsideTheDomainAndCounted) {
   Image shape = data::rasterise_shape(data::sphere(0.3), 32, 24, {0.5, 0.375}, 1);
   shape.at(16, 12, 0) = std::nanf("");  // inside the sphere
   shape.at(17, 12, 3) = std::nanf("");
-  shape.at(3, 20, 1) = INFINITY;       // outside it
+  shape.at(3, 20, 1) = INFINITY;  // outside it
   write_exr_with_nan(dir + "/shape.exr", shape);
   const std::string path = dir + "/scene.json";
   write_text_file(path, R"({"format": "mock3d-scene/1", "layers": [{"shape": "shape.exr"}]})");

@@ -1,11 +1,11 @@
 // Scene files (mock3d-scene/1): every key round-trips through scene_to_json / parse_scene, the
 // documentation names every key the writer emits, defaults are as documented, unknown keys are
 // errors naming the file and key path with a suggestion, and bad values give one-line errors.
-#include <filesystem>
-#include <set>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/core_test_util.h"
 #include "mock3d/core/scene_file.h"
@@ -204,7 +204,8 @@ TEST(SceneFile, TheFormatDocumentNamesEveryKeyTheWriterEmits) {
   s.layers[0].controls.images.resize(2);
   collect_keys(nlohmann::json::parse(scene_to_json(s)), keys);
   const std::string doc = read_text_file(std::string(MOCK3D_SOURCE_DIR) + "/docs/scene-format.md");
-  for (const std::string& k : keys) EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/scene-format.md lacks `" << k << "`";
+  for (const std::string& k : keys)
+    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/scene-format.md lacks `" << k << "`";
 }
 
 TEST(SceneFile, MinimalSceneGetsTheDocumentedDefaults) {
@@ -239,7 +240,8 @@ TEST(SceneFile, MinimalSceneGetsTheDocumentedDefaults) {
 
 TEST(SceneFile, ColoursAcceptPathsHexAndArrays) {
   const Scene s = parse_scene(R"({"format": "mock3d-scene/1", "background": "#ff8000", "environment": "#00000080",
-      "layers": [{"shape": "s.png", "dark": [0.1, 0.2, 0.3], "light": "light.png"}]})", "c.json", ".");
+      "layers": [{"shape": "s.png", "dark": [0.1, 0.2, 0.3], "light": "light.png"}]})",
+                              "c.json", ".");
   EXPECT_EQ(s.background.constant, glm::dvec4(1.0, 128 / 255.0, 0.0, 1.0));
   EXPECT_EQ(s.environment.constant, glm::dvec4(0.0, 0.0, 0.0, 128 / 255.0));
   EXPECT_EQ(s.layers[0].controls.images[0].constant, glm::dvec4(0.1, 0.2, 0.3, 1.0));
@@ -278,7 +280,8 @@ TEST(SceneFile, UnknownKeysNameFileKeyPathAndASuggestion) {
       {with(R"(, "shpe": "s.png")"), "layers[0].shpe", "shape"},
       {with(R"(, "alhpa": 1)"), "layers[0].alhpa", "alpha"},
       {with("", R"("light": {"type": "point", "postion": [0, 0, 1]}, )"), "light.postion", "position"},
-      {with("", R"("lights": [{"type": "directional", "direction": [0, 0, 1]}, {"tpye": "point"}], )"), "lights[1].tpye", "type"},
+      {with("", R"("lights": [{"type": "directional", "direction": [0, 0, 1]}, {"tpye": "point"}], )"),
+       "lights[1].tpye", "type"},
       {with(R"(, "remap": {"widht": 0.5})"), "layers[0].remap.widht", "width"},
       {with(R"(, "shape_options": {"flipx": true})"), "layers[0].shape_options.flipx", "flip_x"},
       {with(R"(, "controls": {"axis": 1, "images": ["a.png", "b.png"]})"), "layers[0].controls.axis", "axes"},
@@ -296,8 +299,9 @@ TEST(SceneFile, UnknownKeysNameFileKeyPathAndASuggestion) {
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.json);
-    const std::string m = expect_error([&] { parse_scene(c.json, "my/scene.json", "my"); },
-                                       {"my/scene.json: ", c.path + ": unknown key", "did you mean \"" + c.suggestion + "\""});
+    const std::string m =
+        expect_error([&] { parse_scene(c.json, "my/scene.json", "my"); },
+                     {"my/scene.json: ", c.path + ": unknown key", "did you mean \"" + c.suggestion + "\""});
     EXPECT_EQ(m.rfind("my/scene.json: " + c.path, 0), 0u) << "the file and key come first: " << m;
   }
 }
@@ -325,19 +329,26 @@ TEST(SceneFile, BadValuesGiveOneLineErrorsNamingTheKey) {
       {with(R"(, "remap": {"bands": 1})"), {"layers[0].remap.bands", "1 band"}},
       {with(R"(, "shape_options": {"quality": 0})"), {"layers[0].shape_options.quality", "out of range"}},
       {with(R"(, "shape_options": {"n2_min": 1})"), {"layers[0].shape_options.n2_min", "out of range"}},
-      {with(R"(, "shape_options": {"blue": "z"})"), {"layers[0].shape_options.blue", "\"thickness\", \"normal_z\", \"normal_z_encoded\""}},
+      {with(R"(, "shape_options": {"blue": "z"})"),
+       {"layers[0].shape_options.blue", "\"thickness\", \"normal_z\", \"normal_z_encoded\""}},
       {with(R"(, "displacement_mode": "abs")"), {"layers[0].displacement_mode", "\"relative\", \"absolute\""}},
-      {with("", R"("light": {"type": "point"}, "lights": [{"type": "point"}], )"), {"lights", "either \"light\" or \"lights\""}},
+      {with("", R"("light": {"type": "point"}, "lights": [{"type": "point"}], )"),
+       {"lights", "either \"light\" or \"lights\""}},
       {with("", R"("lights": [], )"), {"lights", "1 to 4"}},
       {with("", R"("light": {"type": "spot"}, )"), {"light.type", "\"point\", \"directional\""}},
       {with("", R"("light": {"type": "directional", "direction": [0, 0, 0]}, )"), {"light.direction", "zero vector"}},
-      {with("", R"("light": {"type": "directional", "direction": [0, 1]}, )"), {"light.direction", "array of 3 numbers"}},
-      {with("", R"("light": {"type": "directional", "position": [0, 1, 1]}, )"), {"light.position", "directional light has a direction"}},
-      {with("", R"("light": {"type": "point", "direction": [0, 1, 1]}, )"), {"light.direction", "point light has a position"}},
+      {with("", R"("light": {"type": "directional", "direction": [0, 1]}, )"),
+       {"light.direction", "array of 3 numbers"}},
+      {with("", R"("light": {"type": "directional", "position": [0, 1, 1]}, )"),
+       {"light.position", "directional light has a direction"}},
+      {with("", R"("light": {"type": "point", "direction": [0, 1, 1]}, )"),
+       {"light.direction", "point light has a position"}},
       {with("", R"("light": {"position": [0, "1", 1]}, )"), {"light.position", "element 1 must be a number"}},
-      {with(R"(, "controls": {"axes": 2, "images": ["a.png", "b.png", "c.png"]})"), {"layers[0].controls.images", "K^2"}},
+      {with(R"(, "controls": {"axes": 2, "images": ["a.png", "b.png", "c.png"]})"),
+       {"layers[0].controls.images", "K^2"}},
       {with(R"(, "controls": {"images": ["a.png"]})"), {"layers[0].controls.images", "K >= 2"}},
-      {with(R"(, "controls": {"axes": 2, "images": ["a", "b", "c", "d"]})"), {"layers[0].controls.axes", "as many lights"}},
+      {with(R"(, "controls": {"axes": 2, "images": ["a", "b", "c", "d"]})"),
+       {"layers[0].controls.axes", "as many lights"}},
       {with(R"(, "dark": "d.png", "controls": {"images": ["a", "b"]})"), {"layers[0].controls", "not both"}},
       {with(R"(, "dark": [0.5, 2, 0])"), {"layers[0].dark", "component 1", "[0, 1]"}},
       {with(R"(, "dark": "#12345")"), {"layers[0].dark", "#rrggbb"}},
@@ -345,7 +356,8 @@ TEST(SceneFile, BadValuesGiveOneLineErrorsNamingTheKey) {
       {with(R"(, "dark": 3)"), {"layers[0].dark", "image path"}},
       {with(R"(, "controls": {"images": ["a.png", [2, 0, 0]]})"), {"layers[0].controls.images[1]", "[0, 1]"}},
       {with(R"(, "ambient_occlusion": {"radius": 0})"), {"layers[0].ambient_occlusion.radius", "out of range [1, 32]"}},
-      {with(R"(, "ambient_occlusion": {"weights": "box"})"), {"layers[0].ambient_occlusion.weights", "\"uniform\", \"gaussian\""}},
+      {with(R"(, "ambient_occlusion": {"weights": "box"})"),
+       {"layers[0].ambient_occlusion.weights", "\"uniform\", \"gaussian\""}},
       {with(R"(, "shadow": {"step": 0})"), {"layers[0].shadow.step", "out of range"}},
       {with(R"(, "shadow": {"enabled": "yes"})"), {"layers[0].shadow.enabled", "true or false"}},
       {with(R"(, "shadow": {"back": "front"})"), {"layers[0].shadow.back", "\"parallel\", \"mirror\""}},
@@ -370,7 +382,8 @@ TEST(SceneFile, BadValuesGiveOneLineErrorsNamingTheKey) {
       {R"({"format": "mock3d-scene/1", "layers": []})", {"layers", "non-empty array"}},
       {R"({"format": "mock3d-scene/1"})", {"layers", "non-empty array"}},
       {R"({"format": "mock3d-scene/1", "layers": [3]})", {"layers[0]", "must be an object, not a number"}},
-      {R"({"format": "mock3d-scene/2", "layers": [{"shape": "s.png"}]})", {"format", "\"mock3d-scene/2\" is not supported", "mock3d-scene/1"}},
+      {R"({"format": "mock3d-scene/2", "layers": [{"shape": "s.png"}]})",
+       {"format", "\"mock3d-scene/2\" is not supported", "mock3d-scene/1"}},
       {R"({"layers": [{"shape": "s.png"}]})", {"format", "missing"}},
       {R"([1, 2])", {"must be an object"}},
       {R"({"format": "mock3d-scene/1", "layers": [{"shape": "s.png",}]})", {"not valid JSON", "line 1"}},
@@ -387,8 +400,9 @@ TEST(SceneFile, BadValuesGiveOneLineErrorsNamingTheKey) {
 }
 
 TEST(SceneFile, ControlImageErrorsNameTheArrayElementOnly) {
-  const std::string m = expect_error([] { parse_scene(with(R"(, "controls": {"images": ["a.png", [2, 0, 0]]})"), "b.json", "."); },
-                                     {"b.json: layers[0].controls.images[1]: "});
+  const std::string m =
+      expect_error([] { parse_scene(with(R"(, "controls": {"images": ["a.png", [2, 0, 0]]})"), "b.json", "."); },
+                   {"b.json: layers[0].controls.images[1]: "});
   EXPECT_EQ(m.find("images[1]."), std::string::npos) << "no internal key in the path: " << m;
 }
 

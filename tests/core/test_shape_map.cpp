@@ -2,10 +2,10 @@
 // every 8-bit input, the hard cases of SPEC §12 (|m| > 1, n2 = 0, all-zero and all-flat maps),
 // flips, the domain (alpha versus thickness), plain normal maps, displacement and the gradient
 // field's sign and bound.
-#include <cmath>
-
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
 
 #include "core/core_test_util.h"
 #include "mock3d/core/image_io.h"
@@ -34,7 +34,9 @@ Image every_rg(int channels) {
   return im;
 }
 
-double slope_bound(double n2_min) { return std::sqrt(1.0 - n2_min * n2_min) / n2_min; }
+double slope_bound(double n2_min) {
+  return std::sqrt(1.0 - n2_min * n2_min) / n2_min;
+}
 
 TEST(ShapeMap, Neutral128128255DecodesToUpThroughAn8BitPng) {
   Image im(3, 2, 3, 0.0f);
@@ -84,9 +86,11 @@ TEST(ShapeMap, EveryEightBitInputGivesAUnitNormalAboveTheFloor) {
       ASSERT_TRUE(all_finite(g));
       for (int v = 0; v < 256; ++v)
         for (int u = 0; u < 256; ++u) {
-          ASSERT_NEAR(norm3(s, u, v), 1.0, 1e-6) << "pixel (" << u << ", " << v << ") s=" << quality << " n2min=" << n2_min;
+          ASSERT_NEAR(norm3(s, u, v), 1.0, 1e-6)
+              << "pixel (" << u << ", " << v << ") s=" << quality << " n2min=" << n2_min;
           ASSERT_GE(s.normal.at(u, v, 2), n2_min - 1e-6) << "pixel (" << u << ", " << v << ")";
-          ASSERT_LE(std::hypot(g.at(u, v, 0), g.at(u, v, 1)), slope_bound(n2_min) * (1 + 1e-5)) << "pixel (" << u << ", " << v << ")";
+          ASSERT_LE(std::hypot(g.at(u, v, 0), g.at(u, v, 1)), slope_bound(n2_min) * (1 + 1e-5))
+              << "pixel (" << u << ", " << v << ")";
         }
     }
 }
@@ -235,7 +239,11 @@ Image plain_normal_map(bool encoded_blue) {
       const double x = (u + 0.5) / n - 0.5, y = 0.5 - (v + 0.5) / n, r = 0.4;
       const double rho2 = (x * x + y * y) / (r * r);
       double nx = 0, ny = 0, nz = 1;
-      if (rho2 < 1) { nx = x / r; ny = y / r; nz = std::sqrt(1 - rho2); }
+      if (rho2 < 1) {
+        nx = x / r;
+        ny = y / r;
+        nz = std::sqrt(1 - rho2);
+      }
       im.at(u, v, 0) = float(0.5 * (nx + 1));
       im.at(u, v, 1) = float(0.5 * (ny + 1));
       im.at(u, v, 2) = float(encoded_blue ? 0.5 * (nz + 1) : nz);
@@ -253,7 +261,8 @@ TEST(ShapeMap, PlainNormalMapsTakeThicknessFromBlueInBothModes) {
       for (int u = 0; u < s.width; ++u) {
         const float nz = s.normal.at(u, v, 2);
         if (nz <= 0.06f) continue;  // at the floor n_z is no longer the painted one
-        ASSERT_NEAR(s.thickness.at(u, v), nz, 1e-5) << "T = n2 at pixel (" << u << ", " << v << "), encoded " << encoded;
+        ASSERT_NEAR(s.thickness.at(u, v), nz, 1e-5)
+            << "T = n2 at pixel (" << u << ", " << v << "), encoded " << encoded;
       }
   }
 }
