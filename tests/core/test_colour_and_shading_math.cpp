@@ -13,7 +13,10 @@
 namespace mock3d {
 namespace {
 
-TEST(Colour, SrgbKnownValues) {
+// Small checks are plain functions grouped into one test each: every test runs in a process of
+// its own, and starting one costs more than these checks.
+
+void srgb_known_values() {
   // IEC 61966-2-1: 0 and 1 are fixed; the linear segment meets the power law at 0.04045.
   EXPECT_EQ(srgb_to_linear(0.0f), 0.0f);
   EXPECT_NEAR(srgb_to_linear(1.0f), 1.0f, 1e-6);
@@ -25,7 +28,7 @@ TEST(Colour, SrgbKnownValues) {
   EXPECT_NEAR(srgb_to_linear(128.0f / 255.0f), 0.215861f, 1e-5);
 }
 
-TEST(Colour, SrgbRoundTripsEveryEightBitValueAndIsMonotone) {
+void srgb_round_trips_every_eight_bit_value_and_is_monotone() {
   float previous = -1.0f;
   for (int i = 0; i <= 255; ++i) {
     const float e = float(i) / 255.0f;
@@ -36,14 +39,29 @@ TEST(Colour, SrgbRoundTripsEveryEightBitValueAndIsMonotone) {
   }
 }
 
-TEST(Colour, SrgbIsOddAndExtendsAboveOne) {
+void srgb_is_odd_and_extends_above_one() {
   EXPECT_EQ(srgb_to_linear(-0.5f), -srgb_to_linear(0.5f));
   EXPECT_EQ(linear_to_srgb(-0.2f), -linear_to_srgb(0.2f));
   EXPECT_GT(srgb_to_linear(1.5f), 1.0f);
   EXPECT_NEAR(linear_to_srgb(srgb_to_linear(1.5f)), 1.5f, 1e-5);
 }
 
-TEST(Colour, ConvertEncodingTouchesColourButNotAlpha) {
+TEST(Colour, SrgbTransferFunction) {
+  {
+    SCOPED_TRACE("SrgbKnownValues");
+    srgb_known_values();
+  }
+  {
+    SCOPED_TRACE("SrgbRoundTripsEveryEightBitValueAndIsMonotone");
+    srgb_round_trips_every_eight_bit_value_and_is_monotone();
+  }
+  {
+    SCOPED_TRACE("SrgbIsOddAndExtendsAboveOne");
+    srgb_is_odd_and_extends_above_one();
+  }
+}
+
+void convert_encoding_touches_colour_but_not_alpha() {
   Image im(2, 1, 4, 0.5f, Encoding::SRGB);
   convert_encoding(im, Encoding::Linear);
   EXPECT_EQ(im.encoding, Encoding::Linear);
@@ -58,7 +76,7 @@ TEST(Colour, ConvertEncodingTouchesColourButNotAlpha) {
   EXPECT_EQ(grey_alpha.at(0, 0, 1), 0.5f);
 }
 
-TEST(Colour, DataImagesAreNeverConverted) {
+void data_images_are_never_converted() {
   Image data(1, 1, 3, 0.5f, Encoding::Data);
   test::expect_error([&] { convert_encoding(data, Encoding::Linear); }, {"data images"});
   Image colour(1, 1, 3, 0.5f, Encoding::SRGB);
@@ -66,14 +84,25 @@ TEST(Colour, DataImagesAreNeverConverted) {
   EXPECT_EQ(data.pixels[0], 0.5f);
 }
 
-TEST(Remap, WidthOneCentreZeroIsTheIdentity) {
+TEST(Colour, ExplicitConversions) {
+  {
+    SCOPED_TRACE("ConvertEncodingTouchesColourButNotAlpha");
+    convert_encoding_touches_colour_but_not_alpha();
+  }
+  {
+    SCOPED_TRACE("DataImagesAreNeverConverted");
+    data_images_are_never_converted();
+  }
+}
+
+void width_one_centre_zero_is_the_identity() {
   for (int i = 0; i <= 1000; ++i) {
     const double c = i / 1000.0;
     ASSERT_NEAR(glsl::remap_shading(c, 0.0, 1.0, 0), c, 1e-15) << "c = " << c;  // (c - 0.5) + 0.5 rounds
   }
 }
 
-TEST(Remap, WidthZeroIsAHardStepAtHalfPlusCentre) {
+void width_zero_is_a_hard_step_at_half_plus_centre() {
   for (double c0 : {0.0, 0.2, -0.3}) {
     const double edge = 0.5 + c0;
     for (int i = 0; i <= 1000; ++i) {
@@ -85,7 +114,7 @@ TEST(Remap, WidthZeroIsAHardStepAtHalfPlusCentre) {
   }
 }
 
-TEST(Remap, NarrowWidthApproachesTheStepAndCentreShiftsIt) {
+void narrow_width_approaches_the_step_and_centre_shifts_it() {
   // Width w maps [0.5 + c0 - w/2, 0.5 + c0 + w/2] linearly onto [0, 1], clamped outside.
   const double c0 = 0.1, w = 0.2;
   EXPECT_DOUBLE_EQ(glsl::remap_shading(0.6, c0, w, 0), 0.5);
@@ -95,7 +124,22 @@ TEST(Remap, NarrowWidthApproachesTheStepAndCentreShiftsIt) {
   EXPECT_NEAR(glsl::remap_shading(0.61, 0.0, 1e-9, 0), 1.0, 0.0);
 }
 
-TEST(Remap, IsMonotoneAndBounded) {
+TEST(Remap, IdentityAtWidthOneAndStepAtWidthZero) {
+  {
+    SCOPED_TRACE("WidthOneCentreZeroIsTheIdentity");
+    width_one_centre_zero_is_the_identity();
+  }
+  {
+    SCOPED_TRACE("WidthZeroIsAHardStepAtHalfPlusCentre");
+    width_zero_is_a_hard_step_at_half_plus_centre();
+  }
+  {
+    SCOPED_TRACE("NarrowWidthApproachesTheStepAndCentreShiftsIt");
+    narrow_width_approaches_the_step_and_centre_shifts_it();
+  }
+}
+
+void is_monotone_and_bounded() {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> centre(-1, 1), width(0, 3);
   for (int trial = 0; trial < 200; ++trial) {
@@ -112,13 +156,24 @@ TEST(Remap, IsMonotoneAndBounded) {
   }
 }
 
-TEST(Remap, BandsQuantiseToEvenLevelsIncludingBothEnds) {
+void bands_quantise_to_even_levels_including_both_ends() {
   for (int bands = 2; bands <= 8; ++bands) {
     std::set<double> levels;
     for (int i = 0; i <= 1000; ++i) levels.insert(glsl::remap_shading(i / 1000.0, 0.0, 1.0, bands));
     ASSERT_EQ(int(levels.size()), bands) << bands << " bands";
     int k = 0;
     for (double l : levels) EXPECT_NEAR(l, double(k++) / (bands - 1), 1e-12);
+  }
+}
+
+TEST(Remap, MonotoneBoundedAndBanded) {
+  {
+    SCOPED_TRACE("IsMonotoneAndBounded");
+    is_monotone_and_bounded();
+  }
+  {
+    SCOPED_TRACE("BandsQuantiseToEvenLevelsIncludingBothEnds");
+    bands_quantise_to_even_levels_including_both_ends();
   }
 }
 
@@ -152,7 +207,7 @@ TEST(Bezier, WeightsAreAPartitionOfUnityAndNonNegative) {
     }
 }
 
-TEST(Bezier, EndImagesAreReproducedExactly) {
+void end_images_are_reproduced_exactly() {
   for (int m = 1; m <= 3; ++m)
     for (int K = 2; K <= 6; ++K) {
       const int n = power(K, m);
@@ -161,7 +216,7 @@ TEST(Bezier, EndImagesAreReproducedExactly) {
     }
 }
 
-TEST(Bezier, TwoImagesBlendLinearly) {
+void two_images_blend_linearly() {
   // eq. 5.2: I = DI0 (1 - c) + DI1 c.
   for (int i = 0; i <= 10; ++i) {
     const double c = i / 10.0;
@@ -170,16 +225,35 @@ TEST(Bezier, TwoImagesBlendLinearly) {
   }
 }
 
-TEST(Bezier, AxisZeroVariesSlowest) {
+void axis_zero_varies_slowest() {
   // Two axes, K = 2: index = 2 i0 + i1. c = (1, 0) selects (i0, i1) = (1, 0), image 2.
   EXPECT_EQ(glsl::control_weight(2, glm::dvec4(1, 0, 0, 0), 2, 2), 1.0);
   EXPECT_EQ(glsl::control_weight(1, glm::dvec4(0, 1, 0, 0), 2, 2), 1.0);
 }
 
-TEST(Bezier, ParametersOutsideTheUnitIntervalAreClamped) {
+void parameters_outside_the_unit_interval_are_clamped() {
   EXPECT_EQ(glsl::control_weight(1, glm::dvec4(1.7, 0, 0, 0), 1, 3),
             glsl::control_weight(1, glm::dvec4(1, 0, 0, 0), 1, 3));
   EXPECT_EQ(glsl::control_weight(0, glm::dvec4(-2, 0, 0, 0), 1, 3), 1.0);
+}
+
+TEST(Bezier, KnownWeights) {
+  {
+    SCOPED_TRACE("EndImagesAreReproducedExactly");
+    end_images_are_reproduced_exactly();
+  }
+  {
+    SCOPED_TRACE("TwoImagesBlendLinearly");
+    two_images_blend_linearly();
+  }
+  {
+    SCOPED_TRACE("AxisZeroVariesSlowest");
+    axis_zero_varies_slowest();
+  }
+  {
+    SCOPED_TRACE("ParametersOutsideTheUnitIntervalAreClamped");
+    parameters_outside_the_unit_interval_are_clamped();
+  }
 }
 
 }  // namespace

@@ -18,6 +18,9 @@ namespace fs = std::filesystem;
 namespace mock3d {
 namespace {
 
+// Small checks are plain functions grouped into one test each: every test runs in a process of
+// its own, and starting one costs more than these checks.
+
 using test::expect_error;
 
 // Every sample distinct and spread over [0, 1]: exposes channel swaps and row flips.
@@ -60,7 +63,7 @@ void expect_close(const Image& got, const Image& want, double tolerance) {
   EXPECT_LE(test::max_abs_diff(got, want, &where), tolerance) << where;
 }
 
-TEST(ImageIo, Png8BitRoundTripWithinHalfAStep) {
+void png8_bit_round_trip_within_half_a_step() {
   const std::string dir = test::temp_dir();
   const Image im = pattern(17, 11, 4, Encoding::SRGB);
   const Image back = round_trip(im, dir, "a.png", SampleFormat::U8, ImageRole::Colour);
@@ -69,7 +72,7 @@ TEST(ImageIo, Png8BitRoundTripWithinHalfAStep) {
   EXPECT_EQ(probe_image(dir + "/a.png").bits, 8);
 }
 
-TEST(ImageIo, Png16BitRoundTripWithinHalfAStep) {
+void png16_bit_round_trip_within_half_a_step() {
   const Image im = pattern(13, 7, 3, Encoding::Data);
   const std::string path = test::temp_dir() + "/d.png";
   write_image(path, im);  // Auto: data maps go to 16 bits
@@ -77,6 +80,17 @@ TEST(ImageIo, Png16BitRoundTripWithinHalfAStep) {
   const Image back = read_image(path, {ImageRole::Data, {}});
   expect_close(back, im, 0.5 / 65535 + 1e-7);
   EXPECT_EQ(back.encoding, Encoding::Data);
+}
+
+TEST(ImageIo, PngRoundTripsWithinHalfAStep) {
+  {
+    SCOPED_TRACE("png8_bit_round_trip_within_half_a_step");
+    png8_bit_round_trip_within_half_a_step();
+  }
+  {
+    SCOPED_TRACE("png16_bit_round_trip_within_half_a_step");
+    png16_bit_round_trip_within_half_a_step();
+  }
 }
 
 TEST(ImageIo, TiffRoundTrips8BitColour16BitDataAndFloat) {
@@ -105,7 +119,7 @@ TEST(ImageIo, ExrFloatIsExactAndHalfWithinItsPrecision) {
         << "sample " << i;
 }
 
-TEST(ImageIo, ExrColourReadsAsLinearLight) {
+void exr_colour_reads_as_linear_light() {
   const std::string dir = test::temp_dir();
   const Image im = pattern(4, 4, 3, Encoding::Linear);
   const Image back = round_trip(im, dir, "c.exr", SampleFormat::Half, ImageRole::Colour);
@@ -124,7 +138,7 @@ TEST(ImageIo, JpegIsLossyButClose) {
   EXPECT_EQ(back.encoding, Encoding::SRGB);
 }
 
-TEST(ImageIo, DataMapsCarryNoColourChunkAndColourImagesAreTaggedSrgb) {
+void data_maps_carry_no_colour_chunk_and_colour_images_are_tagged_srgb() {
   const std::string dir = test::temp_dir();
   write_image(dir + "/data.png", pattern(8, 8, 4, Encoding::Data));
   write_image(dir + "/colour.png", pattern(8, 8, 4, Encoding::SRGB));
@@ -137,11 +151,26 @@ TEST(ImageIo, DataMapsCarryNoColourChunkAndColourImagesAreTaggedSrgb) {
   EXPECT_EQ(std::count(colour_chunks.begin(), colour_chunks.end(), "sRGB"), 1) << "colour image is not tagged sRGB";
 }
 
-TEST(ImageIo, LinearColourPngIsReadBackAsLinear) {
+void linear_colour_png_is_read_back_as_linear() {
   const std::string path = test::temp_dir() + "/lin.png";
   write_image(path, pattern(4, 4, 3, Encoding::Linear));
   EXPECT_EQ(read_image(path).encoding, Encoding::Linear);
   EXPECT_EQ(read_image(path, {ImageRole::Data, {}}).encoding, Encoding::Data);  // data is never colour-managed
+}
+
+TEST(ImageIo, ColourMetadata) {
+  {
+    SCOPED_TRACE("data_maps_carry_no_colour_chunk_and_colour_images_are_tagged_srgb");
+    data_maps_carry_no_colour_chunk_and_colour_images_are_tagged_srgb();
+  }
+  {
+    SCOPED_TRACE("linear_colour_png_is_read_back_as_linear");
+    linear_colour_png_is_read_back_as_linear();
+  }
+  {
+    SCOPED_TRACE("exr_colour_reads_as_linear_light");
+    exr_colour_reads_as_linear_light();
+  }
 }
 
 TEST(ImageIo, ReadsTheMergedImageOfAMinimalPsd) {
@@ -223,22 +252,37 @@ TEST(ImageIo, ExrStoresColourPremultipliedAndDataAsIs) {
   expect_close(read_image(dir + "/d.exr", {ImageRole::Data, {}}), data, 0.0);
 }
 
-TEST(ImageIo, MissingFileIsNamed) {
+void missing_file_is_named() {
   const std::string path = test::temp_dir() + "/nothing.png";
   expect_error([&] { read_image(path); }, {path, "no such file"});
   expect_error([&] { probe_image(path); }, {path, "no such file"});
 }
 
-TEST(ImageIo, DirectoryIsRefused) {
+void directory_is_refused() {
   const std::string dir = test::temp_dir() + "/a.png";
   fs::create_directories(dir);
   expect_error([&] { read_image(dir); }, {dir, "directory"});
 }
 
-TEST(ImageIo, ZeroByteFileIsRefused) {
+void zero_byte_file_is_refused() {
   const std::string path = test::temp_dir() + "/empty.png";
   test::write_bytes(path, {});
   expect_error([&] { read_image(path); }, {path});
+}
+
+TEST(ImageIo, UnreadableFilesAreNamed) {
+  {
+    SCOPED_TRACE("missing_file_is_named");
+    missing_file_is_named();
+  }
+  {
+    SCOPED_TRACE("directory_is_refused");
+    directory_is_refused();
+  }
+  {
+    SCOPED_TRACE("zero_byte_file_is_refused");
+    zero_byte_file_is_refused();
+  }
 }
 
 TEST(ImageIo, TruncatedPngIsRefused) {
@@ -361,7 +405,7 @@ TEST_F(FailedWrite, SuccessfulWriteReplacesTheFileAndLeavesOnlyIt) {
   EXPECT_EQ(read_image(path).width, 6);
 }
 
-TEST(ImageIo, NonFiniteSamplesAreWrittenAsZero) {
+void non_finite_samples_are_written_as_zero() {
   const std::string dir = test::temp_dir();
   Image im(3, 1, 1, 0.5f, Encoding::Data);
   im.at(0, 0) = std::nanf("");
@@ -372,10 +416,21 @@ TEST(ImageIo, NonFiniteSamplesAreWrittenAsZero) {
   EXPECT_EQ(back.at(2, 0), 0.5f);
 }
 
-TEST(ImageIo, EmptyImageIsNotWritten) {
+void empty_image_is_not_written() {
   const std::string path = test::temp_dir() + "/e.png";
   expect_error([&] { write_image(path, Image()); }, {path, "empty"});
   EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(ImageIo, NonFiniteAndEmptyWrites) {
+  {
+    SCOPED_TRACE("non_finite_samples_are_written_as_zero");
+    non_finite_samples_are_written_as_zero();
+  }
+  {
+    SCOPED_TRACE("empty_image_is_not_written");
+    empty_image_is_not_written();
+  }
 }
 
 }  // namespace

@@ -16,6 +16,9 @@
 namespace mock3d {
 namespace {
 
+// Small checks are plain functions grouped into one test each: every test runs in a process of
+// its own, and starting one costs more than these checks.
+
 using test::expect_error;
 
 double norm3(const ShapeMap& s, int u, int v) {
@@ -111,7 +114,7 @@ TEST(ShapeMap, InRangeNormalsAreReproducedAndQualityScalesTheirTilt) {
     }
 }
 
-TEST(ShapeMap, OutOfRangeTiltKeepsItsDirection) {
+void out_of_range_tilt_keeps_its_direction() {
   Image im(1, 1, 3, 1.0f);  // (R, G) = (1, 1): m = (1, 1), |m| = sqrt 2
   const ShapeMap s = decode_shape_map(im);
   EXPECT_NEAR(s.normal.at(0, 0, 0), s.normal.at(0, 0, 1), 1e-7);
@@ -119,7 +122,7 @@ TEST(ShapeMap, OutOfRangeTiltKeepsItsDirection) {
   EXPECT_NEAR(s.normal.at(0, 0, 2), 0.05, 1e-6);
 }
 
-TEST(ShapeMap, SilhouetteNormalsWithN2ZeroStayFiniteAtTheFloor) {
+void silhouette_normals_with_n2_zero_stay_finite_at_the_floor() {
   // n = (cos a, sin a, 0) everywhere: with alpha the pixels are inside, n_z is floored at n2_min.
   Image im(16, 1, 4, 0.0f);
   for (int u = 0; u < 16; ++u) {
@@ -143,7 +146,18 @@ TEST(ShapeMap, SilhouetteNormalsWithN2ZeroStayFiniteAtTheFloor) {
   for (int u = 0; u < 16; ++u) EXPECT_FALSE(rgb.inside(u, 0));
 }
 
-TEST(ShapeMap, AllZeroMapIsEmptyAndFlat) {
+TEST(ShapeMap, TiltsBeyondTheFloorKeepTheirDirection) {
+  {
+    SCOPED_TRACE("out_of_range_tilt_keeps_its_direction");
+    out_of_range_tilt_keeps_its_direction();
+  }
+  {
+    SCOPED_TRACE("silhouette_normals_with_n2_zero_stay_finite_at_the_floor");
+    silhouette_normals_with_n2_zero_stay_finite_at_the_floor();
+  }
+}
+
+void all_zero_map_is_empty_and_flat() {
   for (int channels : {3, 4}) {
     const ShapeMap s = decode_shape_map(Image(7, 5, channels, 0.0f));
     const Image g = gradient_field(s);
@@ -158,7 +172,7 @@ TEST(ShapeMap, AllZeroMapIsEmptyAndFlat) {
   }
 }
 
-TEST(ShapeMap, AllFlatMapIsInsideWithUpNormalsAndNoSlope) {
+void all_flat_map_is_inside_with_up_normals_and_no_slope() {
   Image im(9, 4, 3, 0.5f);
   for (std::size_t p = 0; p < im.pixel_count(); ++p) im.pixels[p * 3 + 2] = 0.75f;
   const ShapeMap s = decode_shape_map(im);
@@ -175,12 +189,27 @@ TEST(ShapeMap, AllFlatMapIsInsideWithUpNormalsAndNoSlope) {
     }
 }
 
-TEST(ShapeMap, TinyAndThinImagesDecode) {
+void tiny_and_thin_images_decode() {
   for (auto [w, h] : {std::pair{1, 1}, {1, 9}, {9, 1}}) {
     const ShapeMap s = decode_shape_map(Image(w, h, 3, 0.6f));
     EXPECT_EQ(s.width, w);
     EXPECT_EQ(s.height, h);
     EXPECT_TRUE(all_finite(s.normal));
+  }
+}
+
+TEST(ShapeMap, DegenerateMapsDecodeFinite) {
+  {
+    SCOPED_TRACE("all_zero_map_is_empty_and_flat");
+    all_zero_map_is_empty_and_flat();
+  }
+  {
+    SCOPED_TRACE("all_flat_map_is_inside_with_up_normals_and_no_slope");
+    all_flat_map_is_inside_with_up_normals_and_no_slope();
+  }
+  {
+    SCOPED_TRACE("tiny_and_thin_images_decode");
+    tiny_and_thin_images_decode();
   }
 }
 
@@ -251,7 +280,7 @@ Image plain_normal_map(bool encoded_blue) {
   return im;
 }
 
-TEST(ShapeMap, PlainNormalMapsTakeThicknessFromBlueInBothModes) {
+void plain_normal_maps_take_thickness_from_blue_in_both_modes() {
   for (bool encoded : {false, true}) {
     ShapeMapOptions o;
     o.blue = encoded ? BlueChannel::NormalZEncoded : BlueChannel::NormalZ;
@@ -267,7 +296,7 @@ TEST(ShapeMap, PlainNormalMapsTakeThicknessFromBlueInBothModes) {
   }
 }
 
-TEST(ShapeMap, EncodedBlueBelowHalfIsOutside) {
+void encoded_blue_below_half_is_outside() {
   Image im(2, 1, 3, 0.5f);
   im.at(0, 0, 2) = 0.5f;  // n2 = 0
   im.at(1, 0, 2) = 0.2f;  // n2 < 0: a back-facing normal, not in D
@@ -276,6 +305,17 @@ TEST(ShapeMap, EncodedBlueBelowHalfIsOutside) {
   const ShapeMap s = decode_shape_map(im, o);
   EXPECT_FALSE(s.inside(0, 0));
   EXPECT_FALSE(s.inside(1, 0));
+}
+
+TEST(ShapeMap, PlainNormalMaps) {
+  {
+    SCOPED_TRACE("plain_normal_maps_take_thickness_from_blue_in_both_modes");
+    plain_normal_maps_take_thickness_from_blue_in_both_modes();
+  }
+  {
+    SCOPED_TRACE("encoded_blue_below_half_is_outside");
+    encoded_blue_below_half_is_outside();
+  }
 }
 
 TEST(ShapeMap, NonFinitePixelsAreOutsideAndCounted) {
@@ -322,7 +362,7 @@ TEST(ShapeMap, EncodeThenDecodeGivesTheNormalsBack) {
   EXPECT_LE(test::max_abs_diff(again.coverage, s.coverage, &where), 0.0) << where;
 }
 
-TEST(Displacement, ValuesMapToMinusOneToOneAndNonFiniteToTheDocumentedValue) {
+void values_map_to_minus_one_to_one_and_non_finite_to_the_documented_value() {
   ShapeMap s = decode_shape_map(Image(4, 1, 3, 0.5f));
   Image d(4, 1, 1, 0.0f);
   d.at(1, 0) = 0.5f;
@@ -340,10 +380,21 @@ TEST(Displacement, ValuesMapToMinusOneToOneAndNonFiniteToTheDocumentedValue) {
   EXPECT_TRUE(s.displacement.empty());
 }
 
-TEST(Displacement, SizeMismatchIsAnErrorThatSuggestsResampling) {
+void size_mismatch_is_an_error_that_suggests_resampling() {
   ShapeMap s = decode_shape_map(Image(4, 4, 3, 0.5f));
   expect_error([&] { attach_displacement(s, Image(4, 3, 1, 0.5f), DisplacementMode::Relative, "z.png"); },
                {"z.png", "4x3", "4x4", "resample"});
+}
+
+TEST(Displacement, ValuesAndSizes) {
+  {
+    SCOPED_TRACE("values_map_to_minus_one_to_one_and_non_finite_to_the_documented_value");
+    values_map_to_minus_one_to_one_and_non_finite_to_the_documented_value();
+  }
+  {
+    SCOPED_TRACE("size_mismatch_is_an_error_that_suggests_resampling");
+    size_mismatch_is_an_error_that_suggests_resampling();
+  }
 }
 
 // Hemisphere of radius r centred at scene c in an n x n map, at full resolution (no supersampling).
