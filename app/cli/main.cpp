@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // Usage errors, like every other bad input: one line, status 2.
+    std::fprintf(stderr, "mock3d: error: %s (see --help)\n", e.what());
+    return 2;
   } catch (const mock3d::Error& e) {
     std::fprintf(stderr, "mock3d: error: %s\n", e.what());
     return 2;
