@@ -80,6 +80,12 @@ TEST(Cli, HelpForEveryCommandExitsZero) {
   }
 }
 
+TEST(Cli, UsageErrorsAreOneLine) {
+  expect_one_line_failure(run_cli(""), {"subcommand is required"});
+  expect_one_line_failure(run_cli("render"), {"scene is required"});
+  expect_one_line_failure(run_cli("render s.json --bogus"), {"--bogus"});
+}
+
 TEST(Cli, RendersAHandWrittenScene) {
   const std::string dir = test::temp_dir();
   const std::string scene = write_hand_scene(dir);
