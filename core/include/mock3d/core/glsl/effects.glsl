@@ -160,6 +160,18 @@ struct LightRay {
 // a point light at height z_L and projected distance d gives (z_L - h0) / d.
 real ray_rise(LightRay r, real h0) { return r.point ? (r.z_light - h0) / r.dist : r.rise; }
 
+// What counts as a displacement step for the sampling rule: in a relative map any change is a
+// painted discontinuity; an absolute map (a baked depth) is a smooth surface except where its
+// height changes between neighbouring texels faster than any normal can slope
+// (sqrt(1 - n2min^2) / n2min, the decode's bound): s1 dZ S > bound.
+real jump_z(ShadowParams P) {
+  if (P.disp_mode == 1) return 1.0e-4;
+  if (P.disp_mode != 2) return 1.0e9;
+  real S = real(max(grid_size().x, grid_size().y));
+  real bound = sqrt(max(1.0 - P.n2min * P.n2min, 0.0)) / P.n2min;
+  return bound / max(P.s1 * S, 1.0e-12);
+}
+
 // Displacement jump q(x) = delta_z floor(x / delta_z + 0.5), identity when delta_z = 0 (SPEC §3;
 // floor, not GLSL's round(), whose ties are implementation-defined).
 real quantise_jump(real x, real dz) {
@@ -173,7 +185,7 @@ real absolute_height(real z, ShadowParams P) { return P.disp_mode == 2 ? P.s1 * 
 // the line last entered the domain behind the pixel (plus displacement), SPEC §3.
 real own_height(vec2 pos, LightRay ray, ShadowParams P) {
   real S = real(max(grid_size().x, grid_size().y));
-  Surface here = sample_surface(pos, 1.0e-4, 0.25);
+  Surface here = sample_surface(pos, jump_z(P), 0.25);
   if (here.cov <= 0.0) return 0.0;
   if (ray.above) return absolute_height(here.z, P);
   vec2 step_px = vec2(ray.dir.x, -ray.dir.y) * (P.step * S);  // scene (x, y) -> pixel (u, v)
@@ -188,7 +200,7 @@ real own_height(vec2 pos, LightRay ray, ShadowParams P) {
       break;
     }
     Surface prev = surface_from(vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 0.0));
-    if (texel_aux(texel_of(q)).x > 0.0) prev = sample_surface(q, 1.0e-4, 0.25);
+    if (texel_aux(texel_of(q)).x > 0.0) prev = sample_surface(q, jump_z(P), 0.25);
     if (prev.cov <= 0.0) {
       // The line entered the domain between q and q_cur: integrate from the silhouette.
       integral = integral + dot(cur.g, ray.dir) * P.step * boundary_fraction(q_cur, q);
@@ -215,7 +227,7 @@ real shell_margin(real front, real t, real nz, real ray_h, ShadowParams P) {
 // margin.
 vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
   real S = real(max(grid_size().x, grid_size().y));
-  Surface here = sample_surface(pos, 1.0e-4, 0.25);
+  Surface here = sample_surface(pos, jump_z(P), 0.25);
   if (here.cov <= 0.0) return vec3(0.0, 0.0, 0.0);
   real h0 = own_height(pos, ray, P);
   if (ray.above) {
@@ -245,7 +257,7 @@ vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
     // Outside the domain (the nearest texel uncovered) one fetch decides: sample_surface would
     // fall back to that same texel and find coverage 0.
     Surface cur = surface_from(vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 0.0));
-    if (texel_aux(texel_of(q)).x > 0.0) cur = sample_surface(q, 1.0e-4, 0.25);
+    if (texel_aux(texel_of(q)).x > 0.0) cur = sample_surface(q, jump_z(P), 0.25);
     real margin = -1.0;
     if (cur.cov > 0.0) {
       if (!prev_in) {
