@@ -70,6 +70,12 @@ render::View parse_view(const std::string& v) {
 /// Renders `scene_path` to `output`; prints the path written and, with `stats`, the pass times.
 void run_render(const RenderArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  {  // a missing output folder is found before the work, not after it
+    const std::filesystem::path out(a.output);
+    const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) fail(a.output, "directory " + dir.string() + " does not exist");
+  }
   const Scene scene = load_scene(a.scene);
   render::RenderOptions opt;
   if (!a.size.empty()) parse_size(a.size, "--size", opt.width, opt.height);

@@ -31,7 +31,7 @@ struct Plan {
 bool layer_is_opaque(const Layer& layer, const LayerAssets& assets);
 
 /// Whether the shading of a layer uses c_D: not when the thin film already carries the cosine
-/// (shadows with tf > 0, SPEC §3) in product form.
+/// (shadows with tf > 0), whatever the combination: c_D would count n . l twice.
 bool layer_uses_diffuse(const Layer& layer);
 
 Plan plan_render(const Scene& scene, const SceneAssets& assets);
