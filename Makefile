@@ -21,7 +21,7 @@ build: deps configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	@$(BUILD)/mock3d demo -o $(BUILD)/demo.png --data $(BUILD)/data
+	@$(BUILD)/mock3d demo -o $(BUILD)/demo.png --data $(BUILD)/examples
 
 test: build
 	cd $(BUILD) && OMP_WAIT_POLICY=passive ctest --output-on-failure -j $(JOBS) --timeout 600

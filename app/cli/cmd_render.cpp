@@ -168,7 +168,7 @@ void register_render(CLI::App& app) {
 
 void register_demo(CLI::App& app) {
   auto out = std::make_shared<std::string>("build/demo.png");
-  auto dir = std::make_shared<std::string>("build/data");
+  auto dir = std::make_shared<std::string>("build/examples");
   auto stats = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("demo", "Generate the bundled example scenes (if missing) and render the demo");
   cmd->add_option("-o,--output", *out, "Output image")->capture_default_str();
