@@ -139,26 +139,26 @@ int main(int argc, char** argv) {
   // 1. March step. Error of c (the shading parameter) and of the colour against a converged
   //    render with a step of 1/8 pixel.
   md += "### Shadow march step\n\nTorus, point light low on the left; shadows, film tf = 0.004. Error against the same "
-        "render with a much finer step (1/8 pixel at 512^2, 1/2 pixel at 2048^2, where finer would take an hour on this "
-        "machine). c is the shading parameter in [0, 1]; colour errors are in 8-bit levels (x 255). Steps are in output "
+        "render with a much finer step (1/8 pixel at 512^2; 2 pixels at 2048^2, where a finer march takes many minutes on this "
+        "machine, and single timed runs there). c is the shading parameter in [0, 1]; colour errors are in 8-bit levels (x 255). Steps are in output "
         "pixels; the scene file gives them in scene units (1 px = 1/512 at 512^2).\n\n";
   std::vector<std::vector<std::string>> rows;
   for (int n : sizes) {
     Bench b = torus_scene(n);
     b.scene.layers[0].shadow.enabled = true;
     b.scene.layers[0].shadow.max_steps = 65536;
-    const double ref_px = n >= 2048 ? 0.5 : 0.125;  // a 1/8-pixel march at 2048^2 would take an hour here
+    const double ref_px = n >= 2048 ? 2.0 : 0.125;  // finer marches at 2048^2 take many minutes here
     b.scene.layers[0].shadow.step = ref_px / n;
     r.set_scene(b.scene, b.assets);
     const Image ref_c = r.render({0, 0, std::nullopt, render::View::Shading});
     const Image ref_rgb = r.render();
-    const std::vector<double> steps = n >= 2048 ? std::vector<double>{8.0, 4.0, 2.0, 1.0} : std::vector<double>{4.0, 2.0, 1.0, 0.5, 0.25};
+    const std::vector<double> steps = n >= 2048 ? std::vector<double>{16.0, 8.0, 4.0} : std::vector<double>{4.0, 2.0, 1.0, 0.5, 0.25};
     for (double px : steps) {
       b.scene.layers[0].shadow.step = px / n;
       r.set_scene(b.scene, b.assets);
       const Image c = r.render({0, 0, std::nullopt, render::View::Shading});
       const Image rgb = r.render();
-      const double ms = median_render_ms(r, b, n >= 2048 ? std::max(1, repeats - 2) : repeats, false, true);
+      const double ms = median_render_ms(r, b, n >= 2048 ? 1 : repeats, false, true);
       const Errors ec = errors(c, ref_c, 1), ergb = errors(rgb, ref_rgb, 3);
       rows.push_back({fmt("%d^2", n), fmt("%g px (ref %g px)", px, ref_px), fmt("%.4f", ec.mean), fmt("%.4f", ec.p99), fmt("%.2f", ergb.mean * 255),
                       fmt("%.1f", ergb.p99 * 255), fmt("%.0f", ms)});
@@ -174,7 +174,8 @@ int main(int argc, char** argv) {
   rows.clear();
   for (int n : sizes) {
     Bench b = torus_scene(n);
-    for (double spacing : {1.0 / 256, 1.0 / 64}) {
+    const std::vector<double> spacings = n >= 2048 ? std::vector<double>{1.0 / 256} : std::vector<double>{1.0 / 256, 1.0 / 64};
+    for (double spacing : spacings) {
       b.scene.layers[0].ao = {true, 12, spacing, 1.0, false};
       r.set_scene(b.scene, b.assets);
       const Image ref = r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
         double ao_ms = 0;
         {
           std::vector<double> t;
-          for (int i = 0; i < repeats; ++i) {
+          for (int i = 0; i < (n >= 2048 ? 1 : repeats); ++i) {
             r.set_scene(b.scene, b.assets);
             r.render();
             for (const auto& p : r.stats().passes)
@@ -303,7 +304,7 @@ int main(int argc, char** argv) {
         l.reflection.gloss = 0.2;
         l.refraction.translucency = 0.5;
       }
-      const int reps = n >= 2048 && c.shadow ? std::max(1, repeats - 2) : repeats;
+      const int reps = n >= 2048 && c.shadow ? 1 : repeats;
       const double cold = median_render_ms(r, b, reps, true, false);
       const double moved = median_render_ms(r, b, reps, false, true);
       if (base == 0) base = cold;
@@ -315,7 +316,7 @@ int main(int argc, char** argv) {
   md += bench::markdown_table({"size", "effects", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold"}, rows);
 
   // Plot: error against time, log-log, one point per setting.
-  const std::string dat = out_dir + "/render-accuracy-time.dat";
+  const std::string dat = out_dir + "/render-accuracy-time.dat";  // removed after plotting
   {
     std::string text = "# label time_ms mean_error\n";
     for (const auto& row : plot_rows) text += row + "\n";
@@ -331,6 +332,7 @@ int main(int argc, char** argv) {
   const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
   if (std::system(cmd.c_str()) == 0) md += "\n![accuracy against time](render-accuracy-time.png)\n";
   std::remove(script.c_str());
+  std::remove(dat.c_str());
   bench::write_section(out_dir + "/performance.md", "render", md);
   std::printf("%s/performance.md (section render)\n", out_dir.c_str());
   return 0;
