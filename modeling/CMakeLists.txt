@@ -1,9 +1,9 @@
 # mock3d_modeling: sketching shape maps, Poisson integration and curl diagnostics (no OpenGL).
-# Depends on core. Eigen (sparse solvers), FFTW (DCT Poisson) and Ceres (robust integration).
+# Depends on core. Eigen (sparse solvers), FFTW (DCT Poisson), Ceres (fitting), nlohmann-json (reports).
 file(GLOB MOCK3D_MODELING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mock3d_modeling ${MOCK3D_MODELING_SOURCES})
 add_library(mock3d::modeling ALIAS mock3d_modeling)
 target_include_directories(mock3d_modeling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mock3d_modeling
   PUBLIC mock3d::core
-  PRIVATE Eigen3::Eigen PkgConfig::FFTW Ceres::ceres mock3d::warnings mock3d::sanitizers)
+  PRIVATE Eigen3::Eigen PkgConfig::FFTW Ceres::ceres nlohmann_json::nlohmann_json mock3d::warnings mock3d::sanitizers)

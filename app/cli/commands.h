@@ -9,6 +9,7 @@ namespace mock3d::app {
 void register_render(CLI::App& app);
 void register_demo(CLI::App& app);
 void register_make_examples(CLI::App& app);
+void register_diagnose(CLI::App& app);
 
 /// Parses "x,y,z" (three numbers); Error naming `option` otherwise.
 void parse_vec3(const std::string& text, const std::string& option, double out[3]);

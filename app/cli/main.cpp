@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   mock3d::app::register_render(app);
   mock3d::app::register_demo(app);
   mock3d::app::register_make_examples(app);
+  mock3d::app::register_diagnose(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

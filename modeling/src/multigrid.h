@@ -1,0 +1,64 @@
+#pragma once
+// Geometric multigrid for the weighted graph Laplacian of a masked grid (internal header).
+//
+// Levels: each coarse cell covers 2x2 fine cells (1x2 or 2x1 where a side is 1 pixel); a coarse
+// edge weight is half the sum of the fine edge weights that cross it, which for unit weights is
+// the 5-point Laplacian rediscretised at twice the spacing and, for a mask, keeps exactly the
+// connections the fine domain has (holes stay holes). Transfer: restriction sums the 4 children's
+// residuals, prolongation copies a coarse correction to its children. Smoother: red-black
+// Gauss-Seidel, the post-smoother the adjoint of the pre-smoother, so one V-cycle is a symmetric
+// positive (semi)definite operator and serves as a conjugate-gradient preconditioner. The
+// coarsest level (at most 256 cells) is solved exactly by a dense pseudo-inverse.
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "grid_problem.h"
+
+namespace mock3d::modeling::detail {
+
+class Multigrid {
+ public:
+  /// Builds the hierarchy for a w x h grid with padded (stride w + 2) east/south edge weights.
+  Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
+            int post_smooth);
+
+  /// x = M^-1 b: one V-cycle from x = 0 (padded vectors of the fine grid).
+  void vcycle(const Vec& b, Vec& x);
+
+  int levels() const { return int(levels_.size()); }
+
+ private:
+  struct Level {
+    int w = 0, h = 0, stride = 0;
+    Vec wx, wy, inv_diag, x, b, r;
+    std::size_t index(int u, int v) const { return std::size_t(v + 1) * std::size_t(stride) + std::size_t(u + 1); }
+  };
+  void sweep(Level& level, int colour);
+  void residual(Level& level);
+  void cycle(std::size_t l);
+  void build_coarsest();
+
+  std::vector<Level> levels_;
+  int pre_ = 2, post_ = 2;
+  std::vector<std::size_t> coarse_cells_;
+  Eigen::MatrixXd coarse_pinv_;
+};
+
+/// What an iterative solve reached.
+struct IterativeResult {
+  int iterations = 0;
+  double relative_residual = 0.0;
+  bool converged = false;
+};
+
+/// Solves L x = b (weights wx, wy of problem p's grid) by multigrid, starting from x (padded):
+/// preconditioned conjugate gradients with one V-cycle per iteration when `krylov`, else plain
+/// V-cycles x += M^-1 (b - L x). Stops at ||b - L x|| / ||b|| <= tolerance or after
+/// max_iterations.
+IterativeResult solve_multigrid(const GridProblem& p, const Vec& wx, const Vec& wy,
+                                const Vec& b, Vec& x, double tolerance,
+                                int max_iterations, bool krylov, int pre_smooth, int post_smooth);
+
+}  // namespace mock3d::modeling::detail
