@@ -27,6 +27,6 @@ endfunction()
 
 mock3d_add_tests(core core LIBS mock3d::data)
 mock3d_add_tests(render render LIBS mock3d::render mock3d::data)
-mock3d_add_tests(modeling modeling LIBS mock3d::modeling mock3d::data)
+mock3d_add_tests(modeling modeling LIBS mock3d::modeling mock3d::data nlohmann_json::nlohmann_json)
 mock3d_add_tests(capture capture LIBS mock3d::capture)
 mock3d_add_tests(app app LIBS mock3d::data)

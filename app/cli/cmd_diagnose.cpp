@@ -111,7 +111,7 @@ void run_diagnose(const DiagnoseArgs& a) {
   io.max_iterations = a.max_iterations;
   io.robust.loss = parse_loss(a.robust_loss);
   io.robust.threshold = a.robust_threshold;
-  io.robust.inner.tolerance = a.tolerance;
+  if (a.max_iterations > 0) io.robust.max_rounds = a.max_iterations;
   if (!(a.tolerance > 0 && a.tolerance < 1)) fail("--tolerance", "must be in (0, 1)");
   if (a.max_iterations < 0) fail("--max-iterations", "must be >= 0 (0: the solver's default)");
   if (!(a.region_threshold > 0)) fail("--region-threshold", "must be > 0");
@@ -193,8 +193,8 @@ void register_diagnose(CLI::App& app) {
   cmd->add_option("--solver", a->solver,
                   "auto (dct on a full rectangle, else multigrid) | dct | cg | direct | multigrid | robust")
       ->capture_default_str();
-  cmd->add_option("--tolerance", a->tolerance, "Relative residual the iterative solvers stop at")->capture_default_str();
-  cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget (0: the solver's default)")->capture_default_str();
+  cmd->add_option("--tolerance", a->tolerance, "Relative residual cg and multigrid stop at")->capture_default_str();
+  cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget: cg iterations, multigrid cycles, robust rounds (0: the solver's default)")->capture_default_str();
   cmd->add_option("--mask", a->mask, "Restrict the domain to this mask (same size; alpha, else first channel > 0.5)");
   cmd->add_flag("--keep-partial", a->keep_partial,
                "Keep partially covered (antialiased silhouette) pixels in the domain; by default they are left out");

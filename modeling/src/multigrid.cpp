@@ -9,7 +9,7 @@ namespace mock3d::modeling::detail {
 
 namespace {
 
-constexpr int kCoarsestCells = 256;
+constexpr int kCoarsestCells = 64;
 
 double dot(const Vec& a, const Vec& b) {
   double s = 0;

@@ -8,7 +8,7 @@
 // residuals, prolongation copies a coarse correction to its children. Smoother: red-black
 // Gauss-Seidel, the post-smoother the adjoint of the pre-smoother, so one V-cycle is a symmetric
 // positive (semi)definite operator and serves as a conjugate-gradient preconditioner. The
-// coarsest level (at most 256 cells) is solved exactly by a dense pseudo-inverse.
+// coarsest level (at most 64 cells) is solved exactly by a dense pseudo-inverse.
 #include <cstddef>
 #include <vector>
 
