@@ -12,7 +12,13 @@ namespace {
 // Labels the 4-connected components of D (iterative flood fill).
 void label_components(GridProblem& p) {
   p.component.assign(p.size(), -1);
-  std::vector<std::size_t> stack;
+  if (p.full_rectangle) {
+    for (int v = 0; v < p.h; ++v) std::fill_n(p.component.begin() + std::ptrdiff_t(p.index(0, v)), p.w, 0);
+    p.components = 1;
+    return;
+  }
+  Buffer<std::size_t> stack;
+  stack.reserve(p.domain_pixels);
   const std::size_t s = std::size_t(p.stride);
   for (int v = 0; v < p.h; ++v)
     for (int u = 0; u < p.w; ++u) {
@@ -116,15 +122,18 @@ Vec divergence(const GridProblem& p, const Vec& wx, const Vec& wy) {
   return b;
 }
 
-double relative_residual(const GridProblem& p, const Vec& wx, const Vec& wy,
-                         const Vec& x, const Vec& b) {
-  Vec ax;
-  apply_laplacian(p, wx, wy, x, ax);
+double relative_residual(const GridProblem& p, const Vec& wx, const Vec& wy, const Vec& x, const Vec& b) {
+  const std::size_t s = std::size_t(p.stride);
   double rr = 0, bb = 0, aa = 0;
-  for (std::size_t i = 0; i < ax.size(); ++i) {
-    rr += (b[i] - ax[i]) * (b[i] - ax[i]);
-    bb += b[i] * b[i];
-    aa += ax[i] * ax[i];
+  for (int v = 0; v < p.h; ++v) {
+    std::size_t i = p.index(0, v);
+    for (int u = 0; u < p.w; ++u, ++i) {
+      const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
+      const double ax = (e + w + so + n) * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s];
+      rr += (b[i] - ax) * (b[i] - ax);
+      bb += b[i] * b[i];
+      aa += ax * ax;
+    }
   }
   if (bb == 0.0) return aa == 0.0 ? 0.0 : 1.0;
   return std::sqrt(rr / bb);

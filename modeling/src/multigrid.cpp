@@ -19,15 +19,14 @@ double dot(const Vec& a, const Vec& b) {
 
 }  // namespace
 
-Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
-                     int post_smooth)
+Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth)
     : pre_(pre_smooth), post_(post_smooth) {
   Level fine;
   fine.w = w;
   fine.h = h;
   fine.stride = w + 2;
-  fine.wx = wx;
-  fine.wy = wy;
+  fine.wx = wx.data();
+  fine.wy = wy.data();
   levels_.push_back(std::move(fine));
   while (levels_.back().w * levels_.back().h > kCoarsestCells) {
     const Level& f = levels_.back();
@@ -35,24 +34,27 @@ Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
     c.w = (f.w + 1) / 2;
     c.h = (f.h + 1) / 2;
     c.stride = c.w + 2;
-    const std::size_t n = std::size_t(c.stride) * std::size_t(c.h + 2);
-    c.wx.assign(n, 0.0);
-    c.wy.assign(n, 0.0);
+    c.own_wx.assign(c.size(), 0.0);
+    c.own_wy.assign(c.size(), 0.0);
     for (int V = 0; V < c.h; ++V)
       for (int U = 0; U < c.w; ++U) {
         const std::size_t I = c.index(U, V);
         // A child beyond the fine grid (odd or 1-pixel sides) is the zero-weight pad.
-        c.wx[I] = 0.5 * (f.wx[f.index(2 * U + 1, 2 * V)] + f.wx[f.index(2 * U + 1, 2 * V + 1)]);
-        c.wy[I] = 0.5 * (f.wy[f.index(2 * U, 2 * V + 1)] + f.wy[f.index(2 * U + 1, 2 * V + 1)]);
+        c.own_wx[I] = 0.5 * (f.wx[f.index(2 * U + 1, 2 * V)] + f.wx[f.index(2 * U + 1, 2 * V + 1)]);
+        c.own_wy[I] = 0.5 * (f.wy[f.index(2 * U, 2 * V + 1)] + f.wy[f.index(2 * U + 1, 2 * V + 1)]);
       }
+    c.wx = c.own_wx.data();
+    c.wy = c.own_wy.data();
+    c.own_b.assign(c.size(), 0.0);
+    c.own_x.assign(c.size(), 0.0);
+    c.b = c.own_b.data();
+    c.x = c.own_x.data();
     levels_.push_back(std::move(c));
   }
   for (Level& l : levels_) {
-    const std::size_t n = std::size_t(l.stride) * std::size_t(l.h + 2), s = std::size_t(l.stride);
-    l.inv_diag.assign(n, 0.0);
-    l.x.assign(n, 0.0);
-    l.b.assign(n, 0.0);
-    l.r.assign(n, 0.0);
+    const std::size_t s = std::size_t(l.stride);
+    l.inv_diag.assign(l.size(), 0.0);
+    l.r.assign(l.size(), 0.0);
     for (int v = 0; v < l.h; ++v)
       for (int u = 0; u < l.w; ++u) {
         const std::size_t i = l.index(u, v);
@@ -96,23 +98,30 @@ void Multigrid::build_coarsest() {
   coarse_pinv_ = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-void Multigrid::sweep(Level& l, int colour) {
+void Multigrid::sweep(Level& l, int first) {
+  // One red-black Gauss-Seidel sweep (colour `first` of every row, then the other), fused in a
+  // single pass over memory: row v's first colour, then row v - 1's second colour, whose
+  // neighbours of the first colour (rows v - 2 .. v) are all updated by then. Same result as two
+  // separate passes, half the memory traffic.
   const std::size_t s = std::size_t(l.stride);
-  double* x = l.x.data();
-  const double *b = l.b.data(), *wx = l.wx.data(), *wy = l.wy.data(), *inv = l.inv_diag.data();
-  for (int v = 0; v < l.h; ++v) {
-    const int u0 = (v + colour) & 1;
-    for (int u = u0; u < l.w; u += 2) {
+  double* x = l.x;
+  const double *b = l.b, *wx = l.wx, *wy = l.wy, *inv = l.inv_diag.data();
+  auto relax_row = [&](int v, int colour) {
+    for (int u = (v + colour) & 1; u < l.w; u += 2) {
       const std::size_t i = l.index(u, v);
       if (inv[i] == 0.0) continue;
       x[i] = (b[i] + wx[i] * x[i + 1] + wx[i - 1] * x[i - 1] + wy[i] * x[i + s] + wy[i - s] * x[i - s]) * inv[i];
     }
+  };
+  for (int v = 0; v <= l.h; ++v) {
+    if (v < l.h) relax_row(v, first);
+    if (v > 0) relax_row(v - 1, 1 - first);
   }
 }
 
 void Multigrid::residual(Level& l) {
   const std::size_t s = std::size_t(l.stride);
-  const double *x = l.x.data(), *b = l.b.data(), *wx = l.wx.data(), *wy = l.wy.data();
+  const double *x = l.x, *b = l.b, *wx = l.wx, *wy = l.wy;
   for (int v = 0; v < l.h; ++v) {
     std::size_t i = l.index(0, v);
     for (int u = 0; u < l.w; ++u, ++i) {
@@ -124,7 +133,7 @@ void Multigrid::residual(Level& l) {
 
 void Multigrid::cycle(std::size_t li) {
   Level& l = levels_[li];
-  std::fill(l.x.begin(), l.x.end(), 0.0);
+  std::fill(l.x, l.x + l.size(), 0.0);
   if (li + 1 == levels_.size()) {
     const Eigen::Index n = Eigen::Index(coarse_cells_.size());
     Eigen::VectorXd b(n);
@@ -133,10 +142,7 @@ void Multigrid::cycle(std::size_t li) {
     for (Eigen::Index k = 0; k < n; ++k) l.x[coarse_cells_[std::size_t(k)]] = x(k);
     return;
   }
-  for (int k = 0; k < pre_; ++k) {
-    sweep(l, 0);
-    sweep(l, 1);
-  }
+  for (int k = 0; k < pre_; ++k) sweep(l, 0);
   residual(l);
   Level& c = levels_[li + 1];
   for (int V = 0; V < c.h; ++V)
@@ -147,7 +153,7 @@ void Multigrid::cycle(std::size_t li) {
           const int u = 2 * U + a, v = 2 * V + b;
           if (u < l.w && v < l.h) sum += l.r[l.index(u, v)];
         }
-      c.b[c.index(U, V)] = sum;
+      c.own_b[c.index(U, V)] = sum;
     }
   cycle(li + 1);
   for (int v = 0; v < l.h; ++v)
@@ -155,16 +161,14 @@ void Multigrid::cycle(std::size_t li) {
       const std::size_t i = l.index(u, v);
       if (l.inv_diag[i] > 0) l.x[i] += c.x[c.index(u / 2, v / 2)];
     }
-  for (int k = 0; k < post_; ++k) {
-    sweep(l, 1);
-    sweep(l, 0);
-  }
+  for (int k = 0; k < post_; ++k) sweep(l, 1);  // the adjoint order: symmetric preconditioner
 }
 
 void Multigrid::vcycle(const Vec& b, Vec& x) {
-  levels_[0].b = b;
+  x.resize(b.size());
+  levels_[0].b = b.data();
+  levels_[0].x = x.data();
   cycle(0);
-  x = levels_[0].x;
 }
 
 IterativeResult solve_multigrid(const GridProblem& p, const Vec& wx, const Vec& wy,

@@ -20,22 +20,29 @@ namespace mock3d::modeling::detail {
 
 class Multigrid {
  public:
-  /// Builds the hierarchy for a w x h grid with padded (stride w + 2) east/south edge weights.
-  Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
-            int post_smooth);
+  /// Builds the hierarchy for a w x h grid with padded (stride w + 2) east/south edge weights,
+  /// which must outlive it.
+  Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth);
 
-  /// x = M^-1 b: one V-cycle from x = 0 (padded vectors of the fine grid).
+  /// x = M^-1 b: one V-cycle from x = 0 (padded vectors of the fine grid, x sized like b).
   void vcycle(const Vec& b, Vec& x);
 
   int levels() const { return int(levels_.size()); }
 
  private:
+  // The finest level reads the caller's weights, right-hand side and solution in place; the
+  // coarser ones own theirs.
   struct Level {
     int w = 0, h = 0, stride = 0;
-    Vec wx, wy, inv_diag, x, b, r;
+    const double* wx = nullptr;
+    const double* wy = nullptr;
+    const double* b = nullptr;
+    double* x = nullptr;
+    Vec own_wx, own_wy, own_b, own_x, inv_diag, r;
+    std::size_t size() const { return std::size_t(stride) * std::size_t(h + 2); }
     std::size_t index(int u, int v) const { return std::size_t(v + 1) * std::size_t(stride) + std::size_t(u + 1); }
   };
-  void sweep(Level& level, int colour);
+  void sweep(Level& level, int first_colour);
   void residual(Level& level);
   void cycle(std::size_t l);
   void build_coarsest();
