@@ -11,20 +11,6 @@
 
 namespace mock3d::modeling {
 
-namespace detail {
-
-Integration finish(const GridProblem& p, detail::Vec& x, const detail::Vec& b, const std::string& solver) {
-  Integration out;
-  out.report.solver = solver;
-  out.report.components = p.components;
-  out.report.relative_residual = relative_residual(p, p.wx, p.wy, x, b);
-  remove_component_means(p, x);
-  out.height = to_image(p, x);
-  return out;
-}
-
-}  // namespace detail
-
 namespace {
 
 // FFTW's planner is not thread-safe; execution is.

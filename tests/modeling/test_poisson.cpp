@@ -102,11 +102,15 @@ TEST(Poisson, HemisphereMapIntegratesToADomeNotABowl) {
       EXPECT_GT(f.at(c + k, c), f.at(c + k + 4, c)) << modeling::solver_name(solver) << " right, at +" << k;
       EXPECT_GT(f.at(c, c - k), f.at(c, c - k - 4)) << modeling::solver_name(solver) << " up, at +" << k;
     }
-    // The sphere of radius 0.4 rises 0.4 from rim to top; slopes capped at the bound (n2_min =
-    // 0.05) and the antialiased rim take a little of that.
-    const float rise = f.at(c, c) - f.at(c + 37, c);
-    EXPECT_GT(rise, 0.3f) << modeling::solver_name(solver);
-    EXPECT_LT(rise, 0.41f) << modeling::solver_name(solver);
+    // From pixel c (0.005 right of the centre) to c + 37 (0.391, 1.4 pixels inside the outline)
+    // the sphere of radius 0.4 falls 0.313; the antialiased, slope-capped map keeps that to 0.01.
+    auto sphere_z = [&](int u) {
+      double x, y;
+      test::pixel_centre(u, c, n, n, x, y);
+      return std::sqrt(0.16 - (x - 0.5) * (x - 0.5) - (y - 0.5) * (y - 0.5));
+    };
+    const double expected = sphere_z(c) - sphere_z(c + 37);
+    EXPECT_NEAR(f.at(c, c) - f.at(c + 37, c), expected, 0.01) << modeling::solver_name(solver);
   }
 }
 
@@ -210,6 +214,7 @@ TEST(Poisson, RobustKeepsAStepThatLeastSquaresSmears) {
   for (const modeling::RobustLoss loss : {modeling::RobustLoss::L1, modeling::RobustLoss::Huber}) {
     modeling::RobustOptions o;
     o.loss = loss;
+    o.max_rounds = 100;  // 64^2 is a single level: no coarser one hands it the step
     const StepMeasure robust = measure_step(modeling::integrate_robust(g, cov, o).height, n);
     const char* name = loss == modeling::RobustLoss::L1 ? "L1" : "Huber";
     // Measured (100 rounds): least squares keeps 5 % of the step at the top and spreads it (12 %
@@ -221,6 +226,20 @@ TEST(Poisson, RobustKeepsAStepThatLeastSquaresSmears) {
     EXPECT_GT(robust.sharpness, 0.9) << name;
     EXPECT_LT(robust.rms_error, 0.1 * ls.rms_error) << name;
   }
+}
+
+// Coarse to fine, the default budget keeps the step at higher resolutions too (measured 93 % at
+// 128^2, 99 % at 512^2), where IRLS started from least squares needs ever more rounds.
+TEST(Poisson, RobustKeepsTheStepAtHigherResolutionWithTheDefaultBudget) {
+  const int n = 128;
+  const Image g = step_field(n), cov(n, n, 1, 1.0f);
+  const modeling::Integration r = modeling::integrate_robust(g, cov);
+  const StepMeasure robust = measure_step(r.height, n);
+  const StepMeasure ls = measure_step(modeling::integrate_dct(g, cov).height, n);
+  EXPECT_GT(robust.jump, 0.9);
+  EXPECT_GT(robust.sharpness, 0.9);
+  EXPECT_LT(robust.rms_error, 0.1 * ls.rms_error);
+  EXPECT_LE(r.report.iterations, modeling::RobustOptions{}.max_rounds);
 }
 
 // Scaling G by k scales F by k for every solver: robust thresholds are relative to the field.

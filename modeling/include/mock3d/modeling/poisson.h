@@ -80,7 +80,8 @@ struct RobustOptions {
   /// Relative to sigma = the median of |G| over D's edges (the field's typical slope; the mean
   /// when more than half the edges are flat), so results do not change when G is scaled.
   double threshold = 0.05;
-  int max_rounds = 100;       ///< iteratively reweighted least-squares rounds
+  /// IRLS rounds per resolution level; below finer levels the coarsest (<= 64 px a side) gets 4x.
+  int max_rounds = 30;
   double tolerance = 1e-4;    ///< stop when a round changes F by less than this (RMS, relative to RMS F)
   /// The weighted least-squares solve of each round, warm-started from the last round: IRLS
   /// needs no tight inner solves (1e-4 and 1e-6 give the same result to 1e-3 after 40 rounds).
@@ -89,10 +90,14 @@ struct RobustOptions {
 /// Robust integration by iteratively reweighted least squares: minimises sum_e rho(r_e) over the
 /// edge residuals r_e = (F_b - F_a) / h - G_e (slope units) so that inconsistent edges (a painted
 /// step, a cliff that stops in mid-air) take the whole error and stay sharp instead of being
-/// smeared over the shape. Starts from the least-squares solution. `iterations` counts rounds.
-/// \note IRLS for L1 converges linearly and slowly: a 64 x 64 step needs ~40 rounds to keep 85 %
-/// of the step and ~180 to keep 98 %; each round is a weighted multigrid solve. Use it on request,
-/// with a budget, where a sharp step matters more than time.
+/// smeared over the shape. Coarse to fine: the field is halved down to <= 64 pixels a side, solved
+/// there from least squares, and each finer level starts from the coarser robust height (each
+/// pixel: its parent's height plus its own slope times the offset), so steps are in place before
+/// the expensive levels run. `iterations` counts the finest level's rounds, `inner_iterations`
+/// every level's multigrid iterations.
+/// \note Each round is a weighted multigrid solve: robust costs tens of least-squares solves. On
+/// the test step it keeps ~97 % of the step at 64^2 and better at higher resolutions. Use it on
+/// request, with a budget, where a sharp step matters more than time.
 Integration integrate_robust(const Image& field, const Image& coverage, const RobustOptions& options = {});
 
 enum class Solver { Auto, Dct, ConjugateGradient, Direct, Multigrid, Robust };
