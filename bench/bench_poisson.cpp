@@ -200,11 +200,11 @@ bool plot(const std::vector<Row>& rows, const std::vector<int>& sizes, const std
   const std::vector<std::string> solvers = {"dct", "direct", "multigrid", "multigrid V-cycles", "cg"};
   const char* colours[] = {"#7b3294", "#1b9e77", "#2166ac", "#67a9cf", "#e08214"};
   std::ostringstream script;
-  script << "set terminal pngcairo size " << 420 * sizes.size() << ",760 font 'DejaVu Sans,10'\n"
+  script << "set terminal pngcairo size " << 420 * sizes.size() << ",860 font 'DejaVu Sans,10'\n"
          << "set output '" << png << "'\n"
          << "set multiplot layout 2," << sizes.size() << " title 'Poisson integration: error against time (median wall time, one thread)'\n"
          << "set logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\nset grid\n"
-         << "set xlabel 'time (ms)'\nset ylabel 'RMS height error vs converged (scene units)'\nset key bottom left font ',8'\n";
+         << "set xlabel 'time (ms)'\nset ylabel 'RMS height error vs converged (scene units)'\nset key below maxrows 2 font ',8'\n";
   int file = 0;
   for (const bool masked : {false, true})
     for (const int n : sizes) {
@@ -286,15 +286,14 @@ int main(int argc, char** argv) {
       robust_rows.push_back({fmt("%d^2", n), "least squares (dct)", "-", fmt("%.1f", ls.ms),
                              fmt("%.2e", rms_up_to_constant(ls.result.height, truth, cov)),
                              fmt("%.0f %%", 100 * jump_kept(ls.result.height))});
-      std::vector<int> rounds = {10, 30, 100};
-      if (n >= 1024) rounds = {10, 30};
-      if (n >= 2048) rounds = {10};
+      std::vector<int> rounds = {3, 10, 30};
+      if (n >= 2048) rounds = {3, 10};
       for (const int k : rounds) {
         modeling::RobustOptions o;
         o.max_rounds = k;
         o.tolerance = 1e-9;  // run the whole budget
         const Timed t = time_solve([&] { return modeling::integrate_robust(g, cov, o); });
-        robust_rows.push_back({fmt("%d^2", n), "robust (L1)", fmt("%d rounds", k), fmt("%.1f", t.ms),
+        robust_rows.push_back({fmt("%d^2", n), "robust (L1)", fmt("%d rounds per level", k), fmt("%.1f", t.ms),
                                fmt("%.2e", rms_up_to_constant(t.result.height, truth, cov)),
                                fmt("%.0f %%", 100 * jump_kept(t.result.height))});
         std::fprintf(stderr, "%4d robust %3d rounds %9.1f ms\n", n, k, t.ms);
@@ -329,8 +328,8 @@ int main(int argc, char** argv) {
           "pixel count, 1e-6 in ~6 iterations at every size; **direct** only to check the others on small images "
           "(exact, but time and memory grow fast: not run at 2048^2); **cg** (Jacobi) is there as the textbook "
           "baseline: its iterations grow with the side, so it is still far from converged at 2048^2 after 300 "
-          "iterations; **robust** when a painted step must stay sharp, with a budget of rounds: each round is a "
-          "weighted multigrid solve.\n\n"
+          "iterations; **robust** when a painted step must stay sharp: coarse to fine, 10 rounds per level keep "
+          "~96 % of the step at 1024^2 and 2048^2, for ~25 times the time of a multigrid solve.\n\n"
        << "Machine: " << bench::machine_description() << fmt("; load average %.2f before and %.2f after the runs", load_before, load_after)
        << " (the machine is shared: times vary, compare rows of one run).\n";
     bench::write_section((fs::path(out) / "performance.md").string(), "poisson", md.str());
