@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   mock3d::app::register_make_examples(app);
   mock3d::app::register_bake(app);
   mock3d::app::register_make_mesh(app);
+  mock3d::app::register_diagnose(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
