@@ -237,7 +237,7 @@ Image residual_preview(const Image& residual, const Image& coverage, double scal
 }
 
 double curl_preview_scale(const Diagnostics& d) {
-  const double s = 0.1 * d.rms_slope * double(std::max(d.width, d.height));
+  const double s = 0.02 * d.rms_slope * double(std::max(d.width, d.height));
   return s > 0 ? s : 1.0;
 }
 

@@ -80,8 +80,8 @@ Image height_preview(const Image& height, const Image& coverage);
 /// residual: black (0) through purple and orange to yellow at `scale` (slope units) and above.
 Image residual_preview(const Image& residual, const Image& coverage, double scale);
 
-/// The colour scale curl_preview should use for these figures, per scene unit: 0.1 rms_slope / h
-/// (h = 1/S, one pixel): full colour where the loop around one 2x2 cell misses by a tenth of the
+/// The colour scale curl_preview should use for these figures, per scene unit: 0.02 rms_slope / h
+/// (h = 1/S, one pixel): full colour where the loop around one 2x2 cell misses by a fiftieth of the
 /// typical height step between pixels. Tied to the field, not to the curl found, so a consistent
 /// map stays pale instead of having its round-off stretched to full colour.
 double curl_preview_scale(const Diagnostics& d);
