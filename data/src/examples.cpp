@@ -241,20 +241,26 @@ Image environment_image(int w, int h) {
 
 namespace {
 
+// A scene's folder, created, with its background and environment images (w x h) written.
+fs::path scene_folder(const std::string& dir, const std::string& name, int w, int h) {
+  const fs::path d = fs::path(dir) / name;
+  fs::create_directories(d);
+  write_image((d / "background.png").string(), background_image(w, h));
+  write_image((d / "environment.png").string(), environment_image(w, h));
+  return d;
+}
+
 struct Palette {
   float dark_a[3], dark_b[3], light_a[3], light_b[3];
 };
 
 void write_single(const std::string& dir, const std::string& name, const ShapeFn& shape, const Palette& p,
                   unsigned seed, const std::string& light_json, std::vector<std::string>& out) {
-  const fs::path d = fs::path(dir) / name;
-  fs::create_directories(d);
   const int w = 512, h = 512;
+  const fs::path d = scene_folder(dir, name, w, h);
   write_image((d / "shape.png").string(), rasterise_shape(shape, w, h, {0.5, 0.5}));
   write_image((d / "dark.png").string(), painted_image(w, h, p.dark_a, p.dark_b, seed));
   write_image((d / "light.png").string(), painted_image(w, h, p.light_a, p.light_b, seed + 1));
-  write_image((d / "background.png").string(), background_image(w, h));
-  write_image((d / "environment.png").string(), environment_image(w, h));
   const std::string json = std::string("{\n  \"format\": \"mock3d-scene/1\",\n") +
                            "  \"background\": \"background.png\",\n  \"environment\": \"environment.png\",\n" +
                            "  \"light\": " + light_json + ",\n" + "  \"layers\": [\n    {\n      \"name\": \"" + name +
@@ -285,8 +291,7 @@ void write_scene_json(const fs::path& d, const std::string& json, std::vector<st
 void write_effect_examples(const std::string& dir, std::vector<std::string>& out) {
   const int w = 512, h = 512;
   {  // A bottle that refracts the background and reflects the environment with Fresnel.
-    const fs::path d = fs::path(dir) / "bottle";
-    fs::create_directories(d);
+    const fs::path d = scene_folder(dir, "bottle", w, h);
     const Image shape = rasterise_shape(bottle(), w, h, {0.5, 0.5});
     write_image((d / "shape.png").string(), shape);
     const float gd[3] = {0.05f, 0.16f, 0.10f}, gd2[3] = {0.08f, 0.22f, 0.14f};
@@ -307,8 +312,6 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
       }
     write_image((d / "dark.png").string(), dark);
     write_image((d / "light.png").string(), light);
-    write_image((d / "background.png").string(), background_image(w, h));
-    write_image((d / "environment.png").string(), environment_image(w, h));
     write_scene_json(d, R"({
   "format": "mock3d-scene/1",
   "background": "background.png",
@@ -323,8 +326,7 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
 })", out);
   }
   {  // An impossible staircase: stairs that climb all the way round, and cast shadows doing it.
-    const fs::path d = fs::path(dir) / "impossible_staircase";
-    fs::create_directories(d);
+    const fs::path d = scene_folder(dir, "impossible_staircase", w, h);
     const ShapeFn outer = rounded_box(0.36, 0.36, 0.04, 0.03), inner = rounded_box(0.15, 0.15, 0.02, 0.0001);
     const ShapeFn frame = [outer, inner](double x, double y) {
       if (inner(x, y).inside) return ShapeSample{};
@@ -350,8 +352,6 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
     const float sl[3] = {0.92f, 0.86f, 0.74f}, sl2[3] = {0.98f, 0.94f, 0.84f};
     write_image((d / "dark.png").string(), painted_image(w, h, sd, sd2, 71));
     write_image((d / "light.png").string(), painted_image(w, h, sl, sl2, 72));
-    write_image((d / "background.png").string(), background_image(w, h));
-    write_image((d / "environment.png").string(), environment_image(w, h));
     write_scene_json(d, R"({
   "format": "mock3d-scene/1",
   "background": "background.png",
@@ -366,15 +366,12 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
 })", out);
   }
   {  // A torus whose inner ring is dark from ambient occlusion.
-    const fs::path d = fs::path(dir) / "torus_ao";
-    fs::create_directories(d);
+    const fs::path d = scene_folder(dir, "torus_ao", w, h);
     write_image((d / "shape.png").string(), rasterise_shape(torus(0.24, 0.14), w, h, {0.5, 0.5}));
     const float td[3] = {0.10f, 0.06f, 0.04f}, td2[3] = {0.14f, 0.08f, 0.05f};
     const float tl[3] = {0.96f, 0.80f, 0.55f}, tl2[3] = {1.0f, 0.88f, 0.66f};
     write_image((d / "dark.png").string(), painted_image(w, h, td, td2, 81));
     write_image((d / "light.png").string(), painted_image(w, h, tl, tl2, 82));
-    write_image((d / "background.png").string(), background_image(w, h));
-    write_image((d / "environment.png").string(), environment_image(w, h));
     write_scene_json(d, R"({
   "format": "mock3d-scene/1",
   "background": "background.png",
@@ -388,8 +385,7 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
 })", out);
   }
   {  // Two layers: a glass ball in front refracts the painted box behind it.
-    const fs::path d = fs::path(dir) / "two_layers";
-    fs::create_directories(d);
+    const fs::path d = scene_folder(dir, "two_layers", w, h);
     write_image((d / "box_shape.png").string(), rasterise_shape(rounded_box(0.30, 0.22, 0.05, 0.05), w, h, {0.5, 0.42}));
     write_image((d / "ball_shape.png").string(), rasterise_shape(sphere(0.17), w, h, {0.42, 0.56}));
     const float bd[3] = {0.20f, 0.05f, 0.10f}, bd2[3] = {0.26f, 0.08f, 0.12f};
@@ -408,8 +404,6 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
     const float gd[3] = {0.10f, 0.12f, 0.18f}, gl[3] = {0.85f, 0.92f, 1.0f};
     write_image((d / "ball_dark.png").string(), with_alpha(painted_image(w, h, gd, gd, 93), 0.15f));
     write_image((d / "ball_light.png").string(), with_alpha(painted_image(w, h, gl, gl, 94), 0.3f));
-    write_image((d / "background.png").string(), background_image(w, h));
-    write_image((d / "environment.png").string(), environment_image(w, h));
     write_scene_json(d, R"({
   "format": "mock3d-scene/1",
   "background": "background.png",
@@ -432,9 +426,8 @@ std::vector<std::string> write_examples(const std::string& dir) {
   std::vector<std::string> out;
   // The demo: three layers on a 640x480 canvas — a rounded box behind, a sphere and a torus.
   {
-    const fs::path d = fs::path(dir) / "demo";
-    fs::create_directories(d);
     const int w = 640, h = 480;  // scene space x in [0, 1], y in [0, 0.75]
+    const fs::path d = scene_folder(dir, "demo", w, h);
     write_image((d / "box_shape.png").string(), rasterise_shape(rounded_box(0.26, 0.17, 0.06, 0.05), w, h, {0.62, 0.40}));
     write_image((d / "sphere_shape.png").string(), rasterise_shape(sphere(0.17), w, h, {0.30, 0.34}));
     write_image((d / "torus_shape.png").string(), rasterise_shape(torus(0.085, 0.04), w, h, {0.78, 0.24}));
@@ -450,8 +443,6 @@ std::vector<std::string> write_examples(const std::string& dir) {
     write_image((d / "sphere_light.png").string(), painted_image(w, h, sl, sl2, 14));
     write_image((d / "torus_dark.png").string(), painted_image(w, h, td, td2, 15));
     write_image((d / "torus_light.png").string(), painted_image(w, h, tl, tl2, 16));
-    write_image((d / "background.png").string(), background_image(w, h));
-    write_image((d / "environment.png").string(), environment_image(w, h));
     const std::string json = R"({
   "format": "mock3d-scene/1",
   "background": "background.png",

@@ -2,9 +2,10 @@
 // Both run the same shared GLSL; they differ by float against double and by the order of
 // operations, so per-pass tolerances are small but not zero:
 //   decode, AO: 1e-4 (float rounding of a few hundred operations);
-//   shadow c_S: mean 2e-3, and 99% of pixels within 0.02 — a march of hundreds of float steps can
-//     flip one sample's inside/outside decision where the ray grazes the surface;
-//   composite: mean 2e-3 per sample, 99% within 0.03 (it inherits the above).
+//   shadow c_S: mean 5e-4, and 99% of pixels within 5e-3 — a march of hundreds of float steps can
+//     flip one sample's inside/outside decision where the ray grazes the surface (measured on
+//     llvmpipe: mean ~1e-7, p99 ~2e-6; the margin is for other CPUs and drivers);
+//   composite: mean 5e-4 per sample, 99% within 5e-3 (it inherits the above).
 #include <algorithm>
 #include <cmath>
 
@@ -20,12 +21,6 @@
 namespace mock3d {
 namespace {
 
-double percentile(const Image& a, const Image& b, double q) {
-  std::vector<double> d;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) d.push_back(std::fabs(double(a.pixels[i]) - double(b.pixels[i])));
-  std::sort(d.begin(), d.end());
-  return d.empty() ? 0.0 : d[std::size_t(double(d.size() - 1) * q)];
-}
 
 Scene full_scene(const Light& light) {
   Scene s = test::one_layer_scene(light);
@@ -69,11 +64,11 @@ TEST_P(GpuVsReference, EveryPassAgrees) {
   const Image ao = r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
   EXPECT_LT(test::max_abs_diff(ao, ref[0].ao, &where), 1e-4) << "ambient occlusion: " << where;
   const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
-  EXPECT_LT(test::mean_abs_diff(cs, ref[0].shadow), 2e-3) << "shadow";
-  EXPECT_LT(percentile(cs, ref[0].shadow, 0.99), 0.02) << "shadow";
+  EXPECT_LT(test::mean_abs_diff(cs, ref[0].shadow), 5e-4) << "shadow";
+  EXPECT_LT(test::percentile_abs_diff(cs, ref[0].shadow, 0.99), 5e-3) << "shadow";
   const Image gpu = r.render();
-  EXPECT_LT(test::mean_abs_diff(gpu, cpu), 2e-3) << "composite";
-  EXPECT_LT(percentile(gpu, cpu, 0.99), 0.03) << "composite";
+  EXPECT_LT(test::mean_abs_diff(gpu, cpu), 5e-4) << "composite";
+  EXPECT_LT(test::percentile_abs_diff(gpu, cpu, 0.99), 5e-3) << "composite";
 }
 
 INSTANTIATE_TEST_SUITE_P(PointAndDirectional, GpuVsReference, ::testing::Values(0, 1));

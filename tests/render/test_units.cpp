@@ -15,13 +15,6 @@
 namespace mock3d {
 namespace {
 
-// Percentile of |a - b| over all samples.
-double percentile_abs_diff(const Image& a, const Image& b, double q) {
-  std::vector<double> d;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) d.push_back(std::fabs(double(a.pixels[i]) - double(b.pixels[i])));
-  std::sort(d.begin(), d.end());
-  return d[std::size_t(double(d.size() - 1) * q)];
-}
 
 struct Pair {
   Image small, big_down;
@@ -74,7 +67,7 @@ TEST(Units, TexturedExampleAgreesAcrossSizesWithinFilteringError) {
   data::write_examples(dir);
   const Pair p = render_pair(load_scene(dir + "/sphere/scene.json"));
   EXPECT_LT(test::mean_abs_diff(p.small, p.big_down), 2.0 / 255);
-  EXPECT_LT(percentile_abs_diff(p.small, p.big_down, 0.99), 5.0 / 255);
+  EXPECT_LT(test::percentile_abs_diff(p.small, p.big_down, 0.99), 5.0 / 255);
 }
 
 }  // namespace

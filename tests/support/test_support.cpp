@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -82,6 +83,14 @@ double mean_abs_diff(const Image& a, const Image& b) {
   double s = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) s += std::fabs(double(a.pixels[i]) - double(b.pixels[i]));
   return s / double(a.pixels.size());
+}
+
+double percentile_abs_diff(const Image& a, const Image& b, double q) {
+  if (a.pixels.size() != b.pixels.size() || a.pixels.empty()) return INFINITY;
+  std::vector<double> d;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) d.push_back(std::fabs(double(a.pixels[i]) - double(b.pixels[i])));
+  std::sort(d.begin(), d.end());
+  return d[std::size_t(double(d.size() - 1) * q)];
 }
 
 Image downsample(const Image& im, int f) {

@@ -25,6 +25,9 @@ double peak_rss_mib();
 
 /// Max |a - b| over all samples; the worst pixel and channel in `where`.
 double max_abs_diff(const Image& a, const Image& b, std::string* where = nullptr);
+/// The q-quantile (0..1) of |a - b| over all samples.
+double percentile_abs_diff(const Image& a, const Image& b, double q);
+
 /// Mean |a - b| over all samples.
 double mean_abs_diff(const Image& a, const Image& b);
 
