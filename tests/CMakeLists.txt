@@ -33,5 +33,5 @@ mock3d_add_tests(core core LIBS mock3d::data OpenImageIO::OpenImageIO nlohmann_j
 mock3d_add_tests(render render LIBS mock3d::render mock3d::data)
 mock3d_add_tests(modeling modeling LIBS mock3d::modeling mock3d::data nlohmann_json::nlohmann_json)
 mock3d_add_tests(capture capture LIBS mock3d::capture)
-mock3d_add_tests(app app LIBS mock3d::data OpenImageIO::OpenImageIO)
+mock3d_add_tests(app app LIBS mock3d::data OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 mock3d_add_tests(bake bake LIBS mock3d::modeling mock3d::render mock3d::data)

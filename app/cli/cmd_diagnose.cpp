@@ -1,4 +1,6 @@
 // `mock3d diagnose`: where and how much a shape map is an impossible shape (SPEC §7).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -29,6 +31,8 @@ const char* kOutputs[][2] = {
     {"curl.png", "the curl in colour: red = counter-clockwise, blue = clockwise, grey = 0 (possible)"},
     {"height.exr", "the integrated height F in scene units (mean 0 per piece), float"},
     {"height.png", "the height in grey levels, black = lowest, white = highest"},
+    {"height-displacement.png", "the height as an absolute displacement map (16-bit): a layer with it casts the shadows "
+                                "of the nearest possible shape (report.json height_source says how)"},
     {"residual.exr", "|grad F - G| per pixel in slope units: what the height could not follow"},
     {"residual.png", "the residual, black = followed exactly, yellow = off by the field's RMS slope or more"},
     {"report.json", "how impossible the map is, and where: see docs/diagnostics.md"},
@@ -161,9 +165,30 @@ void run_diagnose(const DiagnoseArgs& a) {
   write_image(out("curl.png"), modeling::curl_preview(curl, coverage, modeling::curl_preview_scale(d)));
   write_image(out("height.exr"), written.height, exr);
   write_image(out("height.png"), modeling::height_preview(written.height, coverage));
+  // The height source: Z = 2 v - 1 with v = (F - F_min) / (2 s1), so that the renderer's absolute
+  // height s1 (Z + 1) is F - F_min in scene units.
+  double f_lo = INFINITY, f_hi = -INFINITY;
+  for (int v = 0; v < coverage.height; ++v)
+    for (int u = 0; u < coverage.width; ++u)
+      if (coverage.at(u, v) > 0.0f) {
+        f_lo = std::min(f_lo, double(written.height.at(u, v)));
+        f_hi = std::max(f_hi, double(written.height.at(u, v)));
+      }
+  const double s1 = std::isfinite(f_lo) && f_hi > f_lo ? 0.5 * (f_hi - f_lo) : 0.5;
+  Image disp(coverage.width, coverage.height, 1);
+  for (int v = 0; v < coverage.height; ++v)
+    for (int u = 0; u < coverage.width; ++u)
+      if (coverage.at(u, v) > 0.0f) disp.at(u, v) = float((double(written.height.at(u, v)) - f_lo) / (2.0 * s1));
+  write_image(out("height-displacement.png"), disp);
   write_image(out("residual.exr"), residual, exr);
   write_image(out("residual.png"), modeling::residual_preview(residual, coverage, d.rms_slope));
-  const std::string extra = merge_objects(input_json(a, shape, partial), height_json(dh, written.report));
+  std::ostringstream hs;
+  hs.precision(9);
+  hs << "{\"height_source\": {\"file\": \"height-displacement.png\", \"layer_keys\": {\"displacement\": "
+        "\"height-displacement.png\", \"displacement_mode\": \"absolute\", \"shadow\": {\"normal_scale\": 0, "
+        "\"displacement_scale\": " << s1 << "}}}}";
+  const std::string extra =
+      merge_objects(merge_objects(input_json(a, shape, partial), height_json(dh, written.report)), hs.str());
   write_text_file(out("report.json"), modeling::diagnostics_json(d, least_squares.report, extra));
   for (const auto& o : kOutputs) std::printf("%s\n", out(o[0]).c_str());
 
@@ -211,7 +236,9 @@ void register_diagnose(CLI::App& app) {
                   "Robust threshold, relative to the field's median slope")
       ->capture_default_str();
   std::string footer = "\nOutputs in the folder:\n";
-  for (const auto& o : kOutputs) footer += std::string("  ") + o[0] + std::string(14 - std::string(o[0]).size(), ' ') + o[1] + "\n";
+  std::size_t column = 0;
+  for (const auto& o : kOutputs) column = std::max(column, std::string(o[0]).size() + 2);
+  for (const auto& o : kOutputs) footer += std::string("  ") + o[0] + std::string(column - std::string(o[0]).size(), ' ') + o[1] + "\n";
   footer +=
       "The report's figures describe the field (from its least-squares height): non_integrable_share is the part of\n"
       "the slope energy no height field has (0 = possible), curl.total_abs the height mismatch summed over all small\n"
