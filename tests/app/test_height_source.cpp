@@ -15,8 +15,7 @@ namespace mock3d {
 namespace {
 
 TEST(HeightSource, DiagnoseHeightRendersAsTheNearestPossibleShape) {
-  const std::string dir = test::temp_dir() + "-hs";
-  std::filesystem::create_directories(dir);
+  const std::string dir = test::temp_dir();
   write_image(dir + "/ring.png", data::rasterise_shape(data::impossible_ring(0.28, 0.12, 0.45), 96, 96, {0.5, 0.5}, 2));
   const auto d = test::run_cli("diagnose '" + dir + "/ring.png' -o '" + dir + "/diag'");
   ASSERT_EQ(d.status, 0) << d.err;

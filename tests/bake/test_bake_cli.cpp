@@ -20,13 +20,6 @@ namespace fs = std::filesystem;
 namespace mock3d {
 namespace {
 
-// A folder of its own: run_cli() starts from a fresh temp_dir() of the test each time.
-std::string work_dir() {
-  const std::string dir = test::temp_dir() + "-work";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 Image read_data(const std::string& path) {
   ReadOptions o;
@@ -35,7 +28,7 @@ Image read_data(const std::string& path) {
 }
 
 TEST(BakeCli, BakesAGeneratedMeshIntoFilesThatRenderAsTheLitMesh) {
-  const std::string dir = work_dir();
+  const std::string dir = test::temp_dir();
   ASSERT_EQ(test::run_cli("make-mesh sphere -o '" + dir + "/sphere.obj'").status, 0);
   const auto r = test::run_cli("bake '" + dir + "/sphere.obj' -o '" + dir + "/sphere.png' --size 64 --supersample 2 --render '" +
                                dir + "/render.png'");
@@ -80,7 +73,7 @@ TEST(BakeCli, BakesAGeneratedMeshIntoFilesThatRenderAsTheLitMesh) {
 }
 
 TEST(BakeCli, RotateUpAxisAndSeveralMeshesFollowTheDocumentedConventions) {
-  const std::string dir = work_dir();
+  const std::string dir = test::temp_dir();
   // A Z-up file: a quad facing -Y (the front in Blender) tilted so its normal also leans to +Z.
   write_text_file(dir + "/ramp.obj", "v -1 0 -1\nv 1 0 -1\nv 1 1 1\nv -1 1 1\nf 1 2 3\nf 1 3 4\n");
   // Normal of the file's quad: (0, -2, 1)/sqrt 5 (facing -y and +z). With --up z it becomes
@@ -122,7 +115,7 @@ TEST(BakeCli, RotateUpAxisAndSeveralMeshesFollowTheDocumentedConventions) {
 }
 
 TEST(BakeCli, BadInputExitsWithOneLineNamingTheCause) {
-  const std::string dir = work_dir();
+  const std::string dir = test::temp_dir();
   write_text_file(dir + "/empty.obj", "");
   write_text_file(dir + "/t.obj", mesh_to_obj(data::example_mesh("torus")));
   const std::vector<std::pair<std::string, std::string>> cases = {

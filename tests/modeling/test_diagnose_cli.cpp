@@ -18,13 +18,6 @@ namespace fs = std::filesystem;
 namespace mock3d {
 namespace {
 
-// Inputs live beside the test's temporary folder: run_cli() empties the folder itself.
-std::string input_dir() {
-  const std::string d = test::temp_dir() + "-in";
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 std::string write_shape(const std::string& dir, const std::string& name, const Image& img) {
   const std::string p = dir + "/" + name;
@@ -37,7 +30,7 @@ nlohmann::json report(const std::string& out) { return nlohmann::json::parse(rea
 const char* kFiles[] = {"curl.exr", "curl.png", "height.exr", "height.png", "residual.exr", "residual.png", "report.json"};
 
 TEST(DiagnoseCli, ImpossibleRingIsReportedAndTheLeanFreeRingIsNot) {
-  const std::string in = input_dir(), out = in + "/ring-out", out2 = in + "/possible-out";
+  const std::string in = test::temp_dir(), out = in + "/ring-out", out2 = in + "/possible-out";
   const int n = 128;
   const std::string ring =
       write_shape(in, "ring.png", data::rasterise_shape(data::impossible_ring(0.28, 0.12, 0.45), n, n, {0.5, 0.5}));
@@ -81,7 +74,7 @@ TEST(DiagnoseCli, ImpossibleRingIsReportedAndTheLeanFreeRingIsNot) {
 }
 
 TEST(DiagnoseCli, RobustSolverWritesItsHeightBesideTheLeastSquaresFigures) {
-  const std::string in = input_dir(), out = in + "/out";
+  const std::string in = test::temp_dir(), out = in + "/out";
   const std::string ring =
       write_shape(in, "ring.png", data::rasterise_shape(data::impossible_ring(0.28, 0.12, 0.45), 64, 64, {0.5, 0.5}));
   const test::CommandResult r = test::run_cli("diagnose '" + ring + "' -o '" + out + "' --solver robust --max-iterations 5");
@@ -93,7 +86,7 @@ TEST(DiagnoseCli, RobustSolverWritesItsHeightBesideTheLeastSquaresFigures) {
 }
 
 TEST(DiagnoseCli, BadInputGetsAClearErrorOrADocumentedResult) {
-  const std::string in = input_dir(), out = in + "/out";
+  const std::string in = test::temp_dir(), out = in + "/out";
   // No domain: every pixel transparent.
   const std::string empty = write_shape(in, "empty.png", Image(8, 8, 4, 0.0f));
   test::CommandResult r = test::run_cli("diagnose '" + empty + "' -o '" + out + "'");
