@@ -2,7 +2,8 @@
 #include "mock3d/core/glsl/prelude.glsl"
 #include "mock3d/core/glsl/shape.glsl"
 // Decodes the encoded shape map (sampled at this output pixel) into the layer's geometry:
-//   g_normal = (n, T), g_aux = (coverage, Z, n_x, n_y), g_geo = (G_x, G_y, T, n_z).
+//   g_normal = (n, T), g_aux = (coverage, Z, n_x, n_y), g_geo = (G_x, G_y, T or -1 outside, Z):
+// everything the shadow march reads, in one texture.
 // Light-independent: cached until the shape map or its options change. Interface: decode_program().
 uniform sampler2D t_shape;
 uniform sampler2D t_displacement;  // 1 channel in .r; a 1x1 dummy when u_disp_mode == 0
@@ -31,10 +32,10 @@ void main() {
     vec2 g = gradient_from_normal(n);
     g_normal = vec4(n, t);
     g_aux = vec4(coverage, z, n.x, n.y);
-    g_geo = vec4(g, t, n.z);
+    g_geo = vec4(g, t, z);
   } else {
     g_normal = vec4(0.0, 0.0, 1.0, 0.0);
     g_aux = vec4(0.0, (u_disp_mode == 2) ? -1.0 : z, 0.0, 0.0);
-    g_geo = vec4(0.0, 0.0, 0.0, 1.0);
+    g_geo = vec4(0.0, 0.0, -1.0, (u_disp_mode == 2) ? -1.0 : z);
   }
 }

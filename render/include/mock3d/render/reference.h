@@ -16,7 +16,7 @@ namespace mock3d::render {
 struct ReferencePasses {
   Image normal;   ///< (n, T)
   Image aux;      ///< (coverage, Z, n_x, n_y)
-  Image geo;      ///< (G_x, G_y, T, n_z)
+  Image geo;      ///< (G_x, G_y, T or -1 outside, Z)
   Image ao;       ///< A (1 channel), empty without AO
   Image shadow;   ///< c_S per light (4 channels), empty without shadows
   Image detail;   ///< (own height, L_own, L_cast, 0) toward light 0, empty without shadows

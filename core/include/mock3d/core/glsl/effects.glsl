@@ -3,7 +3,8 @@
 //
 // The includer defines, before including this file, three accessors of the decoded layer on its
 // W x H grid (texel (u, v), row 0 on top, clamped to the grid by the accessor):
-//   vec4 texel_geo(ivec2 t)  = (G_x, G_y, T, n_z)   slope G = -(n_x, n_y)/n_z, thickness, normal z
+//   vec4 texel_geo(ivec2 t)  = (G_x, G_y, T, Z)     slope G = -(n_x, n_y)/n_z, thickness (-1 outside
+//                                                   the domain), displacement
 //   vec4 texel_aux(ivec2 t)  = (coverage, Z, n_x, n_y)
 //   ivec2 grid_size()
 // Positions are continuous pixel coordinates (texel centres at integer + 0.5); directions and
@@ -22,13 +23,15 @@ struct Surface {
   real z;      // displacement Z
 };
 
-Surface surface_from(vec4 geo, vec4 aux) {
+// One texel of the march's texture: outside the domain T is -1. n_z follows from the slope
+// (n_z = 1 / sqrt(1 + |G|^2) for G = -(n_x, n_y) / n_z), so one fetch holds the whole surface.
+Surface surface_from(vec4 geo) {
   Surface s;
   s.g = vec2(geo.x, geo.y);
-  s.t = geo.z;
-  s.nz = geo.w;
-  s.cov = aux.x;
-  s.z = aux.y;
+  s.t = max(geo.z, 0.0);
+  s.nz = 1.0 / sqrt(1.0 + dot(s.g, s.g));
+  s.cov = geo.z >= 0.0 ? 1.0 : 0.0;
+  s.z = geo.w;
   return s;
 }
 
@@ -39,26 +42,23 @@ bool in_grid(vec2 pos) {
 
 ivec2 texel_of(vec2 pos) { return ivec2(int(floor(pos.x)), int(floor(pos.y))); }
 
+// Inside the domain at the nearest texel (one fetch).
+bool inside_at(vec2 pos) { return texel_geo(texel_of(pos)).z >= 0.0; }
+
 Surface sample_surface(vec2 pos, real jump_z, real jump_t) {
   vec2 q = pos - vec2(0.5, 0.5);
   ivec2 i0 = ivec2(int(floor(q.x)), int(floor(q.y)));
   vec2 f = q - vec2(real(i0.x), real(i0.y));
   vec4 g00 = texel_geo(i0), g10 = texel_geo(i0 + ivec2(1, 0));
   vec4 g01 = texel_geo(i0 + ivec2(0, 1)), g11 = texel_geo(i0 + ivec2(1, 1));
-  vec4 a00 = texel_aux(i0), a10 = texel_aux(i0 + ivec2(1, 0));
-  vec4 a01 = texel_aux(i0 + ivec2(0, 1)), a11 = texel_aux(i0 + ivec2(1, 1));
-  real cmin = min(min(a00.x, a10.x), min(a01.x, a11.x));
-  real zmin = min(min(a00.y, a10.y), min(a01.y, a11.y));
-  real zmax = max(max(a00.y, a10.y), max(a01.y, a11.y));
-  real tmin = min(min(g00.z, g10.z), min(g01.z, g11.z));
+  real tmin = min(min(g00.z, g10.z), min(g01.z, g11.z));  // < 0: the footprint leaves the domain
   real tmax = max(max(g00.z, g10.z), max(g01.z, g11.z));
-  if (cmin <= 0.0 || zmax - zmin > jump_z || tmax - tmin > jump_t) {
-    ivec2 t = texel_of(pos);
-    return surface_from(texel_geo(t), texel_aux(t));
+  real zmin = min(min(g00.w, g10.w), min(g01.w, g11.w));
+  real zmax = max(max(g00.w, g10.w), max(g01.w, g11.w));
+  if (tmin < 0.0 || zmax - zmin > jump_z || tmax - tmin > jump_t) {
+    return surface_from(texel_geo(texel_of(pos)));
   }
-  vec4 geo = mix(mix(g00, g10, f.x), mix(g01, g11, f.x), f.y);
-  vec4 aux = mix(mix(a00, a10, f.x), mix(a01, a11, f.x), f.y);
-  return surface_from(geo, aux);
+  return surface_from(mix(mix(g00, g10, f.x), mix(g01, g11, f.x), f.y));
 }
 
 // Where the segment from `inside_pos` (in the domain) to `outside_pos` (not) crosses the silhouette,
@@ -199,8 +199,8 @@ real own_height(vec2 pos, LightRay ray, ShadowParams P) {
       integral = integral + dot(cur.g, ray.dir) * P.step * boundary_fraction(q_cur, q);
       break;
     }
-    Surface prev = surface_from(vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 0.0));
-    if (texel_aux(texel_of(q)).x > 0.0) prev = sample_surface(q, jump_z(P), 0.25);
+    Surface prev = surface_from(vec4(0.0, 0.0, -1.0, 0.0));
+    if (inside_at(q)) prev = sample_surface(q, jump_z(P), 0.25);
     if (prev.cov <= 0.0) {
       // The line entered the domain between q and q_cur: integrate from the silhouette.
       integral = integral + dot(cur.g, ray.dir) * P.step * boundary_fraction(q_cur, q);
@@ -256,8 +256,8 @@ vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
     real ray_h = h0 + s * rise;
     // Outside the domain (the nearest texel uncovered) one fetch decides: sample_surface would
     // fall back to that same texel and find coverage 0.
-    Surface cur = surface_from(vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 0.0));
-    if (texel_aux(texel_of(q)).x > 0.0) cur = sample_surface(q, jump_z(P), 0.25);
+    Surface cur = surface_from(vec4(0.0, 0.0, -1.0, 0.0));
+    if (inside_at(q)) cur = sample_surface(q, jump_z(P), 0.25);
     real margin = -1.0;
     if (cur.cov > 0.0) {
       if (!prev_in) {
