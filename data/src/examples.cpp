@@ -335,8 +335,9 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
       return s;
     };
     write_image((d / "shape.png").string(), rasterise_shape(frame, w, h, {0.5, 0.5}, 2));
-    // Relative displacement: 12 steps of 0.15 round the loop, each quantised up to 0.2 by
-    // quantum 0.2: they rise by 2.4 per turn and fall by 1.6 at one riser: no height field does that.
+    // Relative displacement: 12 treads round the loop, 1.6/12 = 0.133 apart. Quantum 0.2 rounds
+    // each of the 11 rises up to 0.2 (2.2 per turn) and the one fall of 1.47 to 1.4: the loop
+    // gains 0.8 per turn, which no height field does.
     Image disp(w, h, 1);
     const int steps = 12;
     for (int v = 0; v < h; ++v)
@@ -344,7 +345,7 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
         const double x = (u + 0.5) / w - 0.5, y = (h - (v + 0.5)) / h - 0.5;
         const double a = std::atan2(y, x);  // counter-clockwise ascent
         const int k = std::min(steps - 1, int(std::floor((a + kPi) / (2 * kPi) * steps)));
-        const double z = -0.8 + 1.6 * k / double(steps - 1) * (steps - 1) / steps;
+        const double z = -0.8 + 1.6 * k / steps;
         disp.at(u, v) = float(0.5 * (z + 1.0));
       }
     write_image((d / "displacement.png").string(), disp);

@@ -8,8 +8,7 @@ bool Plan::has(const std::string& name, int layer) const {
   return false;
 }
 
-bool layer_is_opaque(const Layer& layer, const LayerAssets& assets) {
-  if (layer.alpha < 1.0) return false;
+bool controls_are_opaque(const LayerAssets& assets) {
   for (const Image& c : assets.controls)
     for (std::size_t p = 0; p < c.pixel_count(); ++p)
       if (c.pixels[p * 4 + 3] < 1.0f) return false;
@@ -19,6 +18,12 @@ bool layer_is_opaque(const Layer& layer, const LayerAssets& assets) {
 bool layer_uses_diffuse(const Layer& layer) { return !(layer.shadow.enabled && layer.shadow.film > 0.0); }
 
 Plan plan_render(const Scene& scene, const SceneAssets& assets) {
+  std::vector<bool> opaque;
+  for (const LayerAssets& la : assets.layers) opaque.push_back(controls_are_opaque(la));
+  return plan_render(scene, opaque);
+}
+
+Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
   Plan plan;
   plan.passes.push_back({-1, "background", "the background image is resampled to the output size", false});
   for (std::size_t i = 0; i < scene.layers.size(); ++i) {
@@ -45,7 +50,7 @@ Plan plan_render(const Scene& scene, const SceneAssets& assets) {
     if (l.ao.enabled) parts += std::string(parts.empty() ? "" : ", ") + "c_A";
     if (l.shadow.enabled) parts += std::string(parts.empty() ? "" : ", ") + (l.shadow.film > 0 ? "c_S (film carries the cosine)" : "c_S");
     plan.passes.push_back({li, "shade", shade + parts, true});
-    const bool opaque = i < assets.layers.size() && layer_is_opaque(l, assets.layers[i]);
+    const bool opaque = i < controls_opaque.size() && layer_is_opaque(l, controls_opaque[i]);
     std::string optics;
     const bool reflect = l.reflection.enabled && !opaque;
     const bool refract = l.refraction.enabled && !opaque;

@@ -1,5 +1,7 @@
 #include "mock3d/render/reference.h"
 
+#include "mock3d/render/plan.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -250,9 +252,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
     // composite
     std::vector<Image> controls;
     for (const Image& c : A.controls) controls.push_back(premultiplied(c, scene.blend));
-    bool opaque = L.alpha >= 1.0;
-    for (const Image& c : A.controls)
-      for (std::size_t p = 0; p < c.pixel_count() && opaque; ++p) opaque = c.pixels[p * 4 + 3] >= 1.0f;
+    const bool opaque = layer_is_opaque(L, controls_are_opaque(A));
     const bool reflect = L.reflection.enabled && !opaque, refract = L.refraction.enabled && !opaque;
     const std::vector<Image> behind_chain = refract && L.refraction.translucency > 0 ? mip_chain(behind) : std::vector<Image>{behind};
     const double a = std::log2(std::clamp(L.refraction.ior, 0.5, 2.0));

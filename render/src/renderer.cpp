@@ -63,7 +63,7 @@ struct LayerGpu {
   Texture shape, displacement, controls, gloss;
   int images = 0, axes = 1, per_axis = 2;
   bool has_alpha = false;
-  bool opaque = false;
+  bool controls_opaque = false;  ///< every control image has alpha 1 (the layer's alpha decides the rest)
   double box[4] = {0, 0, 1, 1};  ///< the domain's bounding box as fractions of the map (u0, v0, u1, v1)
   // Cached passes at the current output size, with the key they were computed for.
   Texture g_normal, g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;
@@ -296,8 +296,9 @@ struct Renderer::Impl {
                      const Framebuffer& target) {
     const Layer& layer = scene.layers[i];
     const LayerGpu& g = layers[i];
-    const bool reflect = layer.reflection.enabled && !g.opaque;
-    const bool refract = layer.refraction.enabled && !g.opaque;
+    const bool opaque = layer_is_opaque(layer, g.controls_opaque);
+    const bool reflect = layer.reflection.enabled && !opaque;
+    const bool refract = layer.refraction.enabled && !opaque;
     const Reflection& rf = layer.reflection;
     const Refraction& rr = layer.refraction;
     const Fresnel& fr = layer.fresnel;
@@ -395,7 +396,7 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     g.images = int(controls.size());
     g.axes = layer.controls.axes;
     g.per_axis = layer.controls.per_axis();
-    g.opaque = layer_is_opaque(layer, la);
+    g.controls_opaque = controls_are_opaque(la);
     const std::array<int, 4> b = domain_bounds(la.shape);
     for (int k = 0; k < 4; ++k) g.box[k] = double(b[std::size_t(k)]) / (k % 2 == 0 ? la.shape.width : la.shape.height);
     if (g.per_axis < 2) fail(scene.source_path, "layers[" + std::to_string(i) + "].controls: not K^axes images");
@@ -431,19 +432,10 @@ void Renderer::set_parameters(const Scene& scene) {
       fail(scene.source_path, "set_parameters: layer " + std::to_string(i) + "'s control images changed; call set_scene");
   const bool env_mips = m.plan.environment_mips;
   m.scene = scene;
-  // Re-plan; the plan reads only the control images' alpha, which the uploaded layers know.
-  Plan fresh;
-  {
-    SceneAssets fake;
-    fake.layers.resize(scene.layers.size());
-    for (std::size_t i = 0; i < scene.layers.size(); ++i)
-      if (!m.layers[i].opaque) {
-        Image translucent(1, 1, 4, 0.0f);
-        fake.layers[i].controls.push_back(translucent);
-      }
-    fresh = plan_render(scene, fake);
-  }
-  m.plan = fresh;
+  // Re-plan from what the uploaded layers know of their control images.
+  std::vector<bool> controls_opaque;
+  for (const LayerGpu& g : m.layers) controls_opaque.push_back(g.controls_opaque);
+  m.plan = plan_render(scene, controls_opaque);
   if (m.plan.environment_mips && !env_mips) {
     glBindTexture(GL_TEXTURE_2D, m.environment.id());
     glGenerateMipmap(GL_TEXTURE_2D);

@@ -116,6 +116,25 @@ TEST(Cache, ACompositingParameterReRunsOnlyCompositing) {
   EXPECT_EQ(r.stats().runs("ambient_occlusion"), 0);
 }
 
+// An opaque layer skips its optics; lowering its alpha with set_parameters brings them back.
+TEST(Cache, LoweringAlphaOfAnOpaqueLayerTurnsItsOpticsOn) {
+  Fixture f = make(false, false, true, false, 1.0);
+  f.scene.layers[0].fresnel.constant = 1.0;  // a mirror: the environment shows where alpha_C < 1
+  f.assets.environment = constant_image({1.0, 0.0, 0.0, 1.0});
+  render::Renderer r(test::gl_context());
+  r.set_scene(f.scene, f.assets);
+  const Image opaque = r.render();
+  f.scene.layers[0].alpha = 0.0;
+  r.set_parameters(f.scene);
+  const Image mirror = r.render();
+  bool said = false;
+  for (const auto& s : r.plan().skipped) said = said || s.find("alpha_C = 1 everywhere") != std::string::npos;
+  EXPECT_FALSE(said);
+  EXPECT_NEAR(mirror.at(16, 16, 0), 1.0f, 1e-4);  // the red environment, reflected
+  EXPECT_NEAR(mirror.at(16, 16, 1), 0.0f, 1e-4);
+  EXPECT_GT(std::fabs(double(opaque.at(16, 16, 1)) - double(mirror.at(16, 16, 1))), 0.1);
+}
+
 TEST(Plan, OneLayerSceneHasNoInterLayerWork) {
   const Fixture f = make(true, true, true, true, 0.5);
   const render::Plan p = render::plan_render(f.scene, f.assets);

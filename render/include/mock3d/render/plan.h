@@ -26,14 +26,19 @@ struct Plan {
   bool has(const std::string& name, int layer = -2) const;
 };
 
+/// True when every control image of the layer has alpha 1 at every pixel (alpha_I = 1).
+bool controls_are_opaque(const LayerAssets& assets);
+
 /// True when alpha_C = alpha_G alpha_I is 1 at every pixel of the layer: nothing behind or in
 /// front can show, so the layer needs no environment or background lookups.
-bool layer_is_opaque(const Layer& layer, const LayerAssets& assets);
+inline bool layer_is_opaque(const Layer& layer, bool controls_opaque) { return controls_opaque && layer.alpha >= 1.0; }
 
 /// Whether the shading of a layer uses c_D: not when the thin film already carries the cosine
 /// (shadows with tf > 0), whatever the combination: c_D would count n . l twice.
 bool layer_uses_diffuse(const Layer& layer);
 
 Plan plan_render(const Scene& scene, const SceneAssets& assets);
+/// The same from what the plan reads of the assets: controls_are_opaque() of each layer.
+Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque);
 
 }  // namespace mock3d::render
