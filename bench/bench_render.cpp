@@ -2,7 +2,7 @@
 // after a light move. Writes the "render" section of docs/performance.md and
 // docs/render-accuracy-time.png. Not a test: it measures this machine.
 //
-//   mock3d-bench-render [--out DIR] [--quick]
+//   mock3d-bench-render [--out DIR] [--quick] [--cost N (only the cost table at N^2, printed)]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -111,22 +111,71 @@ double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool c
   return bench::median(t);
 }
 
+struct Config {
+  const char* name;
+  bool ao, shadow, optics;
+  ShadowMethod method;
+};
+
+// What each effect costs at each size, cold and after a light move (table rows).
+std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::vector<int>& sizes, int repeats) {
+  std::vector<std::vector<std::string>> rows;
+  const ShadowMethod lines = ShadowMethod::Lines, rays = ShadowMethod::Rays;
+  const Config configs[] = {{"diffuse only", false, false, false, lines},
+                            {"+ ambient occlusion", true, false, false, lines},
+                            {"+ shadows", false, true, false, lines},
+                            {"+ shadows, `rays` method", false, true, false, rays},
+                            {"+ reflection, refraction, Fresnel, gloss, translucency", false, false, true, lines},
+                            {"full stack", true, true, true, lines},
+                            {"full stack, `rays` shadows", true, true, true, rays}};
+  for (int n : sizes) {
+    double base = 0;
+    for (const Config& c : configs) {
+      Bench b = torus_scene(n);
+      Layer& l = b.scene.layers[0];
+      l.ao.enabled = c.ao;
+      l.shadow.enabled = c.shadow;
+      l.shadow.method = c.method;
+      l.reflection.enabled = l.refraction.enabled = c.optics;
+      if (c.optics) {
+        l.reflection.gloss = 0.2;
+        l.refraction.translucency = 0.5;
+      }
+      const int reps = n >= 2048 && c.shadow && c.method == rays ? 1 : repeats;
+      const double cold = median_render_ms(r, b, reps, true, false);
+      const double moved = median_render_ms(r, b, reps, false, true);
+      if (base == 0) base = cold;
+      rows.push_back({fmt("%d^2", n), c.name, fmt("%.0f", cold), fmt("%.0f", moved), fmt("%.2f", cold / base),
+                      fmt("%.2f", moved / cold)});
+      std::fprintf(stderr, "%s at %d: cold %.0f ms, light move %.0f ms\n", c.name, n, cold, moved);
+    }
+  }
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string out_dir = "docs";
   bool quick = false;
+  int cost_only = 0;  // --cost N: only the cost table at N^2, printed
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--cost") && i + 1 < argc) cost_only = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: mock3d-bench-render [--out DIR] [--quick]\n");
+      std::fprintf(stderr, "usage: mock3d-bench-render [--out DIR] [--quick] [--cost N]\n");
       return 2;
     }
   }
   const int repeats = quick ? 2 : 5;
   auto context = render::create_headless_context();
   render::Renderer r(*context);
+  if (cost_only > 0) {
+    std::printf("%s", bench::markdown_table({"size", "effects", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold"},
+                                            cost_rows(r, {cost_only}, repeats)).c_str());
+    return 0;
+  }
   std::string md;
   md += "## Renderer: accuracy against time, and what each effect costs\n\n";
   md += fmt("Machine: %s; GPU: %s. Medians of %d runs after a warm-up; llvmpipe timings vary up to 2x between identical "
@@ -282,37 +331,7 @@ int main(int argc, char** argv) {
   md += "\n### Cost of each effect\n\nTorus scene; \"cold\" uploads the scene and renders every pass, \"light move\" "
         "renders again with the light moved (decode and AO come from the cache). Ratios are to the diffuse-only "
         "render at the same size.\n\n";
-  rows.clear();
-  struct Config {
-    const char* name;
-    bool ao, shadow, optics;
-  };
-  const Config configs[] = {{"diffuse only", false, false, false},
-                            {"+ ambient occlusion", true, false, false},
-                            {"+ shadows", false, true, false},
-                            {"+ reflection, refraction, Fresnel, gloss, translucency", false, false, true},
-                            {"full stack", true, true, true}};
-  for (int n : sizes) {
-    double base = 0;
-    for (const Config& c : configs) {
-      Bench b = torus_scene(n);
-      Layer& l = b.scene.layers[0];
-      l.ao.enabled = c.ao;
-      l.shadow.enabled = c.shadow;
-      l.reflection.enabled = l.refraction.enabled = c.optics;
-      if (c.optics) {
-        l.reflection.gloss = 0.2;
-        l.refraction.translucency = 0.5;
-      }
-      const int reps = n >= 2048 && c.shadow ? 1 : repeats;
-      const double cold = median_render_ms(r, b, reps, true, false);
-      const double moved = median_render_ms(r, b, reps, false, true);
-      if (base == 0) base = cold;
-      rows.push_back({fmt("%d^2", n), c.name, fmt("%.0f", cold), fmt("%.0f", moved), fmt("%.2f", cold / base),
-                      fmt("%.2f", moved / cold)});
-      std::fprintf(stderr, "%s at %d: cold %.0f ms, light move %.0f ms\n", c.name, n, cold, moved);
-    }
-  }
+  rows = cost_rows(r, sizes, repeats);
   md += bench::markdown_table({"size", "effects", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold"}, rows);
 
   // Plot: error against time, log-log, one point per setting.

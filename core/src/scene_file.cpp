@@ -118,6 +118,7 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     ObjectReader o(*j, file, r.where("shadow"));
     Shadow& s = l.shadow;
     s.enabled = o.boolean("enabled", true);
+    s.method = o.choice("method", "lines", {"lines", "rays"}) == "rays" ? ShadowMethod::Rays : ShadowMethod::Lines;
     s.step = o.number("step", s.step, 1e-5, 0.1);
     s.max_steps = o.integer("max_steps", s.max_steps, 1, 65536);
     s.normal_scale = o.number("normal_scale", s.normal_scale, 0.0, 100.0);
@@ -257,7 +258,8 @@ json ao_json(const AmbientOcclusion& a) {
   return {{"radius", a.radius}, {"spacing", a.spacing}, {"gain", a.gain}, {"weights", a.gaussian ? "gaussian" : "uniform"}};
 }
 json shadow_json(const Shadow& x) {
-  return {{"step", x.step},
+  return {{"method", x.method == ShadowMethod::Rays ? "rays" : "lines"},
+          {"step", x.step},
           {"max_steps", x.max_steps},
           {"normal_scale", x.normal_scale},
           {"displacement_scale", x.displacement_scale},

@@ -1,5 +1,6 @@
 #include "mock3d/render/reference.h"
 
+#include "mock3d/render/light_lines.h"
 #include "mock3d/render/plan.h"
 
 #include <algorithm>
@@ -21,6 +22,13 @@ struct Grid {
 };
 thread_local Grid g_grid;
 
+// The light-line grid of the `lines` shadow method (lines.glsl), row-major samples x lines.
+struct LineArrays {
+  int w = 0, h = 0;
+  std::vector<vec4> bounds, result;
+};
+thread_local const LineArrays* g_lines = nullptr;
+
 ivec2 grid_size() { return ivec2(g_grid.aux->width, g_grid.aux->height); }
 vec4 texel_of_image(const Image& im, ivec2 t) {
   const int u = std::clamp(t.x, 0, im.width - 1), v = std::clamp(t.y, 0, im.height - 1);
@@ -34,6 +42,10 @@ vec4 texel_aux(ivec2 t) { return texel_of_image(*g_grid.aux, t); }
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
 #include "mock3d/core/glsl/effects.glsl"
+vec4 line_bounds_at(ivec2 t) { return g_lines->bounds[std::size_t(t.y) * std::size_t(g_lines->w) + std::size_t(t.x)]; }
+vec4 line_result_at(ivec2 t) { return g_lines->result[std::size_t(t.y) * std::size_t(g_lines->w) + std::size_t(t.x)]; }
+vec2 line_block_at(int, int, int) { return vec2(0.0); }  // the reference marches every sample
+#include "mock3d/core/glsl/lines.glsl"
 #include "mock3d/core/glsl/optics.glsl"
 #pragma GCC diagnostic pop
 #undef INOUT
@@ -116,6 +128,45 @@ Image premultiplied(const Image& in, BlendSpace blend) {
 }
 
 int wrap_code(Wrap w) { return w == Wrap::Clamp ? 0 : w == Wrap::Mirror ? 1 : 2; }
+
+constexpr double kLinesEdge = 0.05;  // as shadow.frag
+
+glsl::LineFrame glsl_frame(const LineGrid& G) {
+  return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]), ivec2(G.samples, G.lines)};
+}
+
+// lines.glsl steps 1-4 on the CPU: samples, a sequential segmented sum along each line, the
+// shell, and every sample's march (no skipping: the oracle of the GPU's skipping march).
+glsl::LineArrays line_arrays(const LineGrid& G, const Light& light, const glsl::ShadowParams& SP,
+                             const ReferencePasses& P, int threads) {
+  glsl::LineArrays A;
+  A.w = G.samples;
+  A.h = G.lines;
+  const std::size_t n = std::size_t(A.w) * std::size_t(A.h);
+  A.bounds.assign(n, vec4(0.0));
+  A.result.assign(n, vec4(0.0));
+  const glsl::LineFrame F = glsl_frame(G);
+  const int type = light.type == LightType::Point ? 0 : 1;
+  const vec3 v = light.type == LightType::Point ? light.position : light.direction;
+  parallel_rows(A.h, threads, [&](int j) {
+    glsl::g_grid = {&P.geo, &P.aux};
+    std::vector<vec4> info(std::size_t(A.w)), surf(std::size_t(A.w));
+    for (int i = 0; i < A.w; ++i) info[std::size_t(i)] = glsl::line_sample(F, ivec2(i, j), SP, surf[std::size_t(i)]);
+    vec2 sum(0.0, 1.0);
+    for (int i = 0; i < A.w; ++i) {
+      const vec4& x = info[std::size_t(i)];
+      sum = i == 0 ? vec2(x.x, x.y) : glsl::scan_combine(sum, vec2(x.x, x.y));
+      A.bounds[std::size_t(j) * std::size_t(A.w) + std::size_t(i)] = glsl::line_shell(sum.x, x, surf[std::size_t(i)], SP);
+    }
+  });
+  parallel_rows(A.h, threads, [&](int j) {
+    glsl::g_grid = {&P.geo, &P.aux};
+    glsl::g_lines = &A;
+    for (int i = 0; i < A.w; ++i)
+      A.result[std::size_t(j) * std::size_t(A.w) + std::size_t(i)] = glsl::line_march(F, ivec2(i, j), type, v, SP, 0);
+  });
+  return A;
+}
 
 // The domain's bounding box in output pixels with one pixel of margin, as the GPU pass gets it.
 vec4 domain_box(const ShapeMap& sm, int w, int h) {
@@ -203,6 +254,16 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
                                   domain_box(A.shape, w, h)};
       P.shadow = Image(w, h, 4, 1.0f);
       P.detail = Image(w, h, 4);
+      // The `lines` method: each light's grid, sequentially summed and marched without skipping.
+      std::vector<LineGrid> grids(lights.size());
+      std::vector<glsl::LineArrays> arrays(lights.size());
+      if (s.method == ShadowMethod::Lines) {
+        const vec4 bx = SP.box;
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+          grids[k] = light_line_grid(lights[k], {bx.x, bx.y, bx.z, bx.w}, w, h, s.step);
+          if (grids[k].kind >= 0) arrays[k] = line_arrays(grids[k], lights[k], SP, P, threads);
+        }
+      }
       parallel_rows(h, threads, [&](int v) {
         glsl::g_grid = {&P.geo, &P.aux};
         for (int u = 0; u < w; ++u) {
@@ -212,7 +273,13 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
             const Light& l = lights[k];
             const glsl::LightRay ray = glsl::light_ray(p, l.type == LightType::Point ? 0 : 1,
                                                        l.type == LightType::Point ? l.position : l.direction);
-            const vec3 len = glsl::march_shadow(px, ray, SP);
+            vec3 len;
+            if (grids[k].kind >= 0) {
+              glsl::g_lines = &arrays[k];
+              len = glsl::lines_shadow(px, glsl_frame(grids[k]), ray, SP, s.gain, kLinesEdge);
+            } else {
+              len = glsl::march_shadow(px, ray, SP);
+            }
             P.shadow.at(u, v, int(k)) = float(glsl::shadow_term(vec2(len.x, len.y), s.film, s.gain));
             if (k == 0) set4(P.detail, u, v, vec4(len.z, len.x, len.y, 0.0));
           }

@@ -1,14 +1,19 @@
 #include "mock3d/render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <functional>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include <glm/geometric.hpp>
 
 #include "mock3d/core/colour.h"
 #include "mock3d/core/error.h"
+#include "mock3d/render/light_lines.h"
 #include "passes.h"
 #include "texture.h"
 
@@ -89,6 +94,11 @@ struct Renderer::Impl {
   Program decode{decode_program()};
   Program ao{ao_program()};
   Program shadow{shadow_program()};
+  Program lines_sample{lines_sample_program()};
+  Program lines_scan{lines_scan_program()};
+  Program lines_shell{lines_shell_program()};
+  Program lines_pyramid{lines_pyramid_program()};
+  Program lines_march{lines_march_program()};
   Program shade{shade_program()};
   Program composite{composite_program()};
   Program blit{blit_program()};
@@ -102,6 +112,15 @@ struct Renderer::Impl {
   double pending_env_mips_ms = -1;  ///< mips built at upload, reported with the next render
   int scene_w = 0, scene_h = 0;
   bool has_scene = false;
+
+  // The light-line grids of the `lines` shadow method, shared by all layers (grow-only): sample
+  // info and surface, the scan's two buffers, the shell, the pyramid's odd and even levels, and
+  // one march result per light for the gather.
+  struct LineTargets {
+    int w = 0, h = 0;
+    Texture info, surf, scan[2], shell, pyramid[2], result[kMaxLights];
+    Framebuffer fb_sample, fb_scan[2], fb_shell, fb_pyramid[2], fb_result[kMaxLights];
+  } grid;
 
   int out_w = 0, out_h = 0;
   Texture ping, pong;
@@ -218,13 +237,134 @@ struct Renderer::Impl {
     if (with_falloff) p.set_array("u_light_falloff", falloff);
   }
 
+  void ensure_grid(int w, int h) {
+    if (w <= grid.w && h <= grid.h) return;
+    auto round_up = [](int x, int to) { return (x + to - 1) / to * to; };
+    LineTargets& t = grid;
+    t.w = round_up(std::max(w, t.w), 256);
+    t.h = round_up(std::max(h, t.h), 256);
+    t.info = Texture::target(t.w, t.h, GL_RGBA32F);
+    t.surf = Texture::target(t.w, t.h, GL_RGBA32F);
+    t.fb_sample = Framebuffer::with({&t.info, &t.surf});
+    for (int k = 0; k < 2; ++k) {
+      t.scan[k] = Texture::target(t.w, t.h, GL_RG32F);
+      t.fb_scan[k] = Framebuffer::with({&t.scan[k]});
+      t.pyramid[k] = Texture::target(t.w, t.h, GL_RG32F);
+      t.fb_pyramid[k] = Framebuffer::with({&t.pyramid[k]});
+    }
+    t.shell = Texture::target(t.w, t.h, GL_RGBA32F);
+    t.fb_shell = Framebuffer::with({&t.shell});
+    for (int k = 0; k < kMaxLights; ++k) {
+      t.result[k] = Texture::target(t.w, t.h, GL_RGBA32F);
+      t.fb_result[k] = Framebuffer::with({&t.result[k]});
+    }
+  }
+
+  // Builds light k's grid and marches it (lines.glsl steps 1-4) into grid.result[k].
+  void run_line_grid(int k, const LineGrid& G, const Light& light, const Shadow& s, int disp, float n2min,
+                     const std::array<double, 4>& box, const LayerGpu& g) {
+    const int type = light.type == LightType::Point ? 0 : 1;
+    const glm::dvec3 v = light.type == LightType::Point ? light.position : light.direction;
+    const int levels = line_pyramid_levels(G.samples);
+    std::vector<int> offsets(16, 0);
+    for (int l = 1; l <= levels; ++l) offsets[std::size_t(l)] = line_pyramid_offset(G.samples, l);
+    auto frame = [&](Program& p, bool with_a) {
+      if (with_a) {
+        p.set("u_kind", G.kind);
+        p.set("u_frame_a", float(G.a[0]), float(G.a[1]), float(G.a[2]), float(G.a[3]));
+      } else {
+        p.set("u_frame_n", float(G.samples), float(G.lines));
+        p.set("u_light_type", type);
+        p.set("u_light_vec", float(v.x), float(v.y), float(v.z));
+        p.set_array("u_level_offset", offsets);
+      }
+      p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3]));
+      p.set("u_step", float(s.step));
+    };
+    const GLuint d = dummy.id();
+    static const bool prof = std::getenv("MOCK3D_PROFILE_LINES") != nullptr;
+    auto t0 = Clock::now();
+    auto lap = [&](const char* what) {
+      if (!prof) return;
+      glFinish();
+      std::fprintf(stderr, "lines %s %.1f ms (%d x %d)\n", what, ms_since(t0), G.samples, G.lines);
+      t0 = Clock::now();
+    };
+    auto viewport = [&](const Framebuffer& fb) {
+      fb.bind();
+      glViewport(0, 0, G.samples, G.lines);
+    };
+    // 1. samples
+    viewport(grid.fb_sample);
+    frame(lines_sample, true);
+    lines_sample.set("u_s0", float(s.normal_scale));
+    lines_sample.set("u_s1", float(s.displacement_scale));
+    lines_sample.set("u_n2min", n2min);
+    lines_sample.set("u_quantum", float(s.quantum));
+    lines_sample.set("u_disp_mode", disp);
+    lines_sample.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
+    lines_sample.texture("g_geo", g.g_geo.id());
+    lines_sample.texture("g_aux", g.g_aux.id());
+    lines_sample.draw();
+    lap("sample");
+    // 2. segmented prefix sum along the lines, Hillis-Steele: log2(samples) passes
+    GLuint src = grid.info.id();
+    int dst = 0;
+    for (int off = 1; off < G.samples; off *= 2) {
+      viewport(grid.fb_scan[dst]);
+      lines_scan.set("u_offset", off);
+      lines_scan.texture("t_in0", src);
+      lines_scan.draw();
+      src = grid.scan[dst].id();
+      dst = 1 - dst;
+    }
+    lap("scan");
+    // 3. the shell
+    viewport(grid.fb_shell);
+    lines_shell.set("u_s2", float(s.thickness_scale));
+    lines_shell.set("u_film", float(s.film));
+    lines_shell.set("u_n2min", n2min);
+    lines_shell.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
+    lines_shell.set("u_back_k", float(s.back_mirror));
+    lines_shell.texture("t_in0", src);
+    lines_shell.texture("t_in1", grid.info.id());
+    lines_shell.texture("t_in2", grid.surf.id());
+    lines_shell.draw();
+    lap("shell");
+    // 4. block pyramid (odd levels in pyramid[1], even in pyramid[0]); the level being written is
+    // never bound for sampling
+    frame(lines_pyramid, false);
+    for (int l = 1; l <= levels; ++l) {
+      grid.fb_pyramid[l & 1].bind();
+      glViewport(offsets[std::size_t(l)], 0, (G.samples + (1 << l) - 1) >> l, G.lines);
+      lines_pyramid.set("u_level", l);
+      lines_pyramid.texture("g_aux", g.g_aux.id());
+      lines_pyramid.texture("t_in0", grid.shell.id());
+      lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
+      lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
+      lines_pyramid.draw();
+    }
+    lap("pyramid");
+    // 5. the march
+    viewport(grid.fb_result[k]);
+    frame(lines_march, false);
+    lines_march.set("u_levels", levels);
+    lines_march.set("u_max_steps", s.max_steps);
+    lines_march.texture("g_aux", g.g_aux.id());
+    lines_march.texture("t_in0", grid.shell.id());
+    lines_march.texture("t_in1", grid.pyramid[1].id());
+    lines_march.texture("t_in2", grid.pyramid[0].id());
+    lines_march.draw();
+    lap("march");
+  }
+
   void run_shadow(std::size_t i, int w, int h, const std::vector<Light>& lights) {
     const Layer& layer = scene.layers[i];
     const Shadow& s = layer.shadow;
     LayerGpu& g = layers[i];
     const int disp = g.displacement ? (layer.displacement_mode == DisplacementMode::Absolute ? 2 : 1) : 0;
-    std::vector<double> v = {s.step, double(s.max_steps), s.normal_scale, s.displacement_scale, s.thickness_scale,
-                             s.film, s.gain, s.quantum, double(int(s.back)), s.back_mirror};
+    std::vector<double> v = {double(int(s.method)), s.step, double(s.max_steps), s.normal_scale, s.displacement_scale,
+                             s.thickness_scale, s.film, s.gain, s.quantum, double(int(s.back)), s.back_mirror};
     const std::vector<double> lv = light_values(lights);
     v.insert(v.end(), lv.begin(), lv.end());
     const std::string key = g.key_decode + key_of(v);
@@ -234,25 +374,55 @@ struct Renderer::Impl {
       g.t_detail = Texture::target(w, h, GL_RGBA32F);
       g.fb_shadow = Framebuffer::with({&g.t_shadow, &g.t_detail});
     }
+    // One pixel of margin for bilinear footprints and resampling.
+    const std::array<double, 4> box = {g.box[0] * w - 1, g.box[1] * h - 1, g.box[2] * w + 1, g.box[3] * h + 1};
+    auto params = [&](Program& p) {
+      p.set("u_s0", float(s.normal_scale));
+      p.set("u_s1", float(s.displacement_scale));
+      p.set("u_s2", float(s.thickness_scale));
+      p.set("u_film", float(s.film));
+      p.set("u_n2min", float(layer.shape_options.n2_min));
+      p.set("u_quantum", float(s.quantum));
+      p.set("u_step", float(s.step));
+      p.set("u_max_steps", s.max_steps);
+      p.set("u_disp_mode", disp);
+      p.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
+      p.set("u_back_k", float(s.back_mirror));
+      p.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
+    };
     timed("shadow", [&] {
+      std::vector<int> kinds(kMaxLights, -1);
+      std::vector<float> fa(4 * kMaxLights, 0.f), fb(4 * kMaxLights, 0.f), fn(4 * kMaxLights, 0.f);
+      if (s.method == ShadowMethod::Lines) {
+        GLint max_tex = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+          const LineGrid G = light_line_grid(lights[k], box, w, h, s.step, std::min(int(max_tex), kMaxLineGrid));
+          if (G.kind < 0) continue;
+          ensure_grid(std::max(G.samples, line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1)), G.lines);
+          run_line_grid(int(k), G, lights[k], s, disp, float(layer.shape_options.n2_min), box, g);
+          kinds[k] = G.kind;
+          for (int c = 0; c < 4; ++c) {
+            fa[4 * k + std::size_t(c)] = float(G.a[std::size_t(c)]);
+            fb[4 * k + std::size_t(c)] = float(G.b[std::size_t(c)]);
+          }
+          fn[4 * k] = float(G.samples);
+          fn[4 * k + 1] = float(G.lines);
+        }
+      }
       g.fb_shadow.bind();
       light_uniforms(shadow, lights, false);
-      shadow.set("u_s0", float(s.normal_scale));
-      shadow.set("u_s1", float(s.displacement_scale));
-      shadow.set("u_s2", float(s.thickness_scale));
-      shadow.set("u_film", float(s.film));
-      shadow.set("u_n2min", float(layer.shape_options.n2_min));
-      shadow.set("u_quantum", float(s.quantum));
-      shadow.set("u_step", float(s.step));
-      shadow.set("u_max_steps", s.max_steps);
-      shadow.set("u_disp_mode", disp);
-      shadow.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
-      shadow.set("u_back_k", float(s.back_mirror));
+      params(shadow);
       shadow.set("u_gain", float(s.gain));
-      // One pixel of margin for bilinear footprints and resampling.
-      shadow.set("u_box", float(g.box[0] * w - 1), float(g.box[1] * h - 1), float(g.box[2] * w + 1), float(g.box[3] * h + 1));
+      shadow.set("u_method", s.method == ShadowMethod::Lines ? 1 : 0);
+      shadow.set_array("u_frame_kind", kinds);
+      shadow.set_array_vec4("u_frame_a", fa);
+      shadow.set_array_vec4("u_frame_b", fb);
+      shadow.set_array_vec4("u_frame_n", fn);
       shadow.texture("g_geo", g.g_geo.id());
       shadow.texture("g_aux", g.g_aux.id());
+      for (int k = 0; k < kMaxLights; ++k)
+        shadow.texture("t_lines" + std::to_string(k), kinds[std::size_t(k)] >= 0 ? grid.result[k].id() : dummy.id());
       shadow.draw();
     });
     g.key_shadow = key;

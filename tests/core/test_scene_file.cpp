@@ -51,7 +51,7 @@ Scene every_key_scene() {
   a.alpha = 0.5;
   a.resample = true;
   a.ao = {true, 6, 0.01, 2.5, true};
-  a.shadow = {true, 0.002, 900, 0.5, 0.25, 0.3, 0.01, 12.0, 0.05, BackSide::Mirror, 0.3};
+  a.shadow = {true, ShadowMethod::Rays, 0.002, 900, 0.5, 0.25, 0.3, 0.01, 12.0, 0.05, BackSide::Mirror, 0.3};
   a.combine = {Combine::Mean, 0.5, 0.25, 2.0};
   a.reflection = {true, 0.3, -0.2, 0.0, "rough.png", Wrap::Repeat};
   a.refraction = {true, 1.25, 0.75, 0.5, Wrap::Clamp};
@@ -89,6 +89,7 @@ void expect_same_effects(const Layer& a, const Layer& b) {
   EXPECT_EQ(a.ao.gaussian, b.ao.gaussian);
   const Shadow &s = a.shadow, &t = b.shadow;
   EXPECT_EQ(s.enabled, t.enabled);
+  EXPECT_EQ(s.method, t.method);
   EXPECT_EQ(s.step, t.step);
   EXPECT_EQ(s.max_steps, t.max_steps);
   EXPECT_EQ(s.normal_scale, t.normal_scale);

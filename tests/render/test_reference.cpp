@@ -75,3 +75,42 @@ INSTANTIATE_TEST_SUITE_P(PointAndDirectional, GpuVsReference, ::testing::Values(
 
 }  // namespace
 }  // namespace mock3d
+
+namespace mock3d {
+namespace {
+
+// The `lines` method against the exact per-pixel rays, both on the CPU in double: they differ by
+// the resampling onto light lines, so pixels agree closely but not exactly (tolerances below).
+class LinesVsRays : public ::testing::TestWithParam<int> {};
+
+TEST_P(LinesVsRays, ShadowsAgree) {
+  Light light;
+  if (GetParam() == 0) {
+    light.position = {0.15, 0.85, 0.4};  // the foot inside the domain's box: a whole-circle fan
+  } else if (GetParam() == 1) {
+    light.position = {-0.4, 1.3, 0.5};   // outside it: a partial fan
+  } else {
+    light.type = LightType::Directional;
+    light.direction = {-0.6, 0.3, 0.5};
+  }
+  Scene scene = full_scene(light);
+  scene.layers[0].shadow.step = 1.0 / 128;
+  const Image shape = data::rasterise_shape(data::torus(0.28, 0.14), 128, 128, {0.5, 0.5}, 2);
+  SceneAssets assets = test::assets_for(scene, shape);
+  assets.background = data::background_image(128, 128);
+  assets.environment = data::environment_image(128, 128);
+  std::vector<render::ReferencePasses> lines, rays;
+  render::reference_render(scene, assets, {}, &lines, 2);
+  scene.layers[0].shadow.method = ShadowMethod::Rays;
+  render::reference_render(scene, assets, {}, &rays, 2);
+  const double mean = test::mean_abs_diff(lines[0].shadow, rays[0].shadow);
+  const double p99 = test::percentile_abs_diff(lines[0].shadow, rays[0].shadow, 0.99);
+  std::printf("lines vs rays: mean %.5f p99 %.5f\n", mean, p99);
+  EXPECT_LT(mean, 0.01);
+  EXPECT_LT(p99, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lights, LinesVsRays, ::testing::Values(0, 1, 2));
+
+}  // namespace
+}  // namespace mock3d

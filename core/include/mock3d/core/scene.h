@@ -58,9 +58,16 @@ struct AmbientOcclusion {
 
 enum class BackSide { Parallel, Mirror };
 
+/// How the shadow march is organised (docs/rendering.md "Shadow methods").
+enum class ShadowMethod {
+  Lines,  ///< rays resampled onto light lines: heights by a prefix scan, O(N log N) per light
+  Rays,   ///< every pixel integrates and marches its own ray, O(N L) per light: the exact rays
+};
+
 /// Fuzzy heights and two-sided shadows (SPEC §3, seed §6.3).
 struct Shadow {
   bool enabled = false;
+  ShadowMethod method = ShadowMethod::Lines;
   double step = 1.0 / 512;      ///< delta_s, march step in scene units
   int max_steps = 2048;         ///< a march ends at the light, the image edge or after this many steps
   double normal_scale = 1.0;    ///< s0: scale of the integrated normal field

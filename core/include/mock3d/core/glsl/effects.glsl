@@ -221,15 +221,14 @@ real shell_margin(real front, real t, real nz, real ray_h, ShadowParams P) {
   return min(front + f - ray_h, ray_h - back);
 }
 
-// Marches from the pixel toward the light and returns (L_own, L_cast, h0): the ray length inside
-// the pixel's own film (the first stretch), inside the shell after re-entering it (SPEC §3), and
-// the pixel's own height. Crossings between samples are placed by linear interpolation of the
-// margin.
-vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
+// Marches from the pixel, whose own height is h0, toward the light and returns (L_own, L_cast, h0):
+// the ray length inside the pixel's own film (the first stretch), inside the shell after
+// re-entering it (SPEC §3), and h0. Crossings between samples are placed by linear interpolation
+// of the margin. With `own_only` the march ends where the ray leaves the pixel's own film.
+vec3 march_from(vec2 pos, LightRay ray, ShadowParams P, real h0, bool own_only) {
   real S = real(max(grid_size().x, grid_size().y));
   Surface here = sample_surface(pos, jump_z(P), 0.25);
   if (here.cov <= 0.0) return vec3(0.0, 0.0, 0.0);
-  real h0 = own_height(pos, ray, P);
   if (ray.above) {
     // Closed form: the ray leaves straight up through the film (length f), casts nothing.
     real f = P.film / max(here.nz, P.n2min);
@@ -249,6 +248,7 @@ vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
   Surface prev = here;
   bool prev_in = true;
   for (int i = 1; i <= P.max_steps; ++i) {
+    if (own_only && !own) break;
     real s = P.step * real(i);
     if (s > ray.dist) break;
     vec2 q = pos + step_px * real(i);
@@ -293,6 +293,11 @@ vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
     prev_in = cur.cov > 0.0;
   }
   return vec3(l_own, l_cast, h0);
+}
+
+// The `rays` shadow method: every pixel integrates its own height backward and marches forward.
+vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
+  return march_from(pos, ray, P, own_height(pos, ray, P), false);  // both 0 outside the domain
 }
 
 // The light ray of a pixel at scene position p: type 0 a point light at v, 1 a directional light

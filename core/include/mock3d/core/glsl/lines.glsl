@@ -1,0 +1,280 @@
+#pragma once
+// Shadows along light lines (SPEC §3, the `lines` shadow method): the march of effects.glsl,
+// reorganised so that one light costs O(N log N) per layer instead of O(N L).
+//
+// Every pixel's ray runs along a line toward the light: parallel lines for a directional light,
+// lines through the light's foot point for a point light. The layer is resampled onto a grid
+// whose rows are those lines (texel (i, j): sample i of line j, i growing toward the light, one
+// march step apart; lines one pixel apart). On that grid
+//   1. line_sample   each sample's height increment from the previous one (the trapezoid of
+//                    march_shadow, restarted at the silhouette) and its surface,
+//   2. scan_combine  a segmented prefix sum along each line gives every sample its own height at
+//                    once (log2 of the line length passes) instead of a backward march per pixel,
+//   3. line_bounds   the shell (front + film, back) at each sample,
+//   4. line_march    each sample's ray toward the light, reading one texel per step,
+//   5. lines_shadow  each output pixel: its own height and L_cast interpolated from the grid
+//                    samples around it that lie in the domain, L_own (the film term, which carries
+//                    the fine shading) marched from the pixel itself.
+//
+// Requires effects.glsl. The includer defines, for steps 4 and 5,
+//   vec4 line_bounds_at(ivec2 t)  = (hi, lo, front, status) of grid texel t (step 3's output)
+//   vec4 line_result_at(ivec2 t)  = (L_own, L_cast, h0, valid) of grid texel t (step 4's output)
+// where t is inside the grid (callers check).
+
+// A grid of light lines, in output pixel coordinates (u right, v down).
+//   kind 0: parallel lines; a = (origin.u, origin.v, e.u, e.v), e the unit direction toward the light
+//   kind 1: lines through the foot point c of a point light, a = (c.u, c.v, theta_mid, dtheta);
+//           kind 2 the same over the whole circle (c inside or near the box, j wraps)
+//   b = (hs pixels between samples, hl pixels between parallel lines, r0 radius of sample 0, j_mid)
+struct LineFrame {
+  int kind;
+  vec4 a;
+  vec4 b;
+  ivec2 n;  // samples per line, lines
+};
+
+// Sample (i, j) in pixels. Parallel: origin + i hs e + j hl e_perp (e_perp = (-e.v, e.u)).
+// Radial: c + (r0 - i hs) (cos theta_j, sin theta_j), theta_j = theta_mid + (j - j_mid) dtheta.
+vec2 line_position(LineFrame F, real i, real j) {
+  if (F.kind == 0) {
+    vec2 e = vec2(F.a.z, F.a.w);
+    return vec2(F.a.x, F.a.y) + e * (i * F.b.x) + vec2(-e.y, e.x) * (j * F.b.y);
+  }
+  real th = F.a.z + (j - F.b.w) * F.a.w;
+  return vec2(F.a.x, F.a.y) + vec2(cos(th), sin(th)) * (F.b.z - i * F.b.x);
+}
+
+// Radius in pixels of sample i from a point light's foot (radial frames).
+real line_radius_px(LineFrame F, real i) { return F.b.z - i * F.b.x; }
+
+// The unit scene-space direction (y up) toward the light along line j.
+vec2 line_dir_scene(LineFrame F, real j) {
+  if (F.kind == 0) return vec2(F.a.z, -F.a.w);
+  real th = F.a.z + (j - F.b.w) * F.a.w;
+  return vec2(-cos(th), sin(th));  // pixel (-cos, -sin) toward the foot, v flipped
+}
+
+real wrap_pi(real x) {
+  real two_pi = 6.283185307179586;
+  return x - two_pi * floor((x + 3.141592653589793) / two_pi);
+}
+
+// The continuous grid coordinates (i, j) of a pixel position: the inverse of line_position.
+vec2 line_coords(LineFrame F, vec2 px) {
+  if (F.kind == 0) {
+    vec2 e = vec2(F.a.z, F.a.w);
+    vec2 d = px - vec2(F.a.x, F.a.y);
+    return vec2(dot(d, e) / F.b.x, dot(d, vec2(-e.y, e.x)) / F.b.y);
+  }
+  vec2 d = px - vec2(F.a.x, F.a.y);
+  real r = length(d);
+  real th = r > 0.0 ? atan(d.y, d.x) : F.a.z;
+  return vec2((F.b.z - r) / F.b.x, F.b.w + wrap_pi(th - F.a.z) / F.a.w);
+}
+
+// Step 1, texel (i, j). Returns (increment, head, status, absolute height) and `surf` = (T, n_z, 0, 0):
+// status 1 in the domain, 0 outside it, -1 where no ray goes on (off the image, outside the
+// domain's box, past the light). head = 1 where a line's height restarts (the sample is the first
+// inside the domain, or outside it), the increment being then the stretch from the silhouette.
+vec4 line_sample(LineFrame F, ivec2 t, ShadowParams P, OUT(vec4) surf) {
+  surf = vec4(0.0, 1.0, 0.0, 0.0);
+  real i = real(t.x);
+  real j = real(t.y);
+  vec2 pos = line_position(F, i, j);
+  bool past_light = F.kind != 0 && line_radius_px(F, i) < 0.0;
+  if (past_light || !in_grid(pos) || !in_box(pos, P.box)) return vec4(0.0, 1.0, -1.0, 0.0);
+  if (!inside_at(pos)) return vec4(0.0, 1.0, 0.0, 0.0);
+  vec2 dir = line_dir_scene(F, j);
+  real jz = jump_z(P);
+  Surface cur = sample_surface(pos, jz, 0.25);
+  surf = vec4(cur.t, cur.nz, 0.0, 0.0);
+  vec2 prev_pos = line_position(F, i - 1.0, j);
+  real inc = 0.0;
+  real head = 0.0;
+  if (t.x > 0 && in_grid(prev_pos) && inside_at(prev_pos)) {
+    Surface prev = sample_surface(prev_pos, jz, 0.25);
+    inc = P.s0 * 0.5 * dot(prev.g + cur.g, dir) * P.step;
+    if (P.disp_mode == 1) inc = inc + P.s1 * quantise_jump(cur.z - prev.z, P.quantum);
+  } else {
+    inc = P.s0 * dot(cur.g, dir) * P.step * boundary_fraction(pos, prev_pos);
+    head = 1.0;
+  }
+  return vec4(inc, head, 1.0, absolute_height(cur.z, P));
+}
+
+// Step 2: the segmented sum of (value, head) pairs, left before right. A head on the right
+// discards everything before it.
+vec2 scan_combine(vec2 left, vec2 right) {
+  return right.y > 0.5 ? right : vec2(left.x + right.x, left.y);
+}
+
+// Step 3: from the summed increments (x) and step 1's (status, absolute height) and surface,
+// the shell at the sample: (hi = front + film, lo = back, front, status).
+vec4 line_shell(real summed, vec4 sample_info, vec4 surf, ShadowParams P) {
+  if (sample_info.z < 0.5) return vec4(-1.0e30, 1.0e30, 0.0, sample_info.z);
+  real front = summed + sample_info.w;
+  real f = P.film / max(surf.y, P.n2min);
+  real back = (P.back_mirror != 0) ? (-P.back_k * front - P.s2 * surf.x - f) : (front - P.s2 * surf.x - f);
+  return vec4(front + f, back, front, 1.0);
+}
+
+// The ray of grid sample t toward the light (type 0 point at v, 1 directional toward v) is inside
+// the shell at sample k exactly when its query value Q lies strictly inside the sample's interval
+// (A_k, B_k). Directional (rise r, s_k = k step): A = lo - s_k r, B = hi - s_k r, Q = h0 - s_j r.
+// Point (R_k the projected distance to the light, z_L its height; ray height z_L - R_k m with
+// m = (z_L - h0) / R_j): A = (z_L - hi) / R_k, B = (z_L - lo) / R_k, Q = m. Samples no ray can be
+// inside (outside the domain, past the light) get the empty interval (1e30, -1e30). Blocks of
+// samples keep (min A, max B): a ray whose Q lies outside it passes the whole block outside the
+// shell, which the march skips.
+vec2 line_interval(LineFrame F, ivec2 t, vec4 bounds, int type, vec3 v, ShadowParams P) {
+  if (bounds.w < 0.5) return vec2(1.0e30, -1.0e30);
+  if (type == 0) {
+    real S = real(max(grid_size().x, grid_size().y));
+    real r = line_radius_px(F, real(t.x)) / S;
+    if (r <= 1.0e-9) return vec2(1.0e30, -1.0e30);
+    return vec2((v.z - bounds.x) / r, (v.z - bounds.y) / r);
+  }
+  real rise = v.z / max(length(vec2(v.x, v.y)), 1.0e-30);
+  real sr = P.step * real(t.x) * rise;
+  return vec2(bounds.y - sr, bounds.x - sr);
+}
+
+vec2 interval_union(vec2 a, vec2 b) { return vec2(min(a.x, b.x), max(a.y, b.y)); }
+
+// True when no ray with query value q can be inside any sample of a block with interval `iv`
+// (with a relative safety margin for rounding; a missed skip only costs time).
+bool block_outside(vec2 iv, real q) {
+  if (iv.x > iv.y) return true;  // empty
+  return q >= iv.y + 1.0e-5 * (abs(q) + abs(iv.y)) + 1.0e-7 || q <= iv.x - 1.0e-5 * (abs(q) + abs(iv.x)) - 1.0e-7;
+}
+
+// Step 4: the ray of grid sample t toward the light: (L_own, L_cast, h0, valid) as march_from
+// measures them, one texel per step. With `levels` > 0 the includer also defines
+//   vec2 line_block_at(int level, int block, int line) = (min A, max B) over samples
+//   [block 2^level, (block + 1) 2^level) of the line,
+// and stretches where the ray runs outside the shell are skipped a block at a time (exact: no
+// skipped sample could have contributed). levels = 0 marches every sample (the reference).
+vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int levels) {
+  vec4 b0 = line_bounds_at(t);
+  if (b0.w < 0.5) return vec4(0.0);
+  real h0 = b0.z;
+  real dist = 1.0e30;
+  real rise = 0.0;
+  real q = 0.0;
+  real S = real(max(grid_size().x, grid_size().y));
+  if (type == 0) {
+    dist = line_radius_px(F, real(t.x)) / S;
+    if (dist < 1.0e-9) return vec4(0.0, 0.0, h0, 1.0);  // the light straight above: no cast shadow
+    rise = (v.z - h0) / dist;
+    q = rise;
+  } else {
+    real len = length(vec2(v.x, v.y));
+    if (len < 1.0e-9 * max(abs(v.z), 1.0e-30)) return vec4(0.0, 0.0, h0, 1.0);
+    rise = v.z / len;
+    q = h0 - P.step * real(t.x) * rise;
+  }
+  real seg = P.step * sqrt(1.0 + rise * rise);
+  real l_own = 0.0;
+  real l_cast = 0.0;
+  real margin_prev = min(b0.x - h0, h0 - b0.y);
+  bool inside_prev = margin_prev > 0.0;
+  bool own = inside_prev;
+  int last = min(t.x + P.max_steps, F.n.x - 1);
+  int k = t.x;   // the last sample taken into account
+  int lvl = 0;   // the level of the last successful skip
+  for (int it = 0; it < 2 * P.max_steps + 64; ++it) {
+    int next = k + 1;
+    if (next > last) break;
+    if (levels > 0 && !own && !inside_prev) {
+      // The largest block starting at `next` (aligned, within reach) that the ray passes outside.
+      int l = min(lvl + 1, levels);
+      while (l > 0 && (next - ((next >> l) << l)) != 0) l = l - 1;
+      bool skipped = false;
+      while (l > 0) {
+        if (next + (1 << l) - 1 <= last && block_outside(line_block_at(l, next >> l, t.y), q)) {
+          skipped = true;
+          break;
+        }
+        l = l - 1;
+      }
+      if (skipped) {
+        k = next + (1 << l) - 1;
+        lvl = l;
+        vec4 bk = line_bounds_at(ivec2(k, t.y));
+        if (bk.w < -0.5) break;
+        real s_k = P.step * real(k - t.x);
+        if (s_k > dist) break;
+        real ray_k = h0 + s_k * rise;
+        margin_prev = bk.w > 0.5 ? min(bk.x - ray_k, ray_k - bk.y) : -1.0;
+        inside_prev = false;  // every skipped sample is outside the shell
+        continue;
+      }
+      lvl = 0;
+    }
+    real s = P.step * real(next - t.x);
+    if (s > dist) break;
+    vec4 b = line_bounds_at(ivec2(next, t.y));
+    if (b.w < -0.5) break;  // off the image or the domain's box: nothing further occludes
+    real ray_h = h0 + s * rise;
+    real margin = b.w > 0.5 ? min(b.x - ray_h, ray_h - b.y) : -1.0;
+    bool inside = margin > 0.0;
+    real frac = 0.0;
+    if (inside && inside_prev) frac = 1.0;
+    else if (inside != inside_prev) {
+      real a = margin_prev;
+      real c = margin;
+      real x = (abs(a - c) > 1.0e-30) ? clamp(a / (a - c), 0.0, 1.0) : 0.5;
+      frac = inside_prev ? x : 1.0 - x;
+    }
+    if (own) {
+      l_own = l_own + frac * seg;
+      if (!inside) own = false;
+    } else {
+      l_cast = l_cast + frac * seg;
+    }
+    margin_prev = margin;
+    inside_prev = inside;
+    k = next;
+  }
+  return vec4(l_own, l_cast, h0, 1.0);
+}
+
+// Step 5: (L_own, L_cast, h0) of the output pixel at `pos`. The grid samples around the pixel that
+// lie in the domain are interpolated bilinearly (renormalised) where they agree; the pixel marches
+// its own ray (march_shadow) where none lies in the domain (a feature thinner than the grid's
+// spacing) or where their cast-shadow terms 1 / (1 + g L_cast) differ by more than `edge` (a shadow
+// edge or a displacement step falls between them: interpolation would blur or saw-tooth it).
+// L_own, which carries the film term's fine shading, is always marched from the pixel itself.
+vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge) {
+  if (!inside_at(pos)) return vec3(0.0);
+  vec2 c = line_coords(F, pos);
+  real fi = floor(c.x);
+  real fj = floor(c.y);
+  vec2 w = c - vec2(fi, fj);
+  real wsum = 0.0;
+  real h0 = 0.0;
+  real l_cast = 0.0;
+  real cmin = 1.0;
+  real cmax = 0.0;
+  for (int dj = 0; dj <= 1; ++dj) {
+    for (int di = 0; di <= 1; ++di) {
+      int ii = int(fi) + di;
+      int jj = int(fj) + dj;
+      if (F.kind == 2) jj = jj - F.n.y * int(floor(real(jj) / real(F.n.y)));
+      if (ii < 0 || jj < 0 || ii >= F.n.x || jj >= F.n.y) continue;
+      vec4 r = line_result_at(ivec2(ii, jj));
+      if (r.w < 0.5) continue;
+      real wk = (di == 1 ? w.x : 1.0 - w.x) * (dj == 1 ? w.y : 1.0 - w.y) + 1.0e-6;
+      wsum = wsum + wk;
+      h0 = h0 + wk * r.z;
+      l_cast = l_cast + wk * r.y;
+      real cc = 1.0 / (1.0 + gain * max(r.y, 0.0));
+      cmin = min(cmin, cc);
+      cmax = max(cmax, cc);
+    }
+  }
+  if (wsum <= 0.0 || cmax - cmin > edge) return march_shadow(pos, ray, P);
+  h0 = h0 / wsum;
+  vec3 own = march_from(pos, ray, P, h0, true);
+  return vec3(own.x, l_cast / wsum, h0);
+}

@@ -1,0 +1,36 @@
+#pragma once
+// The grid of light lines that the `lines` shadow method marches on (mock3d/core/glsl/lines.glsl):
+// for one light and one layer, which lines and samples cover the layer's domain. Built on the CPU
+// for the GPU renderer and the CPU reference alike, so both march the same grid.
+#include <array>
+
+#include "mock3d/core/scene.h"
+
+namespace mock3d::render {
+
+/// Mirrors glsl LineFrame. kind -1: no grid (the light is straight above, or the grid would
+/// exceed `max_size`); the pixels then march their own rays.
+struct LineGrid {
+  int kind = -1;                 ///< 0 parallel lines, 1 a fan through the light's foot, 2 the whole circle
+  std::array<double, 4> a{};     ///< kind 0: (origin u, v, e u, v); kinds 1, 2: (foot u, v, theta_mid, dtheta)
+  std::array<double, 4> b{};     ///< (pixels between samples, pixels between lines, r0, j_mid)
+  int samples = 0;               ///< texels per line (grid width)
+  int lines = 0;                 ///< lines (grid height)
+  long long texels() const { return (long long)samples * lines; }
+};
+
+/// The largest grid side the renderer and the reference use.
+constexpr int kMaxLineGrid = 8192;
+
+/// The grid for `light` over the domain box `box_px` (u0, v0, u1, v1 in output pixels) of a W x H
+/// output, samples `step` scene units apart along the lines, lines at most a pixel apart (at the
+/// far end of a fan). `max_size` bounds either side of the grid.
+LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box_px, int width, int height, double step,
+                         int max_size = kMaxLineGrid);
+
+/// Levels of the block pyramid the GPU march skips with: log2 of the samples, at most 15.
+int line_pyramid_levels(int samples);
+/// Column where pyramid level `level` (1-based) starts in the packed pyramid texture.
+int line_pyramid_offset(int samples, int level);
+
+}  // namespace mock3d::render

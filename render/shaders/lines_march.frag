@@ -1,0 +1,32 @@
+#version 330 core
+#include "mock3d/core/glsl/prelude.glsl"
+#include "mock3d/core/glsl/shape.glsl"
+#include "effects_access.glsl"
+#include "mock3d/core/glsl/effects.glsl"
+// Step 4 of the lines shadow method: o0 = (L_own, L_cast, h0, valid) of each grid sample's ray
+// (lines.glsl line_march), skipping u_levels pyramid levels. Interface: lines_march_program().
+uniform int u_levels;
+uniform int u_level_offset[16];
+uniform vec4 u_frame_b;
+uniform vec2 u_frame_n;
+uniform int u_light_type;
+uniform vec3 u_light_vec;
+uniform float u_step;
+uniform int u_max_steps;
+uniform sampler2D t_in0;
+uniform sampler2D t_in1;
+uniform sampler2D t_in2;
+layout(location = 0) out vec4 o0;
+vec4 line_bounds_at(ivec2 t) { return texelFetch(t_in0, t, 0); }
+vec4 line_result_at(ivec2 t) { return vec4(0.0); }
+vec2 line_block_at(int level, int block, int line) {
+  ivec2 x = ivec2(u_level_offset[level] + block, line);
+  return ((level & 1) == 1 ? texelFetch(t_in1, x, 0) : texelFetch(t_in2, x, 0)).xy;
+}
+#include "mock3d/core/glsl/lines.glsl"
+
+void main() {
+  LineFrame F = LineFrame(1, vec4(0.0), u_frame_b, ivec2(u_frame_n));
+  ShadowParams P = ShadowParams(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u_step, u_max_steps, 0, 0, 0.0, vec4(0.0));
+  o0 = line_march(F, ivec2(gl_FragCoord.xy), u_light_type, u_light_vec, P, u_levels);
+}

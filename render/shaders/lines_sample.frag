@@ -1,0 +1,31 @@
+#version 330 core
+#include "mock3d/core/glsl/prelude.glsl"
+#include "mock3d/core/glsl/shape.glsl"
+#include "effects_access.glsl"
+#include "mock3d/core/glsl/effects.glsl"
+// Step 1 of the lines shadow method (lines.glsl): o0 = (increment, head, status, absolute height),
+// o1 = (T, n_z, 0, 0) of each grid sample. Interface: lines_sample_program().
+uniform int u_kind;
+uniform vec4 u_frame_a;
+uniform vec4 u_frame_b;
+uniform float u_s0;
+uniform float u_s1;
+uniform float u_n2min;
+uniform float u_quantum;
+uniform float u_step;
+uniform int u_disp_mode;
+uniform vec4 u_box;
+layout(location = 0) out vec4 o0;
+layout(location = 1) out vec4 o1;
+vec4 line_bounds_at(ivec2 t) { return vec4(0.0); }  // later steps' accessors, unused here
+vec4 line_result_at(ivec2 t) { return vec4(0.0); }
+vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
+#include "mock3d/core/glsl/lines.glsl"
+
+void main() {
+  LineFrame F = LineFrame(u_kind, u_frame_a, u_frame_b, ivec2(0));
+  ShadowParams P = ShadowParams(u_s0, u_s1, 0.0, 0.0, u_n2min, u_quantum, u_step, 0, u_disp_mode, 0, 0.0, u_box);
+  vec4 surf;
+  o0 = line_sample(F, ivec2(gl_FragCoord.xy), P, surf);
+  o1 = surf;
+}

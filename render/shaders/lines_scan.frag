@@ -1,0 +1,20 @@
+#version 330 core
+#include "mock3d/core/glsl/prelude.glsl"
+#include "mock3d/core/glsl/shape.glsl"
+#include "effects_access.glsl"
+#include "mock3d/core/glsl/effects.glsl"
+// Step 2 of the lines shadow method: one Hillis-Steele pass of the segmented prefix sum along
+// the grid's rows, o.xy = scan_combine(in[i - u_offset], in[i]). Interface: lines_scan_program().
+uniform int u_offset;
+uniform sampler2D t_in0;
+layout(location = 0) out vec4 o0;
+vec4 line_bounds_at(ivec2 t) { return vec4(0.0); }
+vec4 line_result_at(ivec2 t) { return vec4(0.0); }
+vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
+#include "mock3d/core/glsl/lines.glsl"
+
+void main() {
+  ivec2 t = ivec2(gl_FragCoord.xy);
+  vec2 right = texelFetch(t_in0, t, 0).xy;
+  o0 = vec4(t.x >= u_offset ? scan_combine(texelFetch(t_in0, t - ivec2(u_offset, 0), 0).xy, right) : right, 0.0, 0.0);
+}

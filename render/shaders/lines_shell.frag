@@ -1,0 +1,26 @@
+#version 330 core
+#include "mock3d/core/glsl/prelude.glsl"
+#include "mock3d/core/glsl/shape.glsl"
+#include "effects_access.glsl"
+#include "mock3d/core/glsl/effects.glsl"
+// Step 3 of the lines shadow method: o0 = (hi, lo, front, status) of each grid sample from the
+// summed increments t_in0, the sample t_in1 and its surface t_in2. Interface: lines_shell_program().
+uniform float u_s2;
+uniform float u_film;
+uniform float u_n2min;
+uniform int u_back_mirror;
+uniform float u_back_k;
+uniform sampler2D t_in0;
+uniform sampler2D t_in1;
+uniform sampler2D t_in2;
+layout(location = 0) out vec4 o0;
+vec4 line_bounds_at(ivec2 t) { return vec4(0.0); }
+vec4 line_result_at(ivec2 t) { return vec4(0.0); }
+vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
+#include "mock3d/core/glsl/lines.glsl"
+
+void main() {
+  ivec2 t = ivec2(gl_FragCoord.xy);
+  ShadowParams P = ShadowParams(0.0, 0.0, u_s2, u_film, u_n2min, 0.0, 0.0, 0, 0, u_back_mirror, u_back_k, vec4(0.0));
+  o0 = line_shell(texelFetch(t_in0, t, 0).x, texelFetch(t_in1, t, 0), texelFetch(t_in2, t, 0), P);
+}
