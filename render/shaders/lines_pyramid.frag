@@ -1,6 +1,7 @@
 #version 330 core
 #include "mock3d/core/glsl/prelude.glsl"
 #include "mock3d/core/glsl/shape.glsl"
+#include "mock3d/core/glsl/shading.glsl"
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
 // The block pyramid of the lines shadow method: level u_level's (min A, max B) per block of 2^level
@@ -27,7 +28,7 @@ vec2 line_block_at(int level, int block, int line) {
 
 void main() {
   ivec2 t = ivec2(gl_FragCoord.xy);
-  LineFrame F = LineFrame(1, vec4(0.0), u_frame_b, ivec2(u_frame_n));
+  LineFrame F = LineFrame(1, vec4(0.0), u_frame_b, vec4(0.0), ivec2(u_frame_n));
   ShadowParams P = ShadowParams(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u_step, 0, 0, 0, 0.0, vec4(0.0));
   int b = t.x - u_level_offset[u_level];
   vec2 iv = vec2(1.0e30, -1.0e30);

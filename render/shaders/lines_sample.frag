@@ -1,6 +1,7 @@
 #version 330 core
 #include "mock3d/core/glsl/prelude.glsl"
 #include "mock3d/core/glsl/shape.glsl"
+#include "mock3d/core/glsl/shading.glsl"
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
 // Step 1 of the lines shadow method (lines.glsl): o0 = (increment, head, status, absolute height),
@@ -23,7 +24,7 @@ vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
 #include "mock3d/core/glsl/lines.glsl"
 
 void main() {
-  LineFrame F = LineFrame(u_kind, u_frame_a, u_frame_b, ivec2(0));
+  LineFrame F = LineFrame(u_kind, u_frame_a, u_frame_b, u_box, ivec2(0));
   ShadowParams P = ShadowParams(u_s0, u_s1, 0.0, 0.0, u_n2min, u_quantum, u_step, 0, u_disp_mode, 0, 0.0, u_box);
   vec4 surf;
   o0 = line_sample(F, ivec2(gl_FragCoord.xy), P, surf);

@@ -1,6 +1,7 @@
 #version 330 core
 #include "mock3d/core/glsl/prelude.glsl"
 #include "mock3d/core/glsl/shape.glsl"
+#include "mock3d/core/glsl/shading.glsl"
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
 // Step 2 of the lines shadow method: one Hillis-Steele pass of the segmented prefix sum along

@@ -1,6 +1,7 @@
 #version 330 core
 #include "mock3d/core/glsl/prelude.glsl"
 #include "mock3d/core/glsl/shape.glsl"
+#include "mock3d/core/glsl/shading.glsl"
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
 // Step 3 of the lines shadow method: o0 = (hi, lo, front, status) of each grid sample from the

@@ -62,7 +62,7 @@ void main() {
     vec3 l;
     if (u_method == 1 && u_frame_kind[k] >= 0) {
       g_slot = k;
-      LineFrame F = LineFrame(u_frame_kind[k], u_frame_a[k], u_frame_b[k], ivec2(u_frame_n[k].xy));
+      LineFrame F = LineFrame(u_frame_kind[k], u_frame_a[k], u_frame_b[k], u_box, ivec2(u_frame_n[k].xy));
       l = lines_shadow(px, F, ray, P, u_gain, kLinesEdge);
     } else {
       l = march_shadow(px, ray, P);

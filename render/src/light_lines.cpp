@@ -4,11 +4,6 @@
 #include <cmath>
 
 namespace mock3d::render {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-double wrap_pi(double x) { return x - 2 * kPi * std::floor((x + kPi) / (2 * kPi)); }
-}  // namespace
-
 LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, int width, int height, double step,
                          int max_size) {
   LineGrid g;
@@ -31,49 +26,50 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, i
     const double samples = std::ceil(i1) - si + 3, lines = std::ceil(j1) - sj + 3;
     if (samples > max_size || lines > max_size) return g;
     g.kind = 0;
+    g.box = box;
     g.a = {si * hs * eu + sj * hl * -ev, si * hs * ev + sj * hl * eu, eu, ev};
     g.b = {hs, hl, 0.0, 0.0};
     g.samples = int(samples);
     g.lines = int(lines);
     return g;
   }
-  // A point light: lines through its foot c, sample 0 beyond the farthest corner, i toward c.
+  // A point light: lines through its foot c, one per pixel of the chain of box edges the lines
+  // leave the box through (all four when c is inside), sample 0 beyond the farthest corner.
   const double cu = light.position.x * S, cv = height - light.position.y * S;
   double r_max = 0;
   for (const auto& c : corners) r_max = std::max(r_max, std::hypot(c[0] - cu, c[1] - cv));
-  const double du = std::max({box[0] - cu, 0.0, cu - box[2]}), dv = std::max({box[1] - cv, 0.0, cv - box[3]});
-  const double r_min = std::hypot(du, dv);
   const double r0 = r_max + 2 * hs;
-  if (r_min <= 2 * hs + 2 * hl) {  // the foot is in or beside the box: the whole circle
-    const double samples = std::ceil(r0 / hs) + 2;
-    const double lines = std::min(std::ceil(2 * kPi * r_max / hl), double(max_size));
-    if (samples > max_size || lines < 8) return g;
-    g.kind = 2;
-    g.a = {cu, cv, 0.0, 2 * kPi / lines};
-    g.b = {hs, hl, r0, lines / 2};
-    g.samples = int(samples);
-    g.lines = int(lines);
-    return g;
-  }
-  const double mid = std::atan2(0.5 * (box[1] + box[3]) - cv, 0.5 * (box[0] + box[2]) - cu);
-  double p0 = 1e300, p1 = -1e300;
-  for (const auto& c : corners) {
-    const double p = wrap_pi(std::atan2(c[1] - cv, c[0] - cu) - mid);
-    p0 = std::min(p0, p), p1 = std::max(p1, p);
-  }
-  double dtheta = hl / r_max;
-  double lines = std::ceil((p1 - p0) / dtheta) + 5;
-  if (lines > max_size) {
-    lines = max_size;
-    dtheta = (p1 - p0) / (lines - 5);
-  }
-  const double samples = std::ceil((r0 - (r_min - 2 * hs)) / hs) + 1;
+  const double samples = std::ceil(r0 / hs) + 2;
   if (samples > max_size) return g;
-  g.kind = 1;
-  g.a = {cu, cv, mid + 0.5 * (p0 + p1), dtheta};
-  g.b = {hs, hl, r0, 0.5 * (lines - 1)};
+  // Edges clockwise on screen from the top; a line leaves through edge k when c is on its inner side.
+  const bool back[4] = {cv > box[1], cu < box[2], cv < box[3], cu > box[0]};
+  const double len[4] = {box[2] - box[0], box[3] - box[1], box[2] - box[0], box[3] - box[1]};
+  int edges = 0, first = 0;
+  for (int k = 0; k < 4; ++k) edges += back[k] ? 1 : 0;
+  if (edges == 0) return g;
+  if (edges < 4)
+    for (int k = 0; k < 4; ++k)
+      if (back[k] && !back[(k + 3) % 4]) first = k;
+  double chain = 0;
+  for (int m = 0; m < edges; ++m) chain += len[(first + m) % 4];
+  g.a = {cu, cv, double(first), double(edges)};
+  g.box = box;
   g.samples = int(samples);
-  g.lines = int(lines);
+  if (edges == 4) {
+    const double lines = std::min(std::ceil(chain / hl), double(max_size));
+    g.kind = 2;
+    g.b = {hs, chain / lines, r0, 0.0};
+    g.lines = int(lines);
+  } else {
+    double spacing = hl, lines = std::ceil(chain / hl) + 5;
+    if (lines > max_size) {
+      lines = max_size;
+      spacing = chain / (lines - 5);
+    }
+    g.kind = 1;
+    g.b = {hs, spacing, r0, 2.0};
+    g.lines = int(lines);
+  }
   return g;
 }
 

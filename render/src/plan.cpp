@@ -40,7 +40,11 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
       plan.skipped.push_back(tag + ": no ambient occlusion pass: the layer has no \"ambient_occlusion\"");
     }
     if (l.shadow.enabled) {
-      plan.passes.push_back({li, "shadow", tag + ": height march toward each light for two-sided shadows", true});
+      plan.passes.push_back({li, "shadow",
+                             tag + (l.shadow.method == ShadowMethod::Lines
+                                        ? ": two-sided shadows marched along a grid of light lines (heights by prefix scan)"
+                                        : ": two-sided shadows, every pixel marching its own ray toward each light"),
+                             true});
     } else {
       plan.skipped.push_back(tag + ": no shadow march: the layer has no \"shadow\"");
     }

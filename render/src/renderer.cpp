@@ -423,7 +423,12 @@ struct Renderer::Impl {
       shadow.texture("g_aux", g.g_aux.id());
       for (int k = 0; k < kMaxLights; ++k)
         shadow.texture("t_lines" + std::to_string(k), kinds[std::size_t(k)] >= 0 ? grid.result[k].id() : dummy.id());
+      const auto t_gather = Clock::now();
       shadow.draw();
+      if (std::getenv("MOCK3D_PROFILE_LINES")) {
+        glFinish();
+        std::fprintf(stderr, "shadow gather %.1f ms\n", ms_since(t_gather));
+      }
     });
     g.key_shadow = key;
     g.key_shade = "";

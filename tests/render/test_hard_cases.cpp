@@ -30,17 +30,24 @@ Scene everything(const Light& light) {
   return s;
 }
 
-// Renders composite, shading and shadow views and checks every sample is finite and in [0, 1].
-void expect_bounded(const Scene& scene, const SceneAssets& assets, const std::string& what) {
+// Renders composite, shading and shadow views with each shadow method and checks every sample is
+// finite and in [0, 1].
+void expect_bounded(const Scene& in, const SceneAssets& assets, const std::string& what) {
   render::Renderer r(test::gl_context());
-  r.set_scene(scene, assets);
-  for (render::View v : {render::View::Composite, render::View::Shading, render::View::Shadow}) {
-    const Image img = r.render({0, 0, std::nullopt, v});
-    for (std::size_t i = 0; i < img.pixels.size(); ++i) {
-      const float x = img.pixels[i];
-      ASSERT_TRUE(std::isfinite(x) && x >= -1e-6f && x <= 1.0f + 1e-6f)
-          << what << ": view " << int(v) << " sample " << i << " (pixel " << i / std::size_t(img.channels) % std::size_t(img.width)
-          << ", " << i / std::size_t(img.channels) / std::size_t(img.width) << ") = " << x;
+  for (ShadowMethod m : {ShadowMethod::Lines, ShadowMethod::Rays}) {
+    Scene scene = in;
+    for (Layer& l : scene.layers) l.shadow.method = m;
+    r.set_scene(scene, assets);
+    const char* method = m == ShadowMethod::Lines ? "lines" : "rays";
+    for (render::View v : {render::View::Composite, render::View::Shading, render::View::Shadow}) {
+      const Image img = r.render({0, 0, std::nullopt, v});
+      for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+        const float x = img.pixels[i];
+        ASSERT_TRUE(std::isfinite(x) && x >= -1e-6f && x <= 1.0f + 1e-6f)
+            << what << " (" << method << "): view " << int(v) << " sample " << i << " (pixel "
+            << i / std::size_t(img.channels) % std::size_t(img.width) << ", "
+            << i / std::size_t(img.channels) / std::size_t(img.width) << ") = " << x;
+      }
     }
   }
 }

@@ -1,6 +1,8 @@
 // The GPU (llvmpipe) against the CPU reference, pass by pass, on small scenes with every effect.
 // Both run the same shared GLSL; they differ by float against double and by the order of
-// operations, so per-pass tolerances are small but not zero:
+// operations (for the `lines` shadow method also a parallel prefix sum against a sequential one,
+// and a march that skips blocks against one that visits every sample), so per-pass tolerances are
+// small but not zero:
 //   decode, AO: 1e-4 (float rounding of a few hundred operations);
 //   shadow c_S: mean 5e-4, and 99% of pixels within 5e-3 — a march of hundreds of float steps can
 //     flip one sample's inside/outside decision where the ray grazes the surface (measured on
@@ -39,15 +41,17 @@ Scene full_scene(const Light& light) {
 
 class GpuVsReference : public ::testing::TestWithParam<int> {};
 
+// Parameter: light (0 point, 1 directional) + 2 x shadow method (0 lines, 1 rays).
 TEST_P(GpuVsReference, EveryPassAgrees) {
   Light light;
-  if (GetParam() == 0) {
+  if (GetParam() % 2 == 0) {
     light.position = {0.15, 0.85, 0.4};
   } else {
     light.type = LightType::Directional;
     light.direction = {-0.6, 0.3, 0.5};
   }
-  const Scene scene = full_scene(light);
+  Scene scene = full_scene(light);
+  scene.layers[0].shadow.method = GetParam() / 2 == 0 ? ShadowMethod::Lines : ShadowMethod::Rays;
   const Image shape = data::rasterise_shape(data::torus(0.28, 0.14), 64, 64, {0.5, 0.5}, 2);
   SceneAssets assets = test::assets_for(scene, shape);
   assets.background = data::background_image(64, 64);
@@ -71,7 +75,7 @@ TEST_P(GpuVsReference, EveryPassAgrees) {
   EXPECT_LT(test::percentile_abs_diff(gpu, cpu, 0.99), 5e-3) << "composite";
 }
 
-INSTANTIATE_TEST_SUITE_P(PointAndDirectional, GpuVsReference, ::testing::Values(0, 1));
+INSTANTIATE_TEST_SUITE_P(LightsAndMethods, GpuVsReference, ::testing::Values(0, 1, 2, 3));
 
 }  // namespace
 }  // namespace mock3d
@@ -105,9 +109,12 @@ TEST_P(LinesVsRays, ShadowsAgree) {
   render::reference_render(scene, assets, {}, &rays, 2);
   const double mean = test::mean_abs_diff(lines[0].shadow, rays[0].shadow);
   const double p99 = test::percentile_abs_diff(lines[0].shadow, rays[0].shadow, 0.99);
-  std::printf("lines vs rays: mean %.5f p99 %.5f\n", mean, p99);
-  EXPECT_LT(mean, 0.01);
-  EXPECT_LT(p99, 0.1);
+  // Measured: mean 9e-4 / 5e-4 / 3e-5, p99 0.019 / 0.011 / 0 (point in the box, point outside,
+  // directional); the margins allow for other CPUs' rounding.
+  EXPECT_LT(mean, 0.004) << "mean |lines - rays|";
+  EXPECT_LT(p99, 0.05) << "p99 |lines - rays|";
+  // Where the grid's samples disagree the pixel marches exactly: the two must not differ far.
+  EXPECT_LT(test::percentile_abs_diff(lines[0].shadow, rays[0].shadow, 0.999), 0.15);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lights, LinesVsRays, ::testing::Values(0, 1, 2));

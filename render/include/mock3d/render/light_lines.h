@@ -11,9 +11,10 @@ namespace mock3d::render {
 /// Mirrors glsl LineFrame. kind -1: no grid (the light is straight above, or the grid would
 /// exceed `max_size`); the pixels then march their own rays.
 struct LineGrid {
-  int kind = -1;                 ///< 0 parallel lines, 1 a fan through the light's foot, 2 the whole circle
-  std::array<double, 4> a{};     ///< kind 0: (origin u, v, e u, v); kinds 1, 2: (foot u, v, theta_mid, dtheta)
-  std::array<double, 4> b{};     ///< (pixels between samples, pixels between lines, r0, j_mid)
+  int kind = -1;                 ///< 0 parallel lines, 1 a fan through the light's foot, 2 a fan all round
+  std::array<double, 4> a{};     ///< kind 0: (origin u, v, e u, v); fans: (foot u, v, first edge, edges)
+  std::array<double, 4> b{};     ///< (pixels between samples, pixels between lines, r0, j of the chain's start)
+  std::array<double, 4> box{};   ///< the domain box in pixels (u0, v0, u1, v1)
   int samples = 0;               ///< texels per line (grid width)
   int lines = 0;                 ///< lines (grid height)
   long long texels() const { return (long long)samples * lines; }
@@ -23,8 +24,9 @@ struct LineGrid {
 constexpr int kMaxLineGrid = 8192;
 
 /// The grid for `light` over the domain box `box_px` (u0, v0, u1, v1 in output pixels) of a W x H
-/// output, samples `step` scene units apart along the lines, lines at most a pixel apart (at the
-/// far end of a fan). `max_size` bounds either side of the grid.
+/// output, samples `step` scene units apart along the lines, lines at most a pixel apart inside the
+/// box (a fan has one line per pixel of the box's boundary where its lines leave the box).
+/// `max_size` bounds either side of the grid.
 LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box_px, int width, int height, double step,
                          int max_size = kMaxLineGrid);
 

@@ -23,53 +23,113 @@
 
 // A grid of light lines, in output pixel coordinates (u right, v down).
 //   kind 0: parallel lines; a = (origin.u, origin.v, e.u, e.v), e the unit direction toward the light
-//   kind 1: lines through the foot point c of a point light, a = (c.u, c.v, theta_mid, dtheta);
-//           kind 2 the same over the whole circle (c inside or near the box, j wraps)
-//   b = (hs pixels between samples, hl pixels between parallel lines, r0 radius of sample 0, j_mid)
+//   kind 1: a fan of lines through the foot c of a point light, one line per hl pixels of the
+//           domain box's boundary where the lines leave it (so lines are at most hl apart inside
+//           the box): a = (c.u, c.v, first edge, edges), the chain of box edges walked from the
+//           first (0 top, 1 right, 2 bottom, 3 left, clockwise on screen); kind 2: the same over
+//           the whole boundary (c inside the box; j wraps)
+//   b = (hs pixels between samples, hl pixels between lines, r0 radius of sample 0 (fans), j of
+//        the chain's start (fans))
+//   box = the domain box (u0, v0, u1, v1) in pixels
 struct LineFrame {
   int kind;
   vec4 a;
   vec4 b;
+  vec4 box;
   ivec2 n;  // samples per line, lines
 };
 
+// The box's corners clockwise on screen from the top left, and its edges' lengths.
+vec2 box_corner(vec4 box, int k) {
+  if (k == 0) return vec2(box.x, box.y);
+  if (k == 1) return vec2(box.z, box.y);
+  if (k == 2) return vec2(box.z, box.w);
+  return vec2(box.x, box.w);
+}
+real box_edge_length(vec4 box, int k) { return (k == 0 || k == 2) ? box.z - box.x : box.w - box.y; }
+
+// The point at arc length t along a fan's chain of box edges (beyond its ends: along the end edges'
+// lines; kind 2 wraps).
+vec2 chain_point(LineFrame F, real t) {
+  int first = int(F.a.z);
+  int edges = int(F.a.w);
+  if (F.kind == 2) {
+    real total = 2.0 * (F.box.z - F.box.x + F.box.w - F.box.y);
+    t = t - total * floor(t / total);
+  }
+  for (int m = 0; m < 4; ++m) {
+    int e = first + m - 4 * ((first + m) / 4);
+    real len = box_edge_length(F.box, e);
+    if (t <= len || m == edges - 1) {
+      vec2 p0 = box_corner(F.box, e);
+      vec2 p1 = box_corner(F.box, e + 1 - 4 * ((e + 1) / 4));
+      return p0 + (p1 - p0) * (t / max(len, 1.0e-9));
+    }
+    t = t - len;
+  }
+  return box_corner(F.box, first);
+}
+
+// Unit pixel-space direction from a fan's foot outward along line j.
+vec2 fan_dir(LineFrame F, real j) {
+  vec2 d = chain_point(F, (j - F.b.w) * F.b.y) - vec2(F.a.x, F.a.y);
+  real len = length(d);
+  return len > 1.0e-9 ? d / len : vec2(1.0, 0.0);
+}
+
 // Sample (i, j) in pixels. Parallel: origin + i hs e + j hl e_perp (e_perp = (-e.v, e.u)).
-// Radial: c + (r0 - i hs) (cos theta_j, sin theta_j), theta_j = theta_mid + (j - j_mid) dtheta.
+// Fan: c + (r0 - i hs) fan_dir(j).
 vec2 line_position(LineFrame F, real i, real j) {
   if (F.kind == 0) {
     vec2 e = vec2(F.a.z, F.a.w);
     return vec2(F.a.x, F.a.y) + e * (i * F.b.x) + vec2(-e.y, e.x) * (j * F.b.y);
   }
-  real th = F.a.z + (j - F.b.w) * F.a.w;
-  return vec2(F.a.x, F.a.y) + vec2(cos(th), sin(th)) * (F.b.z - i * F.b.x);
+  return vec2(F.a.x, F.a.y) + fan_dir(F, j) * (F.b.z - i * F.b.x);
 }
 
-// Radius in pixels of sample i from a point light's foot (radial frames).
+// Radius in pixels of sample i from a point light's foot (fans).
 real line_radius_px(LineFrame F, real i) { return F.b.z - i * F.b.x; }
 
 // The unit scene-space direction (y up) toward the light along line j.
 vec2 line_dir_scene(LineFrame F, real j) {
   if (F.kind == 0) return vec2(F.a.z, -F.a.w);
-  real th = F.a.z + (j - F.b.w) * F.a.w;
-  return vec2(-cos(th), sin(th));  // pixel (-cos, -sin) toward the foot, v flipped
+  vec2 d = fan_dir(F, j);
+  return vec2(-d.x, d.y);  // pixel -d toward the foot, v flipped
 }
 
-real wrap_pi(real x) {
-  real two_pi = 6.283185307179586;
-  return x - two_pi * floor((x + 3.141592653589793) / two_pi);
-}
-
-// The continuous grid coordinates (i, j) of a pixel position: the inverse of line_position.
+// The continuous grid coordinates (i, j) of a pixel position: the inverse of line_position. For a
+// fan, j follows from where the ray from the foot through the pixel leaves the box.
 vec2 line_coords(LineFrame F, vec2 px) {
   if (F.kind == 0) {
     vec2 e = vec2(F.a.z, F.a.w);
     vec2 d = px - vec2(F.a.x, F.a.y);
     return vec2(dot(d, e) / F.b.x, dot(d, vec2(-e.y, e.x)) / F.b.y);
   }
-  vec2 d = px - vec2(F.a.x, F.a.y);
+  vec2 c = vec2(F.a.x, F.a.y);
+  vec2 d = px - c;
   real r = length(d);
-  real th = r > 0.0 ? atan(d.y, d.x) : F.a.z;
-  return vec2((F.b.z - r) / F.b.x, F.b.w + wrap_pi(th - F.a.z) / F.a.w);
+  if (r < 1.0e-9) d = vec2(1.0, 0.0);
+  real tx = d.x > 0.0 ? (F.box.z - c.x) / d.x : (d.x < 0.0 ? (F.box.x - c.x) / d.x : 1.0e30);
+  real ty = d.y > 0.0 ? (F.box.w - c.y) / d.y : (d.y < 0.0 ? (F.box.y - c.y) / d.y : 1.0e30);
+  vec2 x = c + d * min(tx, ty);
+  int e = 0;
+  real along = 0.0;
+  if (tx < ty) {
+    e = d.x > 0.0 ? 1 : 3;
+    along = d.x > 0.0 ? x.y - F.box.y : F.box.w - x.y;
+  } else {
+    e = d.y > 0.0 ? 2 : 0;
+    along = d.y > 0.0 ? F.box.z - x.x : x.x - F.box.x;
+  }
+  int first = int(F.a.z);
+  int k = e - first + 4 * (e < first ? 1 : 0);
+  real t = along;
+  for (int m = 0; m < 4; ++m) {
+    if (m >= k) break;
+    int em = first + m - 4 * ((first + m) / 4);
+    t = t + box_edge_length(F.box, em);
+  }
+  return vec2((F.b.z - r) / F.b.x, F.b.w + t / F.b.y);
 }
 
 // Step 1, texel (i, j). Returns (increment, head, status, absolute height) and `surf` = (T, n_z, 0, 0):
@@ -239,12 +299,15 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
   return vec4(l_own, l_cast, h0, 1.0);
 }
 
-// Step 5: (L_own, L_cast, h0) of the output pixel at `pos`. The grid samples around the pixel that
-// lie in the domain are interpolated bilinearly (renormalised) where they agree; the pixel marches
-// its own ray (march_shadow) where none lies in the domain (a feature thinner than the grid's
-// spacing) or where their cast-shadow terms 1 / (1 + g L_cast) differ by more than `edge` (a shadow
-// edge or a displacement step falls between them: interpolation would blur or saw-tooth it).
-// L_own, which carries the film term's fine shading, is always marched from the pixel itself.
+// Step 5: (L_own, L_cast, h0) of the output pixel at `pos`, from the grid samples around it that
+// lie in the domain: the four around it, bilinearly (renormalised), or where none of those is in
+// the domain (at the silhouette) the sixteen around it with tent weights. Where those samples
+// disagree, interpolation would blur or saw-tooth what lies between them, so the pixel computes
+// that part itself: if their cast-shadow terms 1 / (1 + g L_cast) differ by more than `edge` (a
+// shadow edge or a painted displacement step) it marches its whole ray (march_shadow); if only
+// their film terms clamp(tf / L_own) do (fine shading detail, a crease) it marches its own film
+// stretch from the interpolated height. Where no sample is near (a feature thinner than the grid's
+// spacing) it marches its ray too.
 vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge) {
   if (!inside_at(pos)) return vec3(0.0);
   vec2 c = line_coords(F, pos);
@@ -254,27 +317,42 @@ vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain
   real wsum = 0.0;
   real h0 = 0.0;
   real l_cast = 0.0;
+  real l_own = 0.0;
   real cmin = 1.0;
   real cmax = 0.0;
-  for (int dj = 0; dj <= 1; ++dj) {
-    for (int di = 0; di <= 1; ++di) {
-      int ii = int(fi) + di;
-      int jj = int(fj) + dj;
-      if (F.kind == 2) jj = jj - F.n.y * int(floor(real(jj) / real(F.n.y)));
-      if (ii < 0 || jj < 0 || ii >= F.n.x || jj >= F.n.y) continue;
-      vec4 r = line_result_at(ivec2(ii, jj));
-      if (r.w < 0.5) continue;
-      real wk = (di == 1 ? w.x : 1.0 - w.x) * (dj == 1 ? w.y : 1.0 - w.y) + 1.0e-6;
-      wsum = wsum + wk;
-      h0 = h0 + wk * r.z;
-      l_cast = l_cast + wk * r.y;
-      real cc = 1.0 / (1.0 + gain * max(r.y, 0.0));
-      cmin = min(cmin, cc);
-      cmax = max(cmax, cc);
+  real fmin = 1.0;
+  real fmax = 0.0;
+  for (int ring = 0; ring <= 1; ++ring) {
+    if (wsum > 0.0) break;
+    int lo = ring == 0 ? 0 : -1;
+    int hi = ring == 0 ? 1 : 2;
+    for (int dj = lo; dj <= hi; ++dj) {
+      for (int di = lo; di <= hi; ++di) {
+        int ii = int(fi) + di;
+        int jj = int(fj) + dj;
+        if (F.kind == 2) jj = jj - F.n.y * int(floor(real(jj) / real(F.n.y)));
+        if (ii < 0 || jj < 0 || ii >= F.n.x || jj >= F.n.y) continue;
+        vec4 r = line_result_at(ivec2(ii, jj));
+        if (r.w < 0.5) continue;
+        // bilinear in the inner ring; tent weights of half-width 2 in the outer one
+        real wi = ring == 0 ? (di == 1 ? w.x : 1.0 - w.x) : max(1.0 - abs(real(di) - w.x) * 0.5, 0.0);
+        real wj = ring == 0 ? (dj == 1 ? w.y : 1.0 - w.y) : max(1.0 - abs(real(dj) - w.y) * 0.5, 0.0);
+        real wk = wi * wj + 1.0e-6;
+        wsum = wsum + wk;
+        h0 = h0 + wk * r.z;
+        l_cast = l_cast + wk * r.y;
+        l_own = l_own + wk * r.x;
+        real cc = 1.0 / (1.0 + gain * max(r.y, 0.0));
+        cmin = min(cmin, cc);
+        cmax = max(cmax, cc);
+        real ft = shadow_term(vec2(r.x, 0.0), P.film, 0.0);
+        fmin = min(fmin, ft);
+        fmax = max(fmax, ft);
+      }
     }
   }
   if (wsum <= 0.0 || cmax - cmin > edge) return march_shadow(pos, ray, P);
   h0 = h0 / wsum;
-  vec3 own = march_from(pos, ray, P, h0, true);
-  return vec3(own.x, l_cast / wsum, h0);
+  if (fmax - fmin > edge || ray.above) return vec3(march_from(pos, ray, P, h0, true).x, l_cast / wsum, h0);
+  return vec3(l_own / wsum, l_cast / wsum, h0);
 }
