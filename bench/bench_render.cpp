@@ -187,35 +187,43 @@ int main(int argc, char** argv) {
 
   // 1. March step. Error of c (the shading parameter) and of the colour against a converged
   //    render with a step of 1/8 pixel.
-  md += "### Shadow march step\n\nTorus, point light low on the left; shadows, film tf = 0.004. Error against the same "
-        "render with a much finer step (1/8 pixel at 512^2; 2 pixels at 2048^2, where a finer march takes many minutes on this "
-        "machine, and single timed runs there). c is the shading parameter in [0, 1]; colour errors are in 8-bit levels (x 255). Steps are in output "
-        "pixels; the scene file gives them in scene units (1 px = 1/512 at 512^2).\n\n";
+  md += "### Shadow march step and method\n\nTorus, point light low on the left (its foot inside the shape's box); shadows, "
+        "film tf = 0.004. Error against the exact per-pixel march (`rays`) with a much finer step (1/8 pixel at 512^2; 2 pixels "
+        "at 2048^2, where a finer march takes many minutes on this machine, and single timed runs there). `lines` is the "
+        "default method (docs/rendering.md, \"Shadow methods\"). c is the shading parameter in [0, 1]; colour errors are in "
+        "8-bit levels (x 255). Steps are in output pixels; the scene file gives them in scene units (1 px = 1/512 at 512^2). "
+        "Time: the whole render after a light move.\n\n";
   std::vector<std::vector<std::string>> rows;
   for (int n : sizes) {
     Bench b = torus_scene(n);
     b.scene.layers[0].shadow.enabled = true;
     b.scene.layers[0].shadow.max_steps = 65536;
+    b.scene.layers[0].shadow.method = ShadowMethod::Rays;
     const double ref_px = n >= 2048 ? 2.0 : 0.125;  // finer marches at 2048^2 take many minutes here
     b.scene.layers[0].shadow.step = ref_px / n;
     r.set_scene(b.scene, b.assets);
     const Image ref_c = r.render({0, 0, std::nullopt, render::View::Shading});
     const Image ref_rgb = r.render();
     const std::vector<double> steps = n >= 2048 ? std::vector<double>{16.0, 8.0, 4.0} : std::vector<double>{4.0, 2.0, 1.0, 0.5, 0.25};
-    for (double px : steps) {
-      b.scene.layers[0].shadow.step = px / n;
-      r.set_scene(b.scene, b.assets);
-      const Image c = r.render({0, 0, std::nullopt, render::View::Shading});
-      const Image rgb = r.render();
-      const double ms = median_render_ms(r, b, n >= 2048 ? 1 : repeats, false, true);
-      const Errors ec = errors(c, ref_c, 1), ergb = errors(rgb, ref_rgb, 3);
-      rows.push_back({fmt("%d^2", n), fmt("%g px (ref %g px)", px, ref_px), fmt("%.4f", ec.mean), fmt("%.4f", ec.p99), fmt("%.2f", ergb.mean * 255),
-                      fmt("%.1f", ergb.p99 * 255), fmt("%.0f", ms)});
-      plot_rows.push_back(fmt("step_%gpx_%d %.2f %.6f", px, n, ms, ec.mean));
-      std::fprintf(stderr, "step %g px at %d: %.0f ms, mean err %.4f\n", px, n, ms, ec.mean);
+    for (ShadowMethod method : {ShadowMethod::Lines, ShadowMethod::Rays}) {
+      const char* name = method == ShadowMethod::Lines ? "lines" : "rays";
+      b.scene.layers[0].shadow.method = method;
+      for (double px : steps) {
+        b.scene.layers[0].shadow.step = px / n;
+        r.set_scene(b.scene, b.assets);
+        const Image c = r.render({0, 0, std::nullopt, render::View::Shading});
+        const Image rgb = r.render();
+        const bool slow = n >= 2048 && method == ShadowMethod::Rays;
+        const double ms = median_render_ms(r, b, slow ? 1 : repeats, false, true);
+        const Errors ec = errors(c, ref_c, 1), ergb = errors(rgb, ref_rgb, 3);
+        rows.push_back({fmt("%d^2", n), name, fmt("%g px", px), fmt("%.4f", ec.mean), fmt("%.4f", ec.p99),
+                        fmt("%.2f", ergb.mean * 255), fmt("%.1f", ergb.p99 * 255), fmt("%.0f", ms)});
+        plot_rows.push_back(fmt("%s_%gpx_%d %.2f %.6f", name, px, n, ms, ec.mean));
+        std::fprintf(stderr, "%s step %g px at %d: %.0f ms, mean err %.4f\n", name, px, n, ms, ec.mean);
+      }
     }
   }
-  md += bench::markdown_table({"size", "step", "mean err c", "p99 err c", "mean err colour", "p99 err colour", "ms (light move)"}, rows);
+  md += bench::markdown_table({"size", "method", "step", "mean err c", "p99 err c", "mean err colour", "p99 err colour", "ms (light move)"}, rows);
 
   // 2. AO window and spacing, against M = 12 at the same spacing.
   md += "\n### Ambient occlusion window\n\nError of A against M = 12 at the same spacing (scene units); time of the AO "

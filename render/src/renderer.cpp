@@ -5,8 +5,6 @@
 #include <chrono>
 #include <functional>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -282,14 +280,6 @@ struct Renderer::Impl {
       p.set("u_step", float(s.step));
     };
     const GLuint d = dummy.id();
-    static const bool prof = std::getenv("MOCK3D_PROFILE_LINES") != nullptr;
-    auto t0 = Clock::now();
-    auto lap = [&](const char* what) {
-      if (!prof) return;
-      glFinish();
-      std::fprintf(stderr, "lines %s %.1f ms (%d x %d)\n", what, ms_since(t0), G.samples, G.lines);
-      t0 = Clock::now();
-    };
     auto viewport = [&](const Framebuffer& fb) {
       fb.bind();
       glViewport(0, 0, G.samples, G.lines);
@@ -306,7 +296,6 @@ struct Renderer::Impl {
     lines_sample.texture("g_geo", g.g_geo.id());
     lines_sample.texture("g_aux", g.g_aux.id());
     lines_sample.draw();
-    lap("sample");
     // 2. segmented prefix sum along the lines, Hillis-Steele: log2(samples) passes
     GLuint src = grid.info.id();
     int dst = 0;
@@ -318,7 +307,6 @@ struct Renderer::Impl {
       src = grid.scan[dst].id();
       dst = 1 - dst;
     }
-    lap("scan");
     // 3. the shell
     viewport(grid.fb_shell);
     lines_shell.set("u_s2", float(s.thickness_scale));
@@ -330,7 +318,6 @@ struct Renderer::Impl {
     lines_shell.texture("t_in1", grid.info.id());
     lines_shell.texture("t_in2", grid.surf.id());
     lines_shell.draw();
-    lap("shell");
     // 4. block pyramid (odd levels in pyramid[1], even in pyramid[0]); the level being written is
     // never bound for sampling
     frame(lines_pyramid, false);
@@ -344,7 +331,6 @@ struct Renderer::Impl {
       lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
       lines_pyramid.draw();
     }
-    lap("pyramid");
     // 5. the march
     viewport(grid.fb_result[k]);
     frame(lines_march, false);
@@ -355,7 +341,6 @@ struct Renderer::Impl {
     lines_march.texture("t_in1", grid.pyramid[1].id());
     lines_march.texture("t_in2", grid.pyramid[0].id());
     lines_march.draw();
-    lap("march");
   }
 
   void run_shadow(std::size_t i, int w, int h, const std::vector<Light>& lights) {
@@ -423,12 +408,7 @@ struct Renderer::Impl {
       shadow.texture("g_aux", g.g_aux.id());
       for (int k = 0; k < kMaxLights; ++k)
         shadow.texture("t_lines" + std::to_string(k), kinds[std::size_t(k)] >= 0 ? grid.result[k].id() : dummy.id());
-      const auto t_gather = Clock::now();
       shadow.draw();
-      if (std::getenv("MOCK3D_PROFILE_LINES")) {
-        glFinish();
-        std::fprintf(stderr, "shadow gather %.1f ms\n", ms_since(t_gather));
-      }
     });
     g.key_shadow = key;
     g.key_shade = "";

@@ -1,0 +1,186 @@
+// Properties of the `lines` shadow method's grid and kernels (render/light_lines.h,
+// mock3d/core/glsl/lines.glsl), on the CPU in double:
+//   - line_coords inverts line_position, and every pixel of the domain box lands inside the grid;
+//   - neighbouring lines are at most a pixel apart inside the box, and run toward the light;
+//   - the segmented scan (Hillis-Steele, as the GPU runs it) equals sequential per-segment sums;
+//   - the march that skips blocks with the min/max pyramid gives exactly what visiting every
+//     sample gives, on random shells.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mock3d/core/glsl_math.h"
+#include "mock3d/render/light_lines.h"
+
+namespace mock3d::glsl {
+namespace {
+
+// The accessors lines.glsl needs, over small arrays (the grid is W x H texels of `bounds`).
+struct Arrays {
+  int w = 0, h = 0;
+  std::vector<vec4> bounds;
+  std::vector<std::vector<vec2>> levels;  // levels[l][line * blocks + block], l >= 1
+};
+const Arrays* g_arrays = nullptr;
+ivec2 grid_size() { return ivec2(256, 256); }
+vec4 texel_geo(ivec2) { return vec4(0.0, 0.0, 1.0, 0.0); }
+vec4 texel_aux(ivec2) { return vec4(1.0, 0.0, 0.0, 0.0); }
+vec4 line_bounds_at(ivec2 t) { return g_arrays->bounds[std::size_t(t.y * g_arrays->w + t.x)]; }
+vec4 line_result_at(ivec2) { return vec4(0.0); }
+vec2 line_block_at(int level, int block, int line) {
+  const int blocks = (g_arrays->w + (1 << level) - 1) >> level;
+  return g_arrays->levels[std::size_t(level)][std::size_t(line * blocks + block)];
+}
+
+#define INOUT(T) T&
+#define OUT(T) T&
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include "mock3d/core/glsl/effects.glsl"
+#include "mock3d/core/glsl/lines.glsl"
+#pragma GCC diagnostic pop
+#undef INOUT
+#undef OUT
+
+LineFrame frame_of(const render::LineGrid& G) {
+  return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
+          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines)};
+}
+
+Light point(double x, double y, double z) {
+  Light l;
+  l.position = {x, y, z};
+  return l;
+}
+Light directional(double x, double y, double z) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {x, y, z};
+  return l;
+}
+
+const std::array<double, 4> kBox = {40.5, 60.25, 200.0, 230.75};  // pixels, of a 256 x 256 output
+
+std::vector<Light> lights() {
+  return {point(0.3, 0.6, 0.4),    // foot inside the box: a fan all round
+          point(-0.4, 1.3, 0.5),   // outside, beyond a corner: two edges
+          point(0.5, -0.6, 0.5),   // outside, below the middle: three edges
+          point(0.79, 0.5, 0.3),   // just inside an edge
+          directional(-0.6, 0.3, 0.5), directional(0.0, 1.0, 0.2), directional(1.0, 0.0, 0.7)};
+}
+
+TEST(LightLines, CoordsInvertPositionsAndCoverTheBox) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(kBox[0], kBox[2]), v(kBox[1], kBox[3]);
+  for (const Light& l : lights()) {
+    const render::LineGrid G = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
+    ASSERT_GE(G.kind, 0);
+    const LineFrame F = frame_of(G);
+    for (int n = 0; n < 2000; ++n) {
+      const vec2 p(u(rng), v(rng));
+      const vec2 c = line_coords(F, p);
+      const vec2 q = line_position(F, c.x, c.y);
+      ASSERT_LT(length(q - p), 1e-6) << "kind " << G.kind << " at (" << p.x << ", " << p.y << ")";
+      EXPECT_GE(c.x, 0.0);
+      EXPECT_LE(c.x, G.samples - 1.0);
+      EXPECT_GE(c.y, 0.0);
+      EXPECT_LE(c.y, G.kind == 2 ? double(G.lines) : G.lines - 1.0);
+    }
+  }
+}
+
+TEST(LightLines, NeighbouringLinesAreAtMostAPixelApartAndRunTowardTheLight) {
+  for (const Light& l : lights()) {
+    const render::LineGrid G = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
+    const LineFrame F = frame_of(G);
+    for (int j = 0; j + 1 < G.lines; ++j) {
+      for (int i = 0; i < G.samples; i += 7) {
+        const vec2 a = line_position(F, i, j), b = line_position(F, i, j + 1);
+        const bool in_box = a.x >= kBox[0] && a.x <= kBox[2] && a.y >= kBox[1] && a.y <= kBox[3];
+        if (in_box) ASSERT_LE(length(a - b), 1.0 + 1e-6) << "kind " << G.kind << " line " << j << " sample " << i;
+      }
+      // Toward the light: the next sample is one step closer to it (or along its direction).
+      const vec2 a = line_position(F, 3, j), b = line_position(F, 4, j);
+      const vec2 step_scene(b.x - a.x, -(b.y - a.y));
+      if (l.type == LightType::Directional) {
+        const vec2 d = normalize(vec2(l.direction.x, l.direction.y));
+        EXPECT_NEAR(dot(normalize(step_scene), d), 1.0, 1e-9);
+      } else {
+        const vec2 foot(l.position.x * 256, 256 - l.position.y * 256);
+        EXPECT_NEAR(length(a - foot) - length(b - foot), G.b[0], 1e-6);
+      }
+      EXPECT_NEAR(dot(line_dir_scene(F, j), normalize(step_scene)), 1.0, 1e-9);
+    }
+  }
+}
+
+TEST(LightLines, SegmentedScanEqualsSequentialSums) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  const int n = 300;
+  std::vector<vec2> x(n);
+  for (int i = 0; i < n; ++i) x[std::size_t(i)] = vec2(value(rng), (i == 0 || rng() % 17 == 0) ? 1.0 : 0.0);
+  std::vector<vec2> scan = x;
+  for (int off = 1; off < n; off *= 2) {  // as lines_scan.frag runs it
+    std::vector<vec2> next = scan;
+    for (int i = off; i < n; ++i) next[std::size_t(i)] = scan_combine(scan[std::size_t(i - off)], scan[std::size_t(i)]);
+    scan = next;
+  }
+  double running = 0;
+  for (int i = 0; i < n; ++i) {
+    running = x[std::size_t(i)].y > 0.5 ? x[std::size_t(i)].x : running + x[std::size_t(i)].x;
+    ASSERT_NEAR(scan[std::size_t(i)].x, running, 1e-12) << "sample " << i;
+  }
+}
+
+TEST(LightLines, SkippingMarchEqualsFullMarch) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const Light& l : lights()) {
+    const render::LineGrid G0 = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
+    LineFrame F = frame_of(G0);
+    F.n = ivec2(std::min(G0.samples, 200), 4);  // a few lines are enough
+    const int type = l.type == LightType::Point ? 0 : 1;
+    const vec3 v = l.type == LightType::Point ? l.position : l.direction;
+    ShadowParams P{1, 0.1, 0.1, 0.004, 0.05, 0, 1.0 / 256, 4096, 0, 0, 0.1, vec4(kBox[0], kBox[1], kBox[2], kBox[3])};
+    Arrays A;
+    A.w = F.n.x;
+    A.h = F.n.y;
+    A.bounds.resize(std::size_t(A.w * A.h));
+    // Random shells: smooth bumps with gaps outside the domain and a few stops at the end.
+    for (int j = 0; j < A.h; ++j)
+      for (int i = 0; i < A.w; ++i) {
+        const double front = 0.05 * std::sin(0.05 * i + j) + 0.02 * unit(rng);
+        const double status = (i % 53 < 4) ? 0.0 : (i > A.w - 3 ? -1.0 : 1.0);
+        A.bounds[std::size_t(j * A.w + i)] = status > 0.5 ? vec4(front + 0.004, front - 0.03 * unit(rng) - 0.004, front, 1.0)
+                                                         : vec4(-1e30, 1e30, 0.0, status);
+      }
+    const int levels = render::line_pyramid_levels(A.w);
+    A.levels.resize(std::size_t(levels + 1));
+    for (int lv = 1; lv <= levels; ++lv) {
+      const int blocks = (A.w + (1 << lv) - 1) >> lv;
+      A.levels[std::size_t(lv)].assign(std::size_t(blocks * A.h), vec2(1e30, -1e30));
+      for (int j = 0; j < A.h; ++j)
+        for (int b = 0; b < blocks; ++b)
+          for (int i = b << lv; i < std::min(A.w, (b + 1) << lv); ++i)
+            A.levels[std::size_t(lv)][std::size_t(j * blocks + b)] =
+                interval_union(A.levels[std::size_t(lv)][std::size_t(j * blocks + b)],
+                               line_interval(F, ivec2(i, j), A.bounds[std::size_t(j * A.w + i)], type, v, P));
+    }
+    g_arrays = &A;
+    for (int j = 0; j < A.h; ++j)
+      for (int i = 0; i < A.w; ++i) {
+        const vec4 full = line_march(F, ivec2(i, j), type, v, P, 0);
+        const vec4 skip = line_march(F, ivec2(i, j), type, v, P, levels);
+        ASSERT_NEAR(full.x, skip.x, 1e-12) << "L_own, sample " << i << " line " << j;
+        ASSERT_NEAR(full.y, skip.y, 1e-12) << "L_cast, sample " << i << " line " << j;
+      }
+    g_arrays = nullptr;
+  }
+}
+
+}  // namespace
+}  // namespace mock3d::glsl
