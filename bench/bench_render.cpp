@@ -9,12 +9,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "bench_support.h"
 #include "mock3d/core/image.h"
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/scene_file.h"
 #include "mock3d/core/text_file.h"
 #include <glm/geometric.hpp>
 #include "mock3d/data/examples.h"
@@ -111,6 +115,45 @@ double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool c
   return bench::median(t);
 }
 
+// A cold render as a user starts one: the scene file and its images read from disk (written
+// once into `dir`), uploaded, every pass run. The GL context and programs already exist.
+double median_cold_from_files_ms(render::Renderer& r, const Bench& b, const std::string& dir, int repeats) {
+  std::filesystem::create_directories(dir);
+  Scene scene = b.scene;
+  const LayerAssets& la = b.assets.layers[0];
+  write_image(dir + "/shape.png", la.shape_encoded);
+  scene.layers[0].shape = dir + "/shape.png";
+  for (std::size_t k = 0; k < la.controls.size(); ++k) {
+    const std::string f = dir + "/control" + std::to_string(k) + ".png";
+    write_image(f, la.controls[k]);
+    scene.layers[0].controls.images[k].path = f;
+  }
+  write_image(dir + "/background.png", b.assets.background);
+  write_image(dir + "/environment.png", b.assets.environment);
+  scene.background.path = dir + "/background.png";
+  scene.environment.path = dir + "/environment.png";
+  save_scene(scene, dir + "/scene.json");
+  std::vector<double> t;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Scene loaded = load_scene(dir + "/scene.json");
+    r.set_scene(loaded, load_scene_assets(loaded));
+    r.render();
+    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::filesystem::remove_all(dir);
+  return bench::median(t);
+}
+
+std::string cost_tmp_dir() {
+  return (std::filesystem::temp_directory_path() / fmt("mock3d-bench-render-%d", int(::getpid()))).string();
+}
+
+std::vector<std::string> cost_header() {
+  return {"size", "effects", "cold from files ms", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold",
+          "light move / cold from files"};
+}
+
 struct Config {
   const char* name;
   bool ao, shadow, optics;
@@ -118,7 +161,8 @@ struct Config {
 };
 
 // What each effect costs at each size, cold and after a light move (table rows).
-std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::vector<int>& sizes, int repeats) {
+std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::vector<int>& sizes, int repeats,
+                                               const std::string& tmp_dir) {
   std::vector<std::vector<std::string>> rows;
   const ShadowMethod lines = ShadowMethod::Lines, rays = ShadowMethod::Rays;
   const Config configs[] = {{"diffuse only", false, false, false, lines},
@@ -144,9 +188,10 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
       const int reps = n >= 2048 && c.shadow && c.method == rays ? 1 : repeats;
       const double cold = median_render_ms(r, b, reps, true, false);
       const double moved = median_render_ms(r, b, reps, false, true);
+      const double from_files = median_cold_from_files_ms(r, b, tmp_dir, n >= 2048 ? 1 : reps);
       if (base == 0) base = cold;
-      rows.push_back({fmt("%d^2", n), c.name, fmt("%.0f", cold), fmt("%.0f", moved), fmt("%.2f", cold / base),
-                      fmt("%.2f", moved / cold)});
+      rows.push_back({fmt("%d^2", n), c.name, fmt("%.0f", from_files), fmt("%.0f", cold), fmt("%.0f", moved),
+                      fmt("%.2f", cold / base), fmt("%.2f", moved / cold), fmt("%.2f", moved / from_files)});
       std::fprintf(stderr, "%s at %d: cold %.0f ms, light move %.0f ms\n", c.name, n, cold, moved);
     }
   }
@@ -172,8 +217,7 @@ int main(int argc, char** argv) {
   auto context = render::create_headless_context();
   render::Renderer r(*context);
   if (cost_only > 0) {
-    std::printf("%s", bench::markdown_table({"size", "effects", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold"},
-                                            cost_rows(r, {cost_only}, repeats)).c_str());
+    std::printf("%s", bench::markdown_table(cost_header(), cost_rows(r, {cost_only}, repeats, cost_tmp_dir())).c_str());
     return 0;
   }
   std::string md;
@@ -336,11 +380,13 @@ int main(int argc, char** argv) {
   }
 
   // 5. What each effect costs, cold and after a light move.
-  md += "\n### Cost of each effect\n\nTorus scene; \"cold\" uploads the scene and renders every pass, \"light move\" "
-        "renders again with the light moved (decode and AO come from the cache). Ratios are to the diffuse-only "
-        "render at the same size.\n\n";
-  rows = cost_rows(r, sizes, repeats);
-  md += bench::markdown_table({"size", "effects", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold"}, rows);
+  md += "\n### Cost of each effect\n\nTorus scene, point light with its foot inside the shape's box. \"cold from files\" "
+        "reads the scene file and its PNGs, uploads them and renders every pass (what opening a scene costs, the GL "
+        "context and programs aside); \"cold\" uploads images already in memory and renders every pass; \"light move\" "
+        "renders again with the light moved (decode and AO come from the cache, the shadows re-run). Shadows use the "
+        "default `lines` method unless the row says `rays`. Ratios to the diffuse-only render are at the same size.\n\n";
+  rows = cost_rows(r, sizes, repeats, cost_tmp_dir());
+  md += bench::markdown_table(cost_header(), rows);
 
   // Plot: error against time, log-log, one point per setting.
   const std::string dat = out_dir + "/render-accuracy-time.dat";  // removed after plotting
