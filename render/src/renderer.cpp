@@ -235,14 +235,25 @@ struct Renderer::Impl {
     if (with_falloff) p.set_array("u_light_falloff", falloff);
   }
 
-  void ensure_grid(int w, int h) {
-    if (w <= grid.w && h <= grid.h) return;
-    auto round_up = [](int x, int to) { return (x + to - 1) / to * to; };
+  // Grows the grid targets to at least w x h and makes sure light k has a result target.
+  void ensure_grid(int w, int h, int k) {
     LineTargets& t = grid;
-    t.w = round_up(std::max(w, t.w), 256);
-    t.h = round_up(std::max(h, t.h), 256);
+    if (w > t.w || h > t.h) {
+      auto round_up = [](int x, int to) { return (x + to - 1) / to * to; };
+      t.w = round_up(std::max(w, t.w), 256);
+      t.h = round_up(std::max(h, t.h), 256);
+      allocate_grid();
+    }
+    if (!t.result[k]) {
+      t.result[k] = Texture::target(t.w, t.h, GL_RGBA32F);
+      t.fb_result[k] = Framebuffer::with({&t.result[k]});
+    }
+  }
+
+  void allocate_grid() {
+    LineTargets& t = grid;
     t.info = Texture::target(t.w, t.h, GL_RGBA32F);
-    t.surf = Texture::target(t.w, t.h, GL_RGBA32F);
+    t.surf = Texture::target(t.w, t.h, GL_RG32F);
     t.fb_sample = Framebuffer::with({&t.info, &t.surf});
     for (int k = 0; k < 2; ++k) {
       t.scan[k] = Texture::target(t.w, t.h, GL_RG32F);
@@ -252,9 +263,9 @@ struct Renderer::Impl {
     }
     t.shell = Texture::target(t.w, t.h, GL_RGBA32F);
     t.fb_shell = Framebuffer::with({&t.shell});
-    for (int k = 0; k < kMaxLights; ++k) {
-      t.result[k] = Texture::target(t.w, t.h, GL_RGBA32F);
-      t.fb_result[k] = Framebuffer::with({&t.result[k]});
+    for (int k = 0; k < kMaxLights; ++k) {  // results of the lights in use, reallocated on demand
+      t.result[k] = Texture();
+      t.fb_result[k] = Framebuffer();
     }
   }
 
@@ -381,10 +392,20 @@ struct Renderer::Impl {
       if (s.method == ShadowMethod::Lines) {
         GLint max_tex = 0;
         glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
-        for (std::size_t k = 0; k < lights.size(); ++k) {
-          const LineGrid G = light_line_grid(lights[k], box, w, h, s.step, std::min(int(max_tex), kMaxLineGrid));
+        // Every light's grid first, so the shared targets grow (and lose their contents) only before any is used.
+        std::vector<LineGrid> grids;
+        int need_w = 0, need_h = 0;
+        for (const Light& light : lights) {
+          grids.push_back(light_line_grid(light, box, w, h, s.step, std::min(int(max_tex), kMaxLineGrid)));
+          const LineGrid& G = grids.back();
           if (G.kind < 0) continue;
-          ensure_grid(std::max(G.samples, line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1)), G.lines);
+          need_w = std::max({need_w, G.samples, line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1)});
+          need_h = std::max(need_h, G.lines);
+        }
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+          const LineGrid& G = grids[k];
+          if (G.kind < 0) continue;
+          ensure_grid(need_w, need_h, int(k));
           run_line_grid(int(k), G, lights[k], s, disp, float(layer.shape_options.n2_min), box, g);
           kinds[k] = G.kind;
           for (int c = 0; c < 4; ++c) {

@@ -77,6 +77,39 @@ TEST_P(GpuVsReference, EveryPassAgrees) {
 
 INSTANTIATE_TEST_SUITE_P(LightsAndMethods, GpuVsReference, ::testing::Values(0, 1, 2, 3));
 
+// Several lights share the renderer's line-grid targets: a later light with a larger grid must
+// not lose an earlier light's result (c_S of every light against the reference). A lost result
+// would fall back to per-pixel rays, ~5e-4 away on average; the same computation is ~1e-7 away.
+TEST(GpuVsReference, LinesWithLightsOfDifferentGridSizes) {
+  Light small;  // directional: about as many texels as the box
+  small.type = LightType::Directional;
+  small.direction = {-0.6, 0.3, 0.5};
+  Light large;  // a point light inside the box: a fan all round, a wider grid
+  large.position = {0.2, 0.8, 0.4};
+  Light far = large;  // outside: a partial fan
+  far.position = {1.4, -0.3, 0.6};
+  Scene scene = full_scene(small);
+  scene.lights = {far, large, small};  // growing grids: each later light needs larger targets
+  const Image shape = data::rasterise_shape(data::torus(0.28, 0.14), 64, 64, {0.5, 0.5}, 2);
+  SceneAssets assets = test::assets_for(scene, shape);
+  render::Renderer r(test::gl_context());
+  r.set_scene(scene, assets);
+  std::vector<render::ReferencePasses> ref;
+  // At 256^2 the grids (about 300, 500 and 800 lines) outgrow the targets' 256-texel rounding.
+  render::reference_render(scene, assets, {256, 256, std::nullopt, render::View::Composite}, &ref, 2);
+  const Image cs = r.render({256, 256, std::nullopt, render::View::Shadow});
+  for (int k = 0; k < 3; ++k) {
+    Image a(cs.width, cs.height, 1), b(cs.width, cs.height, 1);
+    for (int v = 0; v < cs.height; ++v)
+      for (int u = 0; u < cs.width; ++u) {
+        a.at(u, v) = cs.at(u, v, k);
+        b.at(u, v) = ref[0].shadow.at(u, v, k);
+      }
+    EXPECT_LT(test::mean_abs_diff(a, b), 1e-4) << "light " << k;
+    EXPECT_LT(test::percentile_abs_diff(a, b, 0.99), 5e-3) << "light " << k;
+  }
+}
+
 }  // namespace
 }  // namespace mock3d
 
