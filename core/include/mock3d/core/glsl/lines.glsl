@@ -10,11 +10,12 @@
 //                    march_shadow, restarted at the silhouette) and its surface,
 //   2. scan_combine  a segmented prefix sum along each line gives every sample its own height at
 //                    once (log2 of the line length passes) instead of a backward march per pixel,
-//   3. line_bounds   the shell (front + film, back) at each sample,
-//   4. line_march    each sample's ray toward the light, reading one texel per step,
-//   5. lines_shadow  each output pixel: its own height and L_cast interpolated from the grid
-//                    samples around it that lie in the domain, L_own (the film term, which carries
-//                    the fine shading) marched from the pixel itself.
+//   3. line_shell    the shell (front + film, back) at each sample,
+//   4. line_march    each sample's ray toward the light, reading one texel per step and skipping
+//                    blocks a min/max pyramid (line_interval) shows it passes outside the shell,
+//   5. lines_shadow  each output pixel: h0, L_own and L_cast interpolated from the grid samples
+//                    around it that lie in the domain, and its own exact march (march_shadow,
+//                    march_from) where those samples disagree.
 //
 // Requires effects.glsl. The includer defines, for steps 4 and 5,
 //   vec4 line_bounds_at(ivec2 t)  = (hi, lo, front, status) of grid texel t (step 3's output)
