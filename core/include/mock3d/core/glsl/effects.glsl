@@ -221,6 +221,27 @@ real shell_margin(real front, real t, real nz, real ray_h, ShadowParams P) {
   return min(front + f - ray_h, ray_h - back);
 }
 
+// Adds one step of a march, between samples where the ray's shell margins are a (previous) and b
+// (this one), to its lengths: the part inside the shell (crossings placed by linear interpolation
+// of the margin) goes to L_own while the ray is still in the pixel's own film, else to L_cast;
+// `own` ends where the ray first leaves the shell.
+void add_step(real a, real b, real seg, INOUT(bool) own, INOUT(real) l_own, INOUT(real) l_cast) {
+  bool in_a = a > 0.0;
+  bool in_b = b > 0.0;
+  real frac = 0.0;
+  if (in_a && in_b) frac = 1.0;
+  else if (in_a != in_b) {
+    real x = (abs(a - b) > 1.0e-30) ? clamp(a / (a - b), 0.0, 1.0) : 0.5;
+    frac = in_a ? x : 1.0 - x;
+  }
+  if (own) {
+    l_own = l_own + frac * seg;
+    if (!in_b) own = false;  // the ray has left the pixel's own film
+  } else {
+    l_cast = l_cast + frac * seg;
+  }
+}
+
 // Marches from the pixel, whose own height is h0, toward the light and returns (L_own, L_cast, h0):
 // the ray length inside the pixel's own film (the first stretch), inside the shell after
 // re-entering it (SPEC §3), and h0. Crossings between samples are placed by linear interpolation
@@ -243,8 +264,7 @@ vec3 march_from(vec2 pos, LightRay ray, ShadowParams P, real h0, bool own_only) 
   real front = h0;   // front surface height at the previous sample
   real integral_part = h0 - absolute_height(here.z, P);  // what integration and jumps contributed
   real margin_prev = shell_margin(front, here.t, here.nz, h0, P);
-  bool inside_prev = margin_prev > 0.0;
-  own = inside_prev;  // with no film (tf = 0) every stretch inside is cast shadow
+  own = margin_prev > 0.0;  // with no film (tf = 0) every stretch inside is cast shadow
   Surface prev = here;
   bool prev_in = true;
   for (int i = 1; i <= P.max_steps; ++i) {
@@ -271,24 +291,8 @@ vec3 march_from(vec2 pos, LightRay ray, ShadowParams P, real h0, bool own_only) 
       front = integral_part + absolute_height(cur.z, P);
       margin = shell_margin(front, cur.t, cur.nz, ray_h, P);
     }
-    bool inside = margin > 0.0;
-    // Length of this segment inside the shell, crossings placed by interpolation.
-    real frac = 0.0;
-    if (inside && inside_prev) frac = 1.0;
-    else if (inside != inside_prev) {
-      real a = margin_prev;
-      real b = margin;
-      real t = (abs(a - b) > 1.0e-30) ? clamp(a / (a - b), 0.0, 1.0) : 0.5;
-      frac = inside_prev ? t : 1.0 - t;
-    }
-    if (own) {
-      l_own = l_own + frac * seg;
-      if (!inside) own = false;   // the ray has left the pixel's own film
-    } else {
-      l_cast = l_cast + frac * seg;
-    }
+    add_step(margin_prev, margin, seg, own, l_own, l_cast);
     margin_prev = margin;
-    inside_prev = inside;
     prev = cur;
     prev_in = cur.cov > 0.0;
   }

@@ -238,15 +238,14 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
   real l_own = 0.0;
   real l_cast = 0.0;
   real margin_prev = min(b0.x - h0, h0 - b0.y);
-  bool inside_prev = margin_prev > 0.0;
-  bool own = inside_prev;
+  bool own = margin_prev > 0.0;
   int last = min(t.x + P.max_steps, F.n.x - 1);
   int k = t.x;   // the last sample taken into account
   int lvl = 0;   // the level of the last successful skip
   for (int it = 0; it < 2 * P.max_steps + 64; ++it) {
     int next = k + 1;
     if (next > last) break;
-    if (levels > 0 && !own && !inside_prev) {
+    if (levels > 0 && !own && margin_prev <= 0.0) {
       // The largest block starting at `next` (aligned, within reach) that the ray passes outside.
       int l = min(lvl + 1, levels);
       while (l > 0 && (next - ((next >> l) << l)) != 0) l = l - 1;
@@ -266,8 +265,7 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
         real s_k = P.step * real(k - t.x);
         if (s_k > dist) break;
         real ray_k = h0 + s_k * rise;
-        margin_prev = bk.w > 0.5 ? min(bk.x - ray_k, ray_k - bk.y) : -1.0;
-        inside_prev = false;  // every skipped sample is outside the shell
+        margin_prev = min(bk.w > 0.5 ? min(bk.x - ray_k, ray_k - bk.y) : -1.0, 0.0);  // skipped: outside
         continue;
       }
       lvl = 0;
@@ -278,23 +276,8 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
     if (b.w < -0.5) break;  // off the image or the domain's box: nothing further occludes
     real ray_h = h0 + s * rise;
     real margin = b.w > 0.5 ? min(b.x - ray_h, ray_h - b.y) : -1.0;
-    bool inside = margin > 0.0;
-    real frac = 0.0;
-    if (inside && inside_prev) frac = 1.0;
-    else if (inside != inside_prev) {
-      real a = margin_prev;
-      real c = margin;
-      real x = (abs(a - c) > 1.0e-30) ? clamp(a / (a - c), 0.0, 1.0) : 0.5;
-      frac = inside_prev ? x : 1.0 - x;
-    }
-    if (own) {
-      l_own = l_own + frac * seg;
-      if (!inside) own = false;
-    } else {
-      l_cast = l_cast + frac * seg;
-    }
+    add_step(margin_prev, margin, seg, own, l_own, l_cast);
     margin_prev = margin;
-    inside_prev = inside;
     k = next;
   }
   return vec4(l_own, l_cast, h0, 1.0);
