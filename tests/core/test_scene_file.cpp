@@ -362,6 +362,7 @@ TEST(SceneFile, BadValuesGiveOneLineErrorsNamingTheKey) {
       {with(R"(, "shadow": {"step": 0})"), {"layers[0].shadow.step", "out of range"}},
       {with(R"(, "shadow": {"enabled": "yes"})"), {"layers[0].shadow.enabled", "true or false"}},
       {with(R"(, "shadow": {"back": "front"})"), {"layers[0].shadow.back", "\"parallel\", \"mirror\""}},
+      {with(R"(, "shadow": {"method": "fast"})"), {"layers[0].shadow.method", "\"lines\", \"rays\""}},
       {with(R"(, "combine": {"weights": [0, 0, 0]})"), {"layers[0].combine.weights", "positive"}},
       {with(R"(, "combine": {"mode": "max"})"), {"layers[0].combine.mode", "\"product\", \"mean\", \"geometric\""}},
       {with(R"(, "reflection": {"wrap": "tile"})"), {"layers[0].reflection.wrap", "\"clamp\", \"mirror\", \"repeat\""}},
