@@ -10,7 +10,6 @@
 // line grid (t_lines<k>, frame u_frame_*[k], built by shadow_lines.frag); a frame kind < 0 means
 // that light has no grid and its pixels march their own rays.
 const int kMaxLights = 4;
-const float kLinesEdge = 0.05;  // lines.glsl lines_shadow: neighbours further apart march exactly
 uniform int u_method;
 uniform int u_frame_kind[kMaxLights];
 uniform vec4 u_frame_a[kMaxLights];

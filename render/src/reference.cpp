@@ -129,8 +129,6 @@ Image premultiplied(const Image& in, BlendSpace blend) {
 
 int wrap_code(Wrap w) { return w == Wrap::Clamp ? 0 : w == Wrap::Mirror ? 1 : 2; }
 
-constexpr double kLinesEdge = 0.05;  // as shadow.frag
-
 glsl::LineFrame glsl_frame(const LineGrid& G) {
   return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
           vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines)};
@@ -277,7 +275,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
             vec3 len;
             if (grids[k].kind >= 0) {
               glsl::g_lines = &arrays[k];
-              len = glsl::lines_shadow(px, glsl_frame(grids[k]), ray, SP, s.gain, kLinesEdge);
+              len = glsl::lines_shadow(px, glsl_frame(grids[k]), ray, SP, s.gain, glsl::kLinesEdge);
             } else {
               len = glsl::march_shadow(px, ray, SP);
             }

@@ -292,6 +292,8 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
 // their film terms clamp(tf / L_own) do (fine shading detail, a crease) it marches its own film
 // stretch from the interpolated height. Where no sample is near (a feature thinner than the grid's
 // spacing) it marches its ray too.
+const real kLinesEdge = 0.05;  // the `edge` the renderer and the reference pass
+
 vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge) {
   if (!inside_at(pos)) return vec3(0.0);
   vec2 c = line_coords(F, pos);
