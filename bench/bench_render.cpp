@@ -3,6 +3,7 @@
 // docs/render-accuracy-time.png. Not a test: it measures this machine.
 //
 //   mock3d-bench-render [--out DIR] [--quick] [--cost N (only the cost table at N^2, printed)]
+//                       [--profile N (where the full stack's time goes at N^2, printed)]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <unistd.h>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -198,24 +200,67 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
   return rows;
 }
 
+// Where the time of the full stack goes at n^2: the passes and the steps inside them, cold and
+// per light move (medians), printed.
+void print_profile(render::Renderer& r, int n, int repeats) {
+  Bench b = torus_scene(n);
+  enable_all(b.scene.layers[0]);
+  for (int move = 0; move <= 1; ++move) {
+    std::map<std::string, std::vector<double>> t;
+    std::vector<std::string> order;
+    auto add = [&](const std::string& name, double ms) {
+      if (!t.count(name)) order.push_back(name);
+      t[name].push_back(ms);
+    };
+    r.set_scene(b.scene, b.assets);
+    r.render();
+    for (int i = 0; i < repeats; ++i) {
+      std::vector<Light> lights = b.scene.lights;
+      lights[0].position.x += 0.01 * (i + 1);
+      const auto t0 = std::chrono::steady_clock::now();
+      if (!move) r.set_scene(b.scene, b.assets);
+      const double upload = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      render::RenderOptions o;
+      o.lights = lights;
+      o.profile = true;
+      r.render(o);
+      const render::RenderStats& st = r.stats();
+      if (!move) add("upload", upload);
+      add("render targets", st.targets_ms);
+      for (const auto& p : st.passes) add("pass " + p.name, p.gpu_ms);
+      for (const auto& p : st.stages) add("  " + p.name, p.gpu_ms);
+      add("readback", st.readback_ms);
+      add("total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::printf("%s at %d^2 (medians of %d):\n", move ? "light move" : "cold", n, repeats);
+    for (const std::string& name : order) std::printf("  %-26s %9.1f ms\n", name.c_str(), bench::median(t[name]));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string out_dir = "docs";
   bool quick = false;
   int cost_only = 0;  // --cost N: only the cost table at N^2, printed
+  int profile = 0;    // --profile N: where the full stack's time goes at N^2, printed
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--cost") && i + 1 < argc) cost_only = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--profile") && i + 1 < argc) profile = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: mock3d-bench-render [--out DIR] [--quick] [--cost N]\n");
+      std::fprintf(stderr, "usage: mock3d-bench-render [--out DIR] [--quick] [--cost N] [--profile N]\n");
       return 2;
     }
   }
   const int repeats = quick ? 2 : 5;
   auto context = render::create_headless_context();
   render::Renderer r(*context);
+  if (profile > 0) {
+    print_profile(r, profile, repeats);
+    return 0;
+  }
   if (cost_only > 0) {
     std::printf("%s", bench::markdown_table(cost_header(), cost_rows(r, {cost_only}, repeats, cost_tmp_dir())).c_str());
     return 0;

@@ -98,6 +98,7 @@ void run_render(const RenderArgs& a) {
     opt.lights = lights;
   }
   opt.view = parse_view(a.view);
+  opt.profile = a.stats;  // --stats also times the steps inside passes
   const SceneAssets assets = load_scene_assets(scene);
   for (std::size_t i = 0; i < assets.layers.size(); ++i) {
     const ShapeMap& s = assets.layers[i].shape;
@@ -144,7 +145,9 @@ void run_render(const RenderArgs& a) {
     std::fprintf(stderr, "load images      %9.2f ms\n", ms(t_loaded - t0));
     std::fprintf(stderr, "context+programs %9.2f ms\n", ms(t_ready - t_loaded) - st.upload_ms);
     std::fprintf(stderr, "upload           %9.2f ms\n", st.upload_ms);
+    std::fprintf(stderr, "  render targets   %9.2f ms\n", st.targets_ms);
     for (const auto& p : st.passes) std::fprintf(stderr, "  pass %-10s %9.2f ms (%d run%s)\n", p.name.c_str(), p.gpu_ms, p.runs, p.runs == 1 ? "" : "s");
+    for (const auto& p : st.stages) std::fprintf(stderr, "    %-20s %7.2f ms\n", p.name.c_str(), p.gpu_ms);
     std::fprintf(stderr, "readback         %9.2f ms\n", st.readback_ms);
     std::fprintf(stderr, "render total     %9.2f ms\n", ms(t_rendered - t_ready));
     std::fprintf(stderr, "write output     %9.2f ms\n", ms(t_written - t_rendered));

@@ -16,6 +16,7 @@ uniform float u_quantum;
 uniform float u_step;
 uniform int u_disp_mode;
 uniform vec4 u_box;
+uniform vec4 u_frame_chain[4];  // LineFrame.chain's columns
 layout(location = 0) out vec4 o0;
 layout(location = 1) out vec4 o1;
 vec4 line_bounds_at(ivec2 t) { return vec4(0.0); }  // later steps' accessors, unused here
@@ -24,7 +25,8 @@ vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
 #include "mock3d/core/glsl/lines.glsl"
 
 void main() {
-  LineFrame F = LineFrame(u_kind, u_frame_a, u_frame_b, u_box, ivec2(0));
+  LineFrame F = LineFrame(u_kind, u_frame_a, u_frame_b, u_box, ivec2(0),
+                          mat4(u_frame_chain[0], u_frame_chain[1], u_frame_chain[2], u_frame_chain[3]));
   ShadowParams P = ShadowParams(u_s0, u_s1, 0.0, 0.0, u_n2min, u_quantum, u_step, 0, u_disp_mode, 0, 0.0, u_box);
   vec4 surf;
   o0 = line_sample(F, ivec2(gl_FragCoord.xy), P, surf);

@@ -15,6 +15,7 @@ uniform int u_frame_kind[kMaxLights];
 uniform vec4 u_frame_a[kMaxLights];
 uniform vec4 u_frame_b[kMaxLights];
 uniform vec4 u_frame_n[kMaxLights];  // (samples, lines, 0, 0)
+uniform vec4 u_frame_chain[4 * kMaxLights];  // light k's LineFrame.chain: columns 4k .. 4k + 3
 uniform sampler2D t_lines0;
 uniform sampler2D t_lines1;
 uniform sampler2D t_lines2;
@@ -61,7 +62,9 @@ void main() {
     vec3 l;
     if (u_method == 1 && u_frame_kind[k] >= 0) {
       g_slot = k;
-      LineFrame F = LineFrame(u_frame_kind[k], u_frame_a[k], u_frame_b[k], u_box, ivec2(u_frame_n[k].xy));
+      LineFrame F = LineFrame(u_frame_kind[k], u_frame_a[k], u_frame_b[k], u_box, ivec2(u_frame_n[k].xy),
+                              mat4(u_frame_chain[4 * k], u_frame_chain[4 * k + 1], u_frame_chain[4 * k + 2],
+                                   u_frame_chain[4 * k + 3]));
       l = lines_shadow(px, F, ray, P, u_gain, kLinesEdge);
     } else {
       l = march_shadow(px, ray, P);

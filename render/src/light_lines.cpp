@@ -3,7 +3,37 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mock3d/core/glsl_math.h"
+#include <glm/gtc/type_ptr.hpp>
+
+// The grid geometry of lines.glsl, in double: the grid is built from the functions the stages use.
+namespace mock3d::glsl {
+namespace {
+ivec2 grid_size() { return ivec2(1, 1); }  // the texture accessors the kernels declare; unused here
+vec4 texel_geo(ivec2) { return vec4(0.0); }
+vec4 texel_aux(ivec2) { return vec4(0.0); }
+vec4 line_bounds_at(ivec2) { return vec4(0.0); }
+vec4 line_result_at(ivec2) { return vec4(0.0); }
+vec2 line_block_at(int, int, int) { return vec2(0.0); }
+#define INOUT(T) T&
+#define OUT(T) T&
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include "mock3d/core/glsl/effects.glsl"
+#include "mock3d/core/glsl/lines.glsl"
+#pragma GCC diagnostic pop
+#undef INOUT
+#undef OUT
+}  // namespace
+}  // namespace mock3d::glsl
+
 namespace mock3d::render {
+namespace {
+glsl::LineFrame frame_of(const LineGrid& G) {
+  return {G.kind, glsl::vec4(G.a[0], G.a[1], G.a[2], G.a[3]), glsl::vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
+          glsl::vec4(G.box[0], G.box[1], G.box[2], G.box[3]), glsl::ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
+}
+}  // namespace
 LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, int width, int height, double step,
                          int max_size) {
   LineGrid g;
@@ -33,8 +63,9 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, i
     g.lines = int(lines);
     return g;
   }
-  // A point light: lines through its foot c, one per pixel of the chain of box edges the lines
-  // leave the box through (all four when c is inside), sample 0 beyond the farthest corner.
+  // A point light: lines through its foot c that leave the chain of box edges (all four when c is
+  // inside) a pixel apart across their direction (lines.glsl edge_lines), sample 0 beyond the
+  // farthest corner.
   const double cu = light.position.x * S, cv = height - light.position.y * S;
   double r_max = 0;
   for (const auto& c : corners) r_max = std::max(r_max, std::hypot(c[0] - cu, c[1] - cv));
@@ -43,21 +74,21 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, i
   if (samples > max_size) return g;
   // Edges clockwise on screen from the top; a line leaves through edge k when c is on its inner side.
   const bool back[4] = {cv > box[1], cu < box[2], cv < box[3], cu > box[0]};
-  const double len[4] = {box[2] - box[0], box[3] - box[1], box[2] - box[0], box[3] - box[1]};
   int edges = 0, first = 0;
   for (int k = 0; k < 4; ++k) edges += back[k] ? 1 : 0;
   if (edges == 0) return g;
   if (edges < 4)
     for (int k = 0; k < 4; ++k)
       if (back[k] && !back[(k + 3) % 4]) first = k;
-  double chain = 0;
-  for (int m = 0; m < edges; ++m) chain += len[(first + m) % 4];
+  g.kind = edges == 4 ? 2 : 1;
   g.a = {cu, cv, double(first), double(edges)};
   g.box = box;
   g.samples = int(samples);
+  const glsl::mat4 c = glsl::fan_chain(frame_of(g));
+  for (int k = 0; k < 16; ++k) g.chain[std::size_t(k)] = c[k / 4][k % 4];
+  const double chain = glsl::chain_span(frame_of(g));  // the lines' parameter J over the chain (edge_lines)
   if (edges == 4) {
     const double lines = std::min(std::ceil(chain / hl), double(max_size));
-    g.kind = 2;
     g.b = {hs, chain / lines, r0, 0.0};
     g.lines = int(lines);
   } else {
@@ -66,7 +97,6 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, i
       lines = max_size;
       spacing = chain / (lines - 5);
     }
-    g.kind = 1;
     g.b = {hs, spacing, r0, 2.0};
     g.lines = int(lines);
   }

@@ -29,7 +29,8 @@ inline ProgramInterface shadow_program() {
            {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}, {"u_disp_mode", GL_INT},
            {"u_back_mirror", GL_INT}, {"u_back_k", GL_FLOAT}, {"u_gain", GL_FLOAT}, {"u_box", GL_FLOAT_VEC4},
            {"u_method", GL_INT}, {"u_frame_kind", GL_INT, kMaxLights}, {"u_frame_a", GL_FLOAT_VEC4, kMaxLights},
-           {"u_frame_b", GL_FLOAT_VEC4, kMaxLights}, {"u_frame_n", GL_FLOAT_VEC4, kMaxLights}},
+           {"u_frame_b", GL_FLOAT_VEC4, kMaxLights}, {"u_frame_n", GL_FLOAT_VEC4, kMaxLights},
+           {"u_frame_chain", GL_FLOAT_VEC4, 4 * kMaxLights}},
           {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines0", GL_SAMPLER_2D}, {"t_lines1", GL_SAMPLER_2D},
            {"t_lines2", GL_SAMPLER_2D}, {"t_lines3", GL_SAMPLER_2D}},
           2};
@@ -40,7 +41,7 @@ inline ProgramInterface lines_sample_program() {
   return {"lines_sample", "fullscreen.vert", "lines_sample.frag",
           {{"u_kind", GL_INT}, {"u_frame_a", GL_FLOAT_VEC4}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_s0", GL_FLOAT},
            {"u_s1", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT},
-           {"u_disp_mode", GL_INT}, {"u_box", GL_FLOAT_VEC4}},
+           {"u_disp_mode", GL_INT}, {"u_box", GL_FLOAT_VEC4}, {"u_frame_chain", GL_FLOAT_VEC4, 4}},
           {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
           2};
 }

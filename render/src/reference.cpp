@@ -11,6 +11,7 @@
 #include "mock3d/core/colour.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/glsl_math.h"
+#include <glm/gtc/type_ptr.hpp>
 
 namespace mock3d::glsl {
 namespace {
@@ -131,7 +132,7 @@ int wrap_code(Wrap w) { return w == Wrap::Clamp ? 0 : w == Wrap::Mirror ? 1 : 2;
 
 glsl::LineFrame glsl_frame(const LineGrid& G) {
   return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
-          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines)};
+          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
 }
 
 // lines.glsl steps 1-4 on the CPU: samples, a sequential segmented sum along each line, the

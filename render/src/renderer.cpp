@@ -146,6 +146,24 @@ struct Renderer::Impl {
   }
   void reused(const std::string& name) { timing(name).cached += 1; }
 
+  // A step inside a pass, timed on its own (finished before and after) when profiling.
+  bool profile = false;
+  template <typename F>
+  void stage(const std::string& name, F&& f) {
+    if (!profile) return f();
+    glFinish();
+    const auto t0 = Clock::now();
+    f();
+    glFinish();
+    for (PassTiming& p : stats.stages)
+      if (p.name == name) {
+        p.runs += 1;
+        p.gpu_ms += ms_since(t0);
+        return;
+      }
+    stats.stages.push_back({name, 1, ms_since(t0), 0});
+  }
+
   void ensure_targets(int w, int h) {
     if (w == out_w && h == out_h) return;
     ping = Texture::target(w, h, GL_RGBA32F);
@@ -296,6 +314,7 @@ struct Renderer::Impl {
       glViewport(0, 0, G.samples, G.lines);
     };
     // 1. samples
+    stage("shadow: grid samples", [&] {
     viewport(grid.fb_sample);
     frame(lines_sample, true);
     lines_sample.set("u_s0", float(s.normal_scale));
@@ -304,12 +323,15 @@ struct Renderer::Impl {
     lines_sample.set("u_quantum", float(s.quantum));
     lines_sample.set("u_disp_mode", disp);
     lines_sample.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
+    lines_sample.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
     lines_sample.texture("g_geo", g.g_geo.id());
     lines_sample.texture("g_aux", g.g_aux.id());
     lines_sample.draw();
+    });
     // 2. segmented prefix sum along the lines, Hillis-Steele: log2(samples) passes
     GLuint src = grid.info.id();
     int dst = 0;
+    stage("shadow: scan", [&] {
     for (int off = 1; off < G.samples; off *= 2) {
       viewport(grid.fb_scan[dst]);
       lines_scan.set("u_offset", off);
@@ -318,7 +340,9 @@ struct Renderer::Impl {
       src = grid.scan[dst].id();
       dst = 1 - dst;
     }
+    });
     // 3. the shell
+    stage("shadow: shell", [&] {
     viewport(grid.fb_shell);
     lines_shell.set("u_s2", float(s.thickness_scale));
     lines_shell.set("u_film", float(s.film));
@@ -329,8 +353,10 @@ struct Renderer::Impl {
     lines_shell.texture("t_in1", grid.info.id());
     lines_shell.texture("t_in2", grid.surf.id());
     lines_shell.draw();
+    });
     // 4. block pyramid (odd levels in pyramid[1], even in pyramid[0]); the level being written is
     // never bound for sampling
+    stage("shadow: pyramid", [&] {
     frame(lines_pyramid, false);
     for (int l = 1; l <= levels; ++l) {
       grid.fb_pyramid[l & 1].bind();
@@ -342,7 +368,9 @@ struct Renderer::Impl {
       lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
       lines_pyramid.draw();
     }
+    });
     // 5. the march
+    stage("shadow: grid march", [&] {
     viewport(grid.fb_result[k]);
     frame(lines_march, false);
     lines_march.set("u_levels", levels);
@@ -352,6 +380,7 @@ struct Renderer::Impl {
     lines_march.texture("t_in1", grid.pyramid[1].id());
     lines_march.texture("t_in2", grid.pyramid[0].id());
     lines_march.draw();
+    });
   }
 
   void run_shadow(std::size_t i, int w, int h, const std::vector<Light>& lights) {
@@ -388,7 +417,8 @@ struct Renderer::Impl {
     };
     timed("shadow", [&] {
       std::vector<int> kinds(kMaxLights, -1);
-      std::vector<float> fa(4 * kMaxLights, 0.f), fb(4 * kMaxLights, 0.f), fn(4 * kMaxLights, 0.f);
+      std::vector<float> fa(4 * kMaxLights, 0.f), fb(4 * kMaxLights, 0.f), fn(4 * kMaxLights, 0.f),
+          fc(16 * kMaxLights, 0.f);
       if (s.method == ShadowMethod::Lines) {
         GLint max_tex = 0;
         glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
@@ -412,10 +442,12 @@ struct Renderer::Impl {
             fa[4 * k + std::size_t(c)] = float(G.a[std::size_t(c)]);
             fb[4 * k + std::size_t(c)] = float(G.b[std::size_t(c)]);
           }
+          for (int c = 0; c < 16; ++c) fc[16 * k + std::size_t(c)] = float(G.chain[std::size_t(c)]);
           fn[4 * k] = float(G.samples);
           fn[4 * k + 1] = float(G.lines);
         }
       }
+      stage(s.method == ShadowMethod::Lines ? "shadow: gather" : "shadow: rays", [&] {
       g.fb_shadow.bind();
       light_uniforms(shadow, lights, false);
       params(shadow);
@@ -425,11 +457,13 @@ struct Renderer::Impl {
       shadow.set_array_vec4("u_frame_a", fa);
       shadow.set_array_vec4("u_frame_b", fb);
       shadow.set_array_vec4("u_frame_n", fn);
+      shadow.set_array_vec4("u_frame_chain", fc);
       shadow.texture("g_geo", g.g_geo.id());
       shadow.texture("g_aux", g.g_aux.id());
       for (int k = 0; k < kMaxLights; ++k)
         shadow.texture("t_lines" + std::to_string(k), kinds[std::size_t(k)] >= 0 ? grid.result[k].id() : dummy.id());
       shadow.draw();
+      });
     });
     g.key_shadow = key;
     g.key_shade = "";
@@ -626,13 +660,18 @@ Image Renderer::render(const RenderOptions& options) {
   if (!m.has_scene) fail("render", "no scene set");
   const auto t_start = Clock::now();
   m.stats.passes.clear();
+  m.stats.stages.clear();
+  m.profile = options.profile;
   if (m.pending_env_mips_ms >= 0) {  // built at upload: reported once, with the first render
     m.stats.passes.push_back({"environment_mips", 1, m.pending_env_mips_ms, 0});
     m.pending_env_mips_ms = -1;
   }
   const int w = options.width > 0 ? options.width : m.scene_w;
   const int h = options.height > 0 ? options.height : m.scene_h;
+  const auto t_targets = Clock::now();
   m.ensure_targets(w, h);
+  glFinish();
+  m.stats.targets_ms = ms_since(t_targets);
   const std::vector<Light>& lights = options.lights ? *options.lights : m.scene.lights;
   if (lights.empty() || int(lights.size()) > kMaxLights)
     fail("render", "1 to " + std::to_string(kMaxLights) + " lights are supported, not " + std::to_string(lights.size()));

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "mock3d/core/glsl_math.h"
+#include <glm/gtc/type_ptr.hpp>
 #include "mock3d/render/light_lines.h"
 
 namespace mock3d::glsl {
@@ -47,7 +48,7 @@ vec2 line_block_at(int level, int block, int line) {
 
 LineFrame frame_of(const render::LineGrid& G) {
   return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
-          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines)};
+          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
 }
 
 Light point(double x, double y, double z) {
@@ -99,8 +100,10 @@ TEST(LightLines, NeighbouringLinesAreAtMostAPixelApartAndRunTowardTheLight) {
     for (int j = 0; j + 1 < G.lines; ++j) {
       for (int i = 0; i < G.samples; i += 7) {
         const vec2 a = line_position(F, i, j), b = line_position(F, i, j + 1);
-        const bool in_box = a.x >= kBox[0] && a.x <= kBox[2] && a.y >= kBox[1] && a.y <= kBox[3];
-        if (in_box) ASSERT_LE(length(a - b), 1.0 + 1e-6) << "kind " << G.kind << " line " << j << " sample " << i;
+        auto in_box = [](vec2 p) { return p.x >= kBox[0] && p.x <= kBox[2] && p.y >= kBox[1] && p.y <= kBox[3]; };
+        if (in_box(a) && in_box(b)) {
+          ASSERT_LE(length(a - b), 1.0 + 1e-6) << "kind " << G.kind << " line " << j << " sample " << i;
+        }
       }
       // Toward the light: the next sample is one step closer to it (or along its direction).
       const vec2 a = line_position(F, 3, j), b = line_position(F, 4, j);

@@ -12,6 +12,7 @@ using real = double;
 using vec2 = glm::dvec2;
 using vec3 = glm::dvec3;
 using vec4 = glm::dvec4;
+using mat4 = glm::dmat4;
 using ivec2 = glm::ivec2;
 using std::sqrt;
 using glm::max;

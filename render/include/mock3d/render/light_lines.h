@@ -15,6 +15,7 @@ struct LineGrid {
   std::array<double, 4> a{};     ///< kind 0: (origin u, v, e u, v); fans: (foot u, v, first edge, edges)
   std::array<double, 4> b{};     ///< (pixels between samples, pixels between lines, r0, j of the chain's start)
   std::array<double, 4> box{};   ///< the domain box in pixels (u0, v0, u1, v1)
+  std::array<double, 16> chain{};  ///< fans: glsl fan_chain(), column-major (4 columns of 4)
   int samples = 0;               ///< texels per line (grid width)
   int lines = 0;                 ///< lines (grid height)
   long long texels() const { return (long long)samples * lines; }
@@ -25,7 +26,7 @@ constexpr int kMaxLineGrid = 8192;
 
 /// The grid for `light` over the domain box `box_px` (u0, v0, u1, v1 in output pixels) of a W x H
 /// output, samples `step` scene units apart along the lines, lines at most a pixel apart inside the
-/// box (a fan has one line per pixel of the box's boundary where its lines leave the box).
+/// box (a fan's lines leave the box a pixel apart across their direction: lines.glsl edge_lines).
 /// `max_size` bounds either side of the grid.
 LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box_px, int width, int height, double step,
                          int max_size = kMaxLineGrid);

@@ -31,6 +31,8 @@ struct RenderOptions {
   int width = 0, height = 0;                 ///< 0: the scene's size
   std::optional<std::vector<Light>> lights;  ///< replaces the scene's lights
   View view = View::Composite;
+  /// Also time the steps inside passes (RenderStats::stages), each finished before the next.
+  bool profile = false;
 };
 
 struct PassTiming {
@@ -42,8 +44,10 @@ struct PassTiming {
 
 struct RenderStats {
   std::vector<PassTiming> passes;       ///< in order of first use, last render()
+  std::vector<PassTiming> stages;       ///< steps inside passes ("shadow: scan", ...), with RenderOptions::profile
   std::map<std::string, int> total_runs;  ///< runs of each pass since set_scene()
   double upload_ms = 0.0;
+  double targets_ms = 0.0;  ///< allocating render targets in the last render() (a new size or scene)
   double total_ms = 0.0;
   double readback_ms = 0.0;
 

@@ -24,20 +24,23 @@
 
 // A grid of light lines, in output pixel coordinates (u right, v down).
 //   kind 0: parallel lines; a = (origin.u, origin.v, e.u, e.v), e the unit direction toward the light
-//   kind 1: a fan of lines through the foot c of a point light, one line per hl pixels of the
-//           domain box's boundary where the lines leave it (so lines are at most hl apart inside
-//           the box): a = (c.u, c.v, first edge, edges), the chain of box edges walked from the
+//   kind 1: a fan of lines through the foot c of a point light, leaving the domain box at most hl
+//           apart across their direction (so they are at most hl apart inside it; edge_lines):
+//           a = (c.u, c.v, first edge, edges), the chain of box edges walked from the
 //           first (0 top, 1 right, 2 bottom, 3 left, clockwise on screen); kind 2: the same over
 //           the whole boundary (c inside the box; j wraps)
-//   b = (hs pixels between samples, hl pixels between lines, r0 radius of sample 0 (fans), j of
-//        the chain's start (fans))
+//   b = (hs pixels between samples, hl pixels between lines (fans: the step of J), r0 radius of
+//        sample 0 (fans), j of the chain's start (fans))
 //   box = the domain box (u0, v0, u1, v1) in pixels
+//   chain = fan_chain(F) (fans; built once on the CPU): column m, for the m-th edge of the chain,
+//           (tau, d, asinh(tau / d), J at the edge's end)
 struct LineFrame {
   int kind;
   vec4 a;
   vec4 b;
   vec4 box;
   ivec2 n;  // samples per line, lines
+  mat4 chain;
 };
 
 // The box's corners clockwise on screen from the top left, and its edges' lengths.
@@ -49,26 +52,64 @@ vec2 box_corner(vec4 box, int k) {
 }
 real box_edge_length(vec4 box, int k) { return (k == 0 || k == 2) ? box.z - box.x : box.w - box.y; }
 
-// The point at arc length t along a fan's chain of box edges (beyond its ends: along the end edges'
+// How edge k is seen from a fan's foot c: (tau, d), tau where c projects onto the edge (measured
+// from the edge's first corner, clockwise) and d its distance from the edge's line (floored at a
+// quarter pixel: closer feet just get denser lines).
+vec2 edge_view(LineFrame F, int k) {
+  vec2 c = vec2(F.a.x, F.a.y);
+  if (k == 0) return vec2(c.x - F.box.x, max(c.y - F.box.y, 0.25));
+  if (k == 1) return vec2(c.y - F.box.y, max(F.box.z - c.x, 0.25));
+  if (k == 2) return vec2(F.box.z - c.x, max(F.box.w - c.y, 0.25));
+  return vec2(F.box.w - c.y, max(c.x - F.box.x, 0.25));
+}
+
+// A fan's lines leave edge k at equal steps of J(t) = d (asinh((t - tau) / d) + asinh(tau / d)),
+// t the exit point along the edge: dJ / dt = d / r is the cosine of the exit angle, so lines a
+// step of J apart are that far apart across their own direction where they leave the box, and
+// closer everywhere inside it. (Equal steps of t would crowd lines that graze an edge close to the
+// foot.) chain_point inverts it: t = tau + d sinh(J / d - asinh(tau / d)), for any J (beyond the
+// edge: along its line).
+real edge_lines(vec2 tv, real t) { return tv.y * (asinh((t - tv.x) / tv.y) + asinh(tv.x / tv.y)); }
+
+// The fan's chain of edges, for LineFrame.chain: column m = (tau, d, asinh(tau / d), J at the end
+// of the chain's m-th edge); the last column in use holds the chain's whole J.
+mat4 fan_chain(LineFrame F) {
+  int first = int(F.a.z);
+  int edges = int(F.a.w);
+  mat4 c = mat4(0.0);
+  real J = 0.0;
+  for (int m = 0; m < 4; ++m) {
+    if (m >= edges) break;
+    int e = first + m - 4 * ((first + m) / 4);
+    vec2 tv = edge_view(F, e);
+    J = J + edge_lines(tv, box_edge_length(F.box, e));
+    c[m] = vec4(tv.x, tv.y, asinh(tv.x / tv.y), J);
+  }
+  return c;
+}
+
+// J of the fan's whole chain of edges (kind 2: the four).
+real chain_span(LineFrame F) { return F.chain[int(F.a.w) - 1].w; }
+
+// The point at parameter J along a fan's chain of box edges (beyond its ends: along the end edges'
 // lines; kind 2 wraps).
-vec2 chain_point(LineFrame F, real t) {
+vec2 chain_point(LineFrame F, real J) {
   int first = int(F.a.z);
   int edges = int(F.a.w);
   if (F.kind == 2) {
-    real total = 2.0 * (F.box.z - F.box.x + F.box.w - F.box.y);
-    t = t - total * floor(t / total);
+    real total = chain_span(F);
+    J = J - total * floor(J / total);
   }
-  for (int m = 0; m < 4; ++m) {
-    int e = first + m - 4 * ((first + m) / 4);
-    real len = box_edge_length(F.box, e);
-    if (t <= len || m == edges - 1) {
-      vec2 p0 = box_corner(F.box, e);
-      vec2 p1 = box_corner(F.box, e + 1 - 4 * ((e + 1) / 4));
-      return p0 + (p1 - p0) * (t / max(len, 1.0e-9));
-    }
-    t = t - len;
-  }
-  return box_corner(F.box, first);
+  int m = 0;
+  for (int k = 0; k < 3; ++k)
+    if (k < edges - 1 && J > F.chain[k].w) m = k + 1;
+  real start = m > 0 ? F.chain[m - 1].w : 0.0;
+  vec4 em = F.chain[m];
+  int e = first + m - 4 * ((first + m) / 4);
+  vec2 p0 = box_corner(F.box, e);
+  vec2 p1 = box_corner(F.box, e + 1 - 4 * ((e + 1) / 4));
+  real t = em.x + em.y * sinh((J - start) / em.y - em.z);
+  return p0 + (p1 - p0) * (t / max(box_edge_length(F.box, e), 1.0e-9));
 }
 
 // Unit pixel-space direction from a fan's foot outward along line j.
@@ -124,13 +165,9 @@ vec2 line_coords(LineFrame F, vec2 px) {
   }
   int first = int(F.a.z);
   int k = e - first + 4 * (e < first ? 1 : 0);
-  real t = along;
-  for (int m = 0; m < 4; ++m) {
-    if (m >= k) break;
-    int em = first + m - 4 * ((first + m) / 4);
-    t = t + box_edge_length(F.box, em);
-  }
-  return vec2((F.b.z - r) / F.b.x, F.b.w + t / F.b.y);
+  vec4 ek = F.chain[k];
+  real J = (k > 0 ? F.chain[k - 1].w : 0.0) + ek.y * (asinh((along - ek.x) / ek.y) + ek.z);
+  return vec2((F.b.z - r) / F.b.x, F.b.w + J / F.b.y);
 }
 
 // Step 1, texel (i, j). Returns (increment, head, status, absolute height) and `surf` = (T, n_z, 0, 0):
@@ -141,15 +178,16 @@ vec4 line_sample(LineFrame F, ivec2 t, ShadowParams P, OUT(vec4) surf) {
   surf = vec4(0.0, 1.0, 0.0, 0.0);
   real i = real(t.x);
   real j = real(t.y);
-  vec2 pos = line_position(F, i, j);
+  vec2 u = F.kind == 0 ? vec2(F.a.z, F.a.w) : -fan_dir(F, j);  // pixel-space unit step toward the light
+  vec2 pos = F.kind == 0 ? line_position(F, i, j) : vec2(F.a.x, F.a.y) - u * line_radius_px(F, i);
   bool past_light = F.kind != 0 && line_radius_px(F, i) < 0.0;
   if (past_light || !in_grid(pos) || !in_box(pos, P.box)) return vec4(0.0, 1.0, -1.0, 0.0);
   if (!inside_at(pos)) return vec4(0.0, 1.0, 0.0, 0.0);
-  vec2 dir = line_dir_scene(F, j);
+  vec2 dir = vec2(u.x, -u.y);  // line_dir_scene
   real jz = jump_z(P);
   Surface cur = sample_surface(pos, jz, 0.25);
   surf = vec4(cur.t, cur.nz, 0.0, 0.0);
-  vec2 prev_pos = line_position(F, i - 1.0, j);
+  vec2 prev_pos = pos - u * F.b.x;  // line_position(F, i - 1, j)
   real inc = 0.0;
   real head = 0.0;
   if (t.x > 0 && in_grid(prev_pos) && inside_at(prev_pos)) {
