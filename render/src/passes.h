@@ -27,13 +27,30 @@ inline ProgramInterface shadow_program() {
           {{"u_light_count", GL_INT}, {"u_light_type", GL_INT, kMaxLights}, {"u_light_vec", GL_FLOAT_VEC3, kMaxLights},
            {"u_s0", GL_FLOAT}, {"u_s1", GL_FLOAT}, {"u_s2", GL_FLOAT}, {"u_film", GL_FLOAT}, {"u_n2min", GL_FLOAT},
            {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}, {"u_disp_mode", GL_INT},
-           {"u_back_mirror", GL_INT}, {"u_back_k", GL_FLOAT}, {"u_gain", GL_FLOAT}, {"u_box", GL_FLOAT_VEC4},
-           {"u_method", GL_INT}, {"u_frame_kind", GL_INT, kMaxLights}, {"u_frame_a", GL_FLOAT_VEC4, kMaxLights},
-           {"u_frame_b", GL_FLOAT_VEC4, kMaxLights}, {"u_frame_n", GL_FLOAT_VEC4, kMaxLights},
-           {"u_frame_chain", GL_FLOAT_VEC4, 4 * kMaxLights}},
-          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines0", GL_SAMPLER_2D}, {"t_lines1", GL_SAMPLER_2D},
-           {"t_lines2", GL_SAMPLER_2D}, {"t_lines3", GL_SAMPLER_2D}},
+           {"u_back_mirror", GL_INT}, {"u_back_k", GL_FLOAT}, {"u_gain", GL_FLOAT}, {"u_box", GL_FLOAT_VEC4}},
+          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
           2};
+}
+
+// One light's `lines` gather, in two passes (shadow_lines.glsl).
+inline std::vector<UniformDecl> shadow_lines_uniforms() {
+  return {{"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_frame_kind", GL_INT}, {"u_frame_a", GL_FLOAT_VEC4},
+          {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2}, {"u_frame_chain", GL_FLOAT_VEC4, 4},
+          {"u_film", GL_FLOAT}, {"u_gain", GL_FLOAT}, {"u_box", GL_FLOAT_VEC4}};
+}
+
+inline ProgramInterface shadow_lines_interp_program() {
+  return {"shadow_lines_interp", "fullscreen.vert", "shadow_lines_interp.frag", shadow_lines_uniforms(),
+          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines", GL_SAMPLER_2D}}, 2};
+}
+
+inline ProgramInterface shadow_lines_exact_program() {
+  std::vector<UniformDecl> u = shadow_lines_uniforms();
+  u.insert(u.end(), {{"u_s0", GL_FLOAT}, {"u_s1", GL_FLOAT}, {"u_s2", GL_FLOAT}, {"u_n2min", GL_FLOAT},
+                     {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}, {"u_disp_mode", GL_INT},
+                     {"u_back_mirror", GL_INT}, {"u_back_k", GL_FLOAT}});
+  return {"shadow_lines_exact", "fullscreen.vert", "shadow_lines_exact.frag", u,
+          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines", GL_SAMPLER_2D}}, 2};
 }
 
 // The light-line grid stages of the `lines` shadow method (lines_*.frag, lines.glsl steps 1-4).

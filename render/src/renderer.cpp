@@ -92,6 +92,8 @@ struct Renderer::Impl {
   Program decode{decode_program()};
   Program ao{ao_program()};
   Program shadow{shadow_program()};
+  Program shadow_lines_interp{shadow_lines_interp_program()};
+  Program shadow_lines_exact{shadow_lines_exact_program()};
   Program lines_sample{lines_sample_program()};
   Program lines_scan{lines_scan_program()};
   Program lines_shell{lines_shell_program()};
@@ -121,6 +123,7 @@ struct Renderer::Impl {
   } grid;
 
   int out_w = 0, out_h = 0;
+  Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers
   Texture ping, pong;
   Framebuffer fb_ping, fb_pong;
   RenderStats stats;
@@ -170,6 +173,7 @@ struct Renderer::Impl {
     pong = Texture::target(w, h, GL_RGBA32F);
     fb_ping = Framebuffer::with({&ping});
     fb_pong = Framebuffer::with({&pong});
+    shadow_depth = Texture();
     for (LayerGpu& g : layers) {
       g.g_normal = Texture::target(w, h, GL_RGBA32F);
       g.g_aux = Texture::target(w, h, GL_RGBA32F);
@@ -395,9 +399,10 @@ struct Renderer::Impl {
     const std::string key = g.key_decode + key_of(v);
     if (key == g.key_shadow) return reused("shadow");
     if (!g.t_shadow) {
+      if (!shadow_depth) shadow_depth = Texture::target(w, h, GL_DEPTH_COMPONENT32F);
       g.t_shadow = Texture::target(w, h, GL_RGBA32F);
       g.t_detail = Texture::target(w, h, GL_RGBA32F);
-      g.fb_shadow = Framebuffer::with({&g.t_shadow, &g.t_detail});
+      g.fb_shadow = Framebuffer::with({&g.t_shadow, &g.t_detail}, &shadow_depth);
     }
     // One pixel of margin for bilinear footprints and resampling.
     const std::array<double, 4> box = {g.box[0] * w - 1, g.box[1] * h - 1, g.box[2] * w + 1, g.box[3] * h + 1};
@@ -416,54 +421,84 @@ struct Renderer::Impl {
       p.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
     };
     timed("shadow", [&] {
-      std::vector<int> kinds(kMaxLights, -1);
-      std::vector<float> fa(4 * kMaxLights, 0.f), fb(4 * kMaxLights, 0.f), fn(4 * kMaxLights, 0.f),
-          fc(16 * kMaxLights, 0.f);
-      if (s.method == ShadowMethod::Lines) {
-        GLint max_tex = 0;
-        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
-        // Every light's grid first, so the shared targets grow (and lose their contents) only before any is used.
-        std::vector<LineGrid> grids;
-        int need_w = 0, need_h = 0;
-        for (const Light& light : lights) {
-          grids.push_back(light_line_grid(light, box, w, h, s.step, std::min(int(max_tex), kMaxLineGrid)));
-          const LineGrid& G = grids.back();
-          if (G.kind < 0) continue;
-          need_w = std::max({need_w, G.samples, line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1)});
-          need_h = std::max(need_h, G.lines);
-        }
-        for (std::size_t k = 0; k < lights.size(); ++k) {
-          const LineGrid& G = grids[k];
-          if (G.kind < 0) continue;
-          ensure_grid(need_w, need_h, int(k));
-          run_line_grid(int(k), G, lights[k], s, disp, float(layer.shape_options.n2_min), box, g);
-          kinds[k] = G.kind;
-          for (int c = 0; c < 4; ++c) {
-            fa[4 * k + std::size_t(c)] = float(G.a[std::size_t(c)]);
-            fb[4 * k + std::size_t(c)] = float(G.b[std::size_t(c)]);
-          }
-          for (int c = 0; c < 16; ++c) fc[16 * k + std::size_t(c)] = float(G.chain[std::size_t(c)]);
-          fn[4 * k] = float(G.samples);
-          fn[4 * k + 1] = float(G.lines);
-        }
+      if (s.method == ShadowMethod::Rays) {
+        stage("shadow: rays", [&] {
+          g.fb_shadow.bind();
+          light_uniforms(shadow, lights, false);
+          params(shadow);
+          shadow.set("u_gain", float(s.gain));
+          shadow.texture("g_geo", g.g_geo.id());
+          shadow.texture("g_aux", g.g_aux.id());
+          shadow.draw();
+        });
+        return;
       }
-      stage(s.method == ShadowMethod::Lines ? "shadow: gather" : "shadow: rays", [&] {
+      GLint max_tex = 0;
+      glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
+      // Every light's grid first, so the shared targets grow (and lose their contents) only before any is used.
+      std::vector<LineGrid> grids;
+      int need_w = 0, need_h = 0;
+      for (const Light& light : lights) {
+        grids.push_back(light_line_grid(light, box, w, h, s.step, std::min(int(max_tex), kMaxLineGrid)));
+        const LineGrid& G = grids.back();
+        if (G.kind < 0) continue;
+        need_w = std::max({need_w, G.samples, line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1)});
+        need_h = std::max(need_h, G.lines);
+      }
+      for (std::size_t k = 0; k < lights.size(); ++k) {
+        if (grids[k].kind < 0) continue;
+        ensure_grid(need_w, need_h, int(k));
+        run_line_grid(int(k), grids[k], lights[k], s, disp, float(layer.shape_options.n2_min), box, g);
+      }
+      // The gather, light by light into channel k: interpolation everywhere, marking in the depth
+      // buffer where a pixel needs its own march; then those marches, the depth test culling the rest.
       g.fb_shadow.bind();
-      light_uniforms(shadow, lights, false);
-      params(shadow);
-      shadow.set("u_gain", float(s.gain));
-      shadow.set("u_method", s.method == ShadowMethod::Lines ? 1 : 0);
-      shadow.set_array("u_frame_kind", kinds);
-      shadow.set_array_vec4("u_frame_a", fa);
-      shadow.set_array_vec4("u_frame_b", fb);
-      shadow.set_array_vec4("u_frame_n", fn);
-      shadow.set_array_vec4("u_frame_chain", fc);
-      shadow.texture("g_geo", g.g_geo.id());
-      shadow.texture("g_aux", g.g_aux.id());
-      for (int k = 0; k < kMaxLights; ++k)
-        shadow.texture("t_lines" + std::to_string(k), kinds[std::size_t(k)] >= 0 ? grid.result[k].id() : dummy.id());
-      shadow.draw();
-      });
+      const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
+      glClearBufferfv(GL_COLOR, 0, one);
+      glClearBufferfv(GL_COLOR, 1, zero);
+      glEnable(GL_DEPTH_TEST);
+      for (std::size_t k = 0; k < lights.size(); ++k) {
+        const LineGrid& G = grids[k];
+        const Light& light = lights[k];
+        const glm::dvec3 v = light.type == LightType::Point ? light.position : light.direction;
+        auto frame = [&](Program& p) {
+          p.set("u_light_type", light.type == LightType::Point ? 0 : 1);
+          p.set("u_light_vec", float(v.x), float(v.y), float(v.z));
+          p.set("u_frame_kind", G.kind);
+          p.set("u_frame_a", float(G.a[0]), float(G.a[1]), float(G.a[2]), float(G.a[3]));
+          p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3]));
+          p.set("u_frame_n", float(G.samples), float(G.lines));
+          p.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
+          p.set("u_film", float(s.film));
+          p.set("u_gain", float(s.gain));
+          p.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
+          p.texture("g_geo", g.g_geo.id());
+          p.texture("g_aux", g.g_aux.id());
+          p.texture("t_lines", G.kind >= 0 ? grid.result[k].id() : dummy.id());
+        };
+        const GLboolean k0 = k == 0 ? GL_TRUE : GL_FALSE;
+        glColorMaski(0, k0, k == 1 ? GL_TRUE : GL_FALSE, k == 2 ? GL_TRUE : GL_FALSE, k == 3 ? GL_TRUE : GL_FALSE);
+        glColorMaski(1, k0, k0, k0, k0);
+        if (G.kind >= 0) {
+          stage("shadow: gather", [&] {
+            glDepthFunc(GL_ALWAYS);
+            glDepthMask(GL_TRUE);
+            frame(shadow_lines_interp);
+            shadow_lines_interp.draw();
+          });
+        }
+        stage("shadow: exact marches", [&] {
+          glDepthFunc(G.kind >= 0 ? GL_GREATER : GL_ALWAYS);  // the pass draws at depth 1/2: marked pixels hold 0
+          glDepthMask(GL_FALSE);
+          frame(shadow_lines_exact);
+          params(shadow_lines_exact);
+          shadow_lines_exact.draw();
+        });
+      }
+      glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_DEPTH_TEST);
     });
     g.key_shadow = key;
     g.key_shade = "";

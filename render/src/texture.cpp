@@ -70,7 +70,9 @@ Texture Texture::target(int width, int height, GLenum internal_format) {
   t.height_ = height;
   glGenTextures(1, &t.id_);
   glBindTexture(GL_TEXTURE_2D, t.id_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal_format), width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  const bool depth = internal_format == GL_DEPTH_COMPONENT32F || internal_format == GL_DEPTH_COMPONENT24;
+  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal_format), width, height, 0, depth ? GL_DEPTH_COMPONENT : GL_RGBA,
+               GL_FLOAT, nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -118,10 +120,11 @@ Framebuffer& Framebuffer::operator=(Framebuffer&& o) noexcept {
   return *this;
 }
 
-Framebuffer Framebuffer::with(const std::vector<const Texture*>& attachments) {
+Framebuffer Framebuffer::with(const std::vector<const Texture*>& attachments, const Texture* depth) {
   Framebuffer f;
   glGenFramebuffers(1, &f.id_);
   glBindFramebuffer(GL_FRAMEBUFFER, f.id_);
+  if (depth) glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth->id(), 0);
   std::vector<GLenum> draw;
   for (std::size_t i = 0; i < attachments.size(); ++i) {
     glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, attachments[i]->id(), 0);

@@ -20,7 +20,8 @@ class Texture {
   /// An RGBA32F 2D texture of `image` (1-4 channels; missing ones 0, alpha 1). Bilinear
   /// filtering, clamp to edge; with `mipmaps`, trilinear minification.
   static Texture from_image(const Image& image, bool mipmaps);
-  /// An empty float render target (GL_RGBA32F, or GL_R32F etc.), nearest filtering.
+  /// An empty float render target (GL_RGBA32F, or GL_R32F etc., or a depth format such as
+  /// GL_DEPTH_COMPONENT32F), nearest filtering.
   static Texture target(int width, int height, GLenum internal_format);
   /// An RGBA32F 2D array, one layer per image (all of one size), mipmapped, trilinear.
   static Texture array_from_images(const std::vector<Image>& images);
@@ -35,7 +36,7 @@ class Texture {
   int width_ = 0, height_ = 0;
 };
 
-/// A framebuffer with up to 4 colour attachments.
+/// A framebuffer with up to 4 colour attachments, and optionally a depth texture.
 class Framebuffer {
  public:
   Framebuffer() = default;
@@ -45,7 +46,7 @@ class Framebuffer {
   Framebuffer(const Framebuffer&) = delete;
   Framebuffer& operator=(const Framebuffer&) = delete;
 
-  static Framebuffer with(const std::vector<const Texture*>& attachments);
+  static Framebuffer with(const std::vector<const Texture*>& attachments, const Texture* depth = nullptr);
   void bind() const;  ///< binds it and sets the viewport to its size
 
  private:

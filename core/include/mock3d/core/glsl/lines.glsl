@@ -332,8 +332,12 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
 // spacing) it marches its ray too.
 const real kLinesEdge = 0.05;  // the `edge` the renderer and the reference pass
 
-vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge) {
-  if (!inside_at(pos)) return vec3(0.0);
+// The interpolating half of step 5: `l` = (L_own, L_cast, h0) from the samples around `pos`, and
+// which exact march the pixel needs on top: 0 none, 1 its whole ray (march_shadow; `l` is then
+// meaningless), 2 its own film stretch from the interpolated height (l.x is then meaningless).
+int lines_interpolate(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge, OUT(vec3) l) {
+  l = vec3(0.0);
+  if (!inside_at(pos)) return 0;
   vec2 c = line_coords(F, pos);
   real fi = floor(c.x);
   real fj = floor(c.y);
@@ -375,8 +379,17 @@ vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain
       }
     }
   }
-  if (wsum <= 0.0 || cmax - cmin > edge) return march_shadow(pos, ray, P);
-  h0 = h0 / wsum;
-  if (fmax - fmin > edge || ray.above) return vec3(march_from(pos, ray, P, h0, true).x, l_cast / wsum, h0);
-  return vec3(l_own / wsum, l_cast / wsum, h0);
+  if (wsum <= 0.0 || cmax - cmin > edge) return 1;
+  l = vec3(l_own / wsum, l_cast / wsum, h0 / wsum);
+  return (fmax - fmin > edge || ray.above) ? 2 : 0;
+}
+
+// Step 5: (L_own, L_cast, h0) of the output pixel at `pos`: lines_interpolate, and the exact march
+// it asks for. (The GPU runs the two halves as two passes, the second only where it is needed.)
+vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge) {
+  vec3 l;
+  int path = lines_interpolate(pos, F, ray, P, gain, edge, l);
+  if (path == 1) return march_shadow(pos, ray, P);
+  if (path == 2) return vec3(march_from(pos, ray, P, l.z, true).x, l.y, l.z);
+  return l;
 }

@@ -1,0 +1,23 @@
+#version 330 core
+// The second pass of one light's `lines` gather (shadow_lines.glsl): the pixels the first pass
+// marked (depth test), or every pixel when the light has no grid. Interface:
+// shadow_lines_exact_program().
+#include "shadow_lines.glsl"
+uniform float u_s0;
+uniform float u_s1;
+uniform float u_s2;
+uniform float u_n2min;
+uniform float u_quantum;
+uniform float u_step;
+uniform int u_max_steps;
+uniform int u_disp_mode;
+uniform int u_back_mirror;
+uniform float u_back_k;
+
+void main() {
+  vec2 px = gl_FragCoord.xy;
+  ShadowParams P = ShadowParams(u_s0, u_s1, u_s2, u_film, u_n2min, u_quantum, u_step, u_max_steps, u_disp_mode,
+                                u_back_mirror, u_back_k, u_box);
+  LightRay ray = pixel_ray();
+  write_shadow(u_frame_kind < 0 ? march_shadow(px, ray, P) : lines_shadow(px, light_frame(), ray, P, u_gain, kLinesEdge));
+}
