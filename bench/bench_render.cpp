@@ -200,12 +200,13 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
   return rows;
 }
 
-// Where the time of the full stack goes at n^2: the passes and the steps inside them, cold and
-// per light move (medians), printed.
+// Where the time goes at n^2: the passes and the steps inside them, for the full stack cold and
+// per light move, and for diffuse only cold (medians), printed.
 void print_profile(render::Renderer& r, int n, int repeats) {
-  Bench b = torus_scene(n);
-  enable_all(b.scene.layers[0]);
-  for (int move = 0; move <= 1; ++move) {
+  for (int run = 0; run < 3; ++run) {
+    const bool full = run < 2, move = run == 1;  // full stack cold, full stack light move, diffuse only cold
+    Bench b = torus_scene(n);
+    if (full) enable_all(b.scene.layers[0]);
     std::map<std::string, std::vector<double>> t;
     std::vector<std::string> order;
     auto add = [&](const std::string& name, double ms) {
@@ -232,7 +233,8 @@ void print_profile(render::Renderer& r, int n, int repeats) {
       add("readback", st.readback_ms);
       add("total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
-    std::printf("%s at %d^2 (medians of %d):\n", move ? "light move" : "cold", n, repeats);
+    std::printf("%s, %s at %d^2 (medians of %d):\n", full ? "full stack" : "diffuse only", move ? "light move" : "cold", n,
+                repeats);
     for (const std::string& name : order) std::printf("  %-26s %9.1f ms\n", name.c_str(), bench::median(t[name]));
   }
 }

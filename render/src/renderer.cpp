@@ -149,6 +149,14 @@ struct Renderer::Impl {
   }
   void reused(const std::string& name) { timing(name).cached += 1; }
 
+  // The mip level at which `t` is sampled for a w x h output; its mip chain is built the first
+  // time that level is above 0 (images are uploaded without one). Call outside other timed passes.
+  float lod_with_mips(Texture& t, int w, int h) {
+    const float lod = lod_for(t.width(), t.height(), w, h);
+    if (lod > 0 && !t.mipmapped()) timed("mipmaps", [&] { t.ensure_mipmaps(); });
+    return lod;
+  }
+
   // A step inside a pass, timed on its own (finished before and after) when profiling.
   bool profile = false;
   template <typename F>
@@ -198,6 +206,8 @@ struct Renderer::Impl {
     const std::string key = key_of({double(w), double(h), o.quality, o.n2_min, double(o.flip_x), double(o.flip_y),
                                     double(int(o.blue)), double(disp)});
     if (key == g.key_decode) return reused("decode");
+    const float lod = lod_with_mips(g.shape, w, h);
+    if (g.displacement) lod_with_mips(g.displacement, w, h);
     timed("decode", [&] {
       g.fb_geometry.bind();
       decode.set("u_size", float(w), float(h));
@@ -207,7 +217,7 @@ struct Renderer::Impl {
       decode.set("u_blue", o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2);
       decode.set("u_has_alpha", g.has_alpha ? 1 : 0);
       decode.set("u_disp_mode", disp);
-      decode.set("u_lod", lod_for(g.shape.width(), g.shape.height(), w, h));
+      decode.set("u_lod", lod);
       decode.texture("t_shape", g.shape.id());
       decode.texture("t_displacement", g.displacement ? g.displacement.id() : dummy.id());
       decode.draw();
@@ -540,6 +550,7 @@ struct Renderer::Impl {
   void run_composite(std::size_t i, int w, int h, const std::vector<Light>& lights, const Texture& behind,
                      const Framebuffer& target) {
     const Layer& layer = scene.layers[i];
+    const float controls_lod = lod_with_mips(layers[i].controls, w, h);
     const LayerGpu& g = layers[i];
     const bool opaque = layer_is_opaque(layer, g.controls_opaque);
     const bool reflect = layer.reflection.enabled && !opaque;
@@ -568,7 +579,7 @@ struct Renderer::Impl {
       composite.set("u_per_axis", g.per_axis);
       composite.set("u_images", g.images);
       composite.set("u_alpha_global", float(layer.alpha));
-      composite.set("u_lod", lod_for(g.controls.width(), g.controls.height(), w, h));
+      composite.set("u_lod", controls_lod);
       composite.set("u_reflect", reflect ? 1 : 0);
       composite.set("u_refract", refract ? 1 : 0);
       composite.set("u_refl_offset", float(rf.offset));
@@ -627,17 +638,17 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     const Layer& layer = scene.layers[i];
     const LayerAssets& la = assets.layers[i];
     LayerGpu g;
-    g.shape = Texture::from_image(la.shape_encoded, true);
+    g.shape = Texture::from_image(la.shape_encoded, false);  // mip chains: when first needed (lod_with_mips)
     g.has_alpha = la.shape_encoded.channels >= 4;
     if (la.shape.displacement_mode != DisplacementMode::None && !la.shape.displacement.empty()) {
       Image raw = la.shape.displacement;  // back to the file's [0, 1] encoding
       for (float& z : raw.pixels) z = 0.5f * (z + 1.0f);
-      g.displacement = Texture::from_image(raw, true);
+      g.displacement = Texture::from_image(raw, false);
     }
     if (!la.gloss.empty()) g.gloss = Texture::from_image(la.gloss, false);
     std::vector<Image> controls;
     for (const Image& c : la.controls) controls.push_back(prepare_colour(c, scene.blend));
-    g.controls = Texture::array_from_images(controls);
+    g.controls = Texture::array_from_images(controls, false);
     g.images = int(controls.size());
     g.axes = layer.controls.axes;
     g.per_axis = layer.controls.per_axis();
@@ -647,7 +658,7 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     if (g.per_axis < 2) fail(scene.source_path, "layers[" + std::to_string(i) + "].controls: not K^axes images");
     m.layers.push_back(std::move(g));
   }
-  m.background = Texture::from_image(prepare_colour(assets.background, scene.blend), true);
+  m.background = Texture::from_image(prepare_colour(assets.background, scene.blend), false);
   const auto t_env = Clock::now();
   m.environment = Texture::from_image(prepare_colour(assets.environment, scene.blend), m.plan.environment_mips);
   if (m.plan.environment_mips) {
@@ -714,10 +725,11 @@ Image Renderer::render(const RenderOptions& options) {
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
 
+  const float background_lod = m.lod_with_mips(m.background, w, h);
   m.timed("background", [&] {
     m.fb_ping.bind();
     m.blit.set("u_size", float(w), float(h));
-    m.blit.set("u_lod", lod_for(m.background.width(), m.background.height(), w, h));
+    m.blit.set("u_lod", background_lod);
     m.blit.texture("t_source", m.background.id());
     m.blit.draw();
   });

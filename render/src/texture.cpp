@@ -36,8 +36,19 @@ Texture& Texture::operator=(Texture&& o) noexcept {
     id_ = std::exchange(o.id_, 0u);
     width_ = o.width_;
     height_ = o.height_;
+    target_ = o.target_;
+    mipmapped_ = o.mipmapped_;
   }
   return *this;
+}
+
+void Texture::ensure_mipmaps() {
+  if (!id_ || mipmapped_) return;
+  glBindTexture(target_, id_);
+  glGenerateMipmap(target_);
+  glTexParameteri(target_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  mipmapped_ = true;
+  check_gl("building mipmaps");
 }
 
 Texture Texture::from_image(const Image& image, bool mipmaps) {
@@ -45,21 +56,19 @@ Texture Texture::from_image(const Image& image, bool mipmaps) {
   Texture t;
   t.width_ = image.width;
   t.height_ = image.height;
-  const std::vector<float> rgba = to_rgba(image);
+  std::vector<float> rgba;  // 4-channel images go up as they are, without a copy
+  if (image.channels != 4) rgba = to_rgba(image);
   glGenTextures(1, &t.id_);
   glBindTexture(GL_TEXTURE_2D, t.id_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width, image.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width, image.height, 0, GL_RGBA, GL_FLOAT,
+               image.channels == 4 ? image.pixels.data() : rgba.data());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  if (mipmaps) {
-    glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  } else {
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  }
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   check_gl("uploading an image");
+  if (mipmaps) t.ensure_mipmaps();
   return t;
 }
 
@@ -81,7 +90,7 @@ Texture Texture::target(int width, int height, GLenum internal_format) {
   return t;
 }
 
-Texture Texture::array_from_images(const std::vector<Image>& images) {
+Texture Texture::array_from_images(const std::vector<Image>& images, bool mipmaps) {
   if (images.empty()) fail("OpenGL", "empty texture array");
   const int w = images[0].width, h = images[0].height;
   check_size(w, h);
@@ -90,19 +99,22 @@ Texture Texture::array_from_images(const std::vector<Image>& images) {
   Texture t;
   t.width_ = w;
   t.height_ = h;
+  t.target_ = GL_TEXTURE_2D_ARRAY;
   glGenTextures(1, &t.id_);
   glBindTexture(GL_TEXTURE_2D_ARRAY, t.id_);
   glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, w, h, GLsizei(images.size()), 0, GL_RGBA, GL_FLOAT, nullptr);
   for (std::size_t i = 0; i < images.size(); ++i) {
-    const std::vector<float> rgba = to_rgba(images[i]);
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(i), w, h, 1, GL_RGBA, GL_FLOAT, rgba.data());
+    std::vector<float> rgba;
+    if (images[i].channels != 4) rgba = to_rgba(images[i]);
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(i), w, h, 1, GL_RGBA, GL_FLOAT,
+                    images[i].channels == 4 ? images[i].pixels.data() : rgba.data());
   }
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   check_gl("uploading control images");
+  if (mipmaps) t.ensure_mipmaps();
   return t;
 }
 

@@ -18,13 +18,19 @@ class Texture {
   Texture& operator=(const Texture&) = delete;
 
   /// An RGBA32F 2D texture of `image` (1-4 channels; missing ones 0, alpha 1). Bilinear
-  /// filtering, clamp to edge; with `mipmaps`, trilinear minification.
+  /// filtering, clamp to edge; with `mipmaps`, trilinear minification (see ensure_mipmaps).
   static Texture from_image(const Image& image, bool mipmaps);
   /// An empty float render target (GL_RGBA32F, or GL_R32F etc., or a depth format such as
   /// GL_DEPTH_COMPONENT32F), nearest filtering.
   static Texture target(int width, int height, GLenum internal_format);
-  /// An RGBA32F 2D array, one layer per image (all of one size), mipmapped, trilinear.
-  static Texture array_from_images(const std::vector<Image>& images);
+  /// An RGBA32F 2D array, one layer per image (all of one size); bilinear, or with `mipmaps`
+  /// trilinear.
+  static Texture array_from_images(const std::vector<Image>& images, bool mipmaps);
+
+  /// Builds the mip chain (once) and switches minification to trilinear. Images are uploaded
+  /// without one and get it when first sampled below their own resolution.
+  void ensure_mipmaps();
+  bool mipmapped() const { return mipmapped_; }
 
   GLuint id() const { return id_; }
   int width() const { return width_; }
@@ -34,6 +40,8 @@ class Texture {
  private:
   GLuint id_ = 0;
   int width_ = 0, height_ = 0;
+  GLenum target_ = GL_TEXTURE_2D;
+  bool mipmapped_ = false;
 };
 
 /// A framebuffer with up to 4 colour attachments, and optionally a depth texture.
