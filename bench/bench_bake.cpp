@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench_support.h"
+#include "mock3d/core/memory.h"
 #include "mock3d/core/mesh.h"
 #include "mock3d/core/mesh_bake.h"
 #include "mock3d/data/meshes.h"
@@ -66,6 +67,7 @@ Row time_gpu(render::MeshBaker& baker, const Mesh& mesh, int size, int K, int re
 }  // namespace mock3d
 
 int main(int argc, char** argv) {
+  mock3d::keep_freed_memory();  // as the mock3d command does: timings without fresh-page faults
   using namespace mock3d;
   std::string out = "docs";
   for (int i = 1; i < argc; ++i)

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_support.h"
+#include "mock3d/core/memory.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/text_file.h"
 #include "mock3d/modeling/diagnostics.h"
@@ -238,6 +239,7 @@ bool plot(const std::vector<Row>& rows, const std::vector<int>& sizes, const std
 }  // namespace
 
 int main(int argc, char** argv) {
+  mock3d::keep_freed_memory();  // as the mock3d command does: timings without fresh-page faults
   std::string out = "docs";
   std::vector<int> sizes = {256, 1024, 2048};
   for (int i = 1; i < argc; ++i) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_support.h"
+#include "mock3d/core/memory.h"
 #include "mock3d/core/image.h"
 #include "mock3d/core/image_io.h"
 #include "mock3d/core/scene_file.h"
@@ -242,6 +243,7 @@ void print_profile(render::Renderer& r, int n, int repeats) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mock3d::keep_freed_memory();  // as the mock3d command does: timings without fresh-page faults
   std::string out_dir = "docs";
   bool quick = false;
   int cost_only = 0;  // --cost N: only the cost table at N^2, printed

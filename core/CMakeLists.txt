@@ -2,6 +2,7 @@
 # Depends on no other mock3d module. OpenImageIO and nlohmann-json stay PRIVATE.
 add_library(mock3d_core
   src/error.cpp
+  src/memory.cpp
   src/image.cpp
   src/colour.cpp
   src/image_io.cpp

@@ -4,8 +4,10 @@
 
 #include "commands.h"
 #include "mock3d/core/error.h"
+#include "mock3d/core/memory.h"
 
 int main(int argc, char** argv) {
+  mock3d::keep_freed_memory();  // renders re-allocate images and targets of the same sizes
   CLI::App app{"mock3d: author shape maps and relight them with qualitative global illumination"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mock3d 0.1.0");

@@ -1,0 +1,22 @@
+#include "mock3d/core/memory.h"
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace mock3d {
+
+bool keep_freed_memory() {
+#if defined(__GLIBC__)
+  // Serve large blocks from the heap rather than from their own mappings (which free() unmaps),
+  // and never trim the heap's top back to the kernel.
+  constexpr int kLarge = 1 << 30;
+  const bool mmap_ok = mallopt(M_MMAP_THRESHOLD, kLarge) == 1;
+  const bool trim_ok = mallopt(M_TRIM_THRESHOLD, kLarge) == 1;
+  return mmap_ok && trim_ok;
+#else
+  return false;
+#endif
+}
+
+}  // namespace mock3d
