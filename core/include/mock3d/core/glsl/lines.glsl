@@ -279,35 +279,33 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
   bool own = margin_prev > 0.0;
   int last = min(t.x + P.max_steps, F.n.x - 1);
   int k = t.x;   // the last sample taken into account
-  int lvl = 0;   // the level of the last successful skip
-  for (int it = 0; it < 2 * P.max_steps + 64; ++it) {
+  int want = 1;  // the block level to try next while outside: one up after a skip, one down after a miss
+  // One fetch per iteration (a block, or a sample): the loop stays simple for SIMD lanes.
+  for (int it = 0; it < 2 * P.max_steps + 16 * levels + 64; ++it) {
     int next = k + 1;
     if (next > last) break;
-    if (levels > 0 && !own && margin_prev <= 0.0) {
-      // The largest block starting at `next` (aligned, within reach) that the ray passes outside.
-      int l = min(lvl + 1, levels);
-      while (l > 0 && (next - ((next >> l) << l)) != 0) l = l - 1;
-      bool skipped = false;
-      while (l > 0) {
-        if (next + (1 << l) - 1 <= last && block_outside(line_block_at(l, next >> l, t.y), q)) {
-          skipped = true;
-          break;
+    if (levels > 0 && !own && margin_prev <= 0.0 && want > 0) {
+      // The block at `next` of level min(want, levels, next's alignment), within reach.
+      int low = next & (-next);  // next's lowest set bit
+      int l = min(min(want, levels), next == 0 ? levels : int(round(log2(real(low)))));
+      while (l > 0 && next + (1 << l) - 1 > last) l = l - 1;
+      if (l > 0) {
+        if (block_outside(line_block_at(l, next >> l, t.y), q)) {
+          k = next + (1 << l) - 1;
+          want = l + 1;
+          vec4 bk = line_bounds_at(ivec2(k, t.y));
+          if (bk.w < -0.5) break;
+          real s_k = P.step * real(k - t.x);
+          if (s_k > dist) break;
+          real ray_k = h0 + s_k * rise;
+          margin_prev = min(bk.w > 0.5 ? min(bk.x - ray_k, ray_k - bk.y) : -1.0, 0.0);  // skipped: outside
+          continue;
         }
-        l = l - 1;
+        want = l - 1;
+        if (want > 0) continue;  // a smaller block at the same place
       }
-      if (skipped) {
-        k = next + (1 << l) - 1;
-        lvl = l;
-        vec4 bk = line_bounds_at(ivec2(k, t.y));
-        if (bk.w < -0.5) break;
-        real s_k = P.step * real(k - t.x);
-        if (s_k > dist) break;
-        real ray_k = h0 + s_k * rise;
-        margin_prev = min(bk.w > 0.5 ? min(bk.x - ray_k, ray_k - bk.y) : -1.0, 0.0);  // skipped: outside
-        continue;
-      }
-      lvl = 0;
     }
+    want = 1;
     real s = P.step * real(next - t.x);
     if (s > dist) break;
     vec4 b = line_bounds_at(ivec2(next, t.y));
