@@ -342,11 +342,11 @@ struct Renderer::Impl {
     lines_sample.texture("g_aux", g.g_aux.id());
     lines_sample.draw();
     });
-    // 2. segmented prefix sum along the lines, Hillis-Steele: log2(samples) passes
+    // 2. segmented prefix sum along the lines, radix-4 Hillis-Steele: log4(samples) passes
     GLuint src = grid.info.id();
     int dst = 0;
     stage("shadow: scan", [&] {
-    for (int off = 1; off < G.samples; off *= 2) {
+    for (int off = 1; off < G.samples; off *= 4) {
       viewport(grid.fb_scan[dst]);
       lines_scan.set("u_offset", off);
       lines_scan.texture("t_in0", src);

@@ -2,7 +2,7 @@
 // mock3d/core/glsl/lines.glsl), on the CPU in double:
 //   - line_coords inverts line_position, and every pixel of the domain box lands inside the grid;
 //   - neighbouring lines are at most a pixel apart inside the box, and run toward the light;
-//   - the segmented scan (Hillis-Steele, as the GPU runs it) equals sequential per-segment sums;
+//   - the segmented scan (radix-4 Hillis-Steele, as the GPU runs it) equals sequential per-segment sums;
 //   - the march that skips blocks with the min/max pyramid gives exactly what visiting every
 //     sample gives, on random shells.
 #include <algorithm>
@@ -127,9 +127,14 @@ TEST(LightLines, SegmentedScanEqualsSequentialSums) {
   std::vector<vec2> x(n);
   for (int i = 0; i < n; ++i) x[std::size_t(i)] = vec2(value(rng), (i == 0 || rng() % 17 == 0) ? 1.0 : 0.0);
   std::vector<vec2> scan = x;
-  for (int off = 1; off < n; off *= 2) {  // as lines_scan.frag runs it
+  for (int off = 1; off < n; off *= 4) {  // as lines_scan.frag runs it: radix 4
     std::vector<vec2> next = scan;
-    for (int i = off; i < n; ++i) next[std::size_t(i)] = scan_combine(scan[std::size_t(i - off)], scan[std::size_t(i)]);
+    for (int i = 0; i < n; ++i) {
+      vec2 sum(0.0, 0.0);
+      for (int m = 3; m >= 1; --m)
+        if (i >= m * off) sum = scan_combine(sum, scan[std::size_t(i - m * off)]);
+      next[std::size_t(i)] = scan_combine(sum, scan[std::size_t(i)]);
+    }
     scan = next;
   }
   double running = 0;
