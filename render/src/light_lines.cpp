@@ -33,9 +33,47 @@ glsl::LineFrame frame_of(const LineGrid& G) {
   return {G.kind, glsl::vec4(G.a[0], G.a[1], G.a[2], G.a[3]), glsl::vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
           glsl::vec4(G.box[0], G.box[1], G.box[2], G.box[3]), glsl::ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
 }
-}  // namespace
-LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, int width, int height, double step,
-                         int max_size) {
+
+// The first sample of line j (continuous) inside the box; 1e300 when the line misses it.
+double entry_sample(const LineGrid& g, const glsl::LineFrame& F, double j) {
+  if (g.kind == 0) {  // p(i) = o + i hs e + j hl e_perp against the box's two slabs
+    const double ox = g.a[0] - j * g.b[1] * g.a[3], oy = g.a[1] + j * g.b[1] * g.a[2];
+    const double dx = g.b[0] * g.a[2], dy = g.b[0] * g.a[3];
+    double lo = -1e300, hi = 1e300;
+    auto slab = [&](double o, double d, double b0, double b1) {
+      if (std::fabs(d) < 1e-15) {
+        if (o < b0 || o > b1) lo = 1e300, hi = -1e300;
+        return;
+      }
+      double a = (b0 - o) / d, b = (b1 - o) / d;
+      if (a > b) std::swap(a, b);
+      lo = std::max(lo, a), hi = std::min(hi, b);
+    };
+    slab(ox, dx, g.box[0], g.box[2]);
+    slab(oy, dy, g.box[1], g.box[3]);
+    return lo <= hi ? lo : 1e300;
+  }
+  const glsl::vec2 x = glsl::chain_point(F, (j - g.b[3]) * g.b[1]);  // where a fan's line leaves the box
+  return (g.b[2] - std::hypot(x.x - g.a[0], x.y - g.a[1])) / g.b[0];
+}
+
+// LineGrid::rects: chunks of 8 lines, each from 3 samples before the earliest entry into the box
+// of any line within 3 lines of the chunk (sampled every quarter line) to the grid's end.
+void add_rects(LineGrid& g) {
+  const glsl::LineFrame F = frame_of(g);
+  constexpr int kChunk = 8;
+  for (int j0 = 0; j0 < g.lines; j0 += kChunk) {
+    const int j1 = std::min(j0 + kChunk, g.lines);
+    double e = 1e300;
+    for (double j = j0 - 3.0; j <= j1 + 3.0; j += 0.25) e = std::min(e, entry_sample(g, F, j));
+    if (e >= 1e299) continue;  // no line near the chunk meets the box
+    const int i0 = int(std::clamp(std::floor(e) - 3.0, 0.0, double(g.samples)));
+    if (i0 < g.samples) g.rects.push_back({i0, j0, g.samples, j1});
+  }
+}
+
+LineGrid grid_frame(const Light& light, const std::array<double, 4>& box, int width, int height, double step,
+                    int max_size) {
   LineGrid g;
   const double S = std::max(width, height);
   const double hs = step * S;  // pixels between samples
@@ -100,6 +138,15 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, i
     g.b = {hs, spacing, r0, 2.0};
     g.lines = int(lines);
   }
+  return g;
+}
+
+}  // namespace
+
+LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, int width, int height, double step,
+                         int max_size) {
+  LineGrid g = grid_frame(light, box, width, height, step, max_size);
+  if (g.kind >= 0) add_rects(g);
   return g;
 }
 

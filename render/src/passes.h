@@ -53,40 +53,48 @@ inline ProgramInterface shadow_lines_exact_program() {
           {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines", GL_SAMPLER_2D}}, 2};
 }
 
-// The light-line grid stages of the `lines` shadow method (lines_*.frag, lines.glsl steps 1-4).
+// The light-line grid stages of the `lines` shadow method (lines_*.frag, lines.glsl steps 1-4),
+// drawn as texel rectangles (rects.vert), whose uniforms rect_uniforms() adds.
+inline std::vector<UniformDecl> rect_uniforms(std::vector<UniformDecl> u) {
+  u.push_back({"u_texel_scale", GL_FLOAT_VEC2});
+  u.push_back({"u_viewport", GL_FLOAT_VEC2});
+  return u;
+}
+
 inline ProgramInterface lines_sample_program() {
-  return {"lines_sample", "fullscreen.vert", "lines_sample.frag",
-          {{"u_kind", GL_INT}, {"u_frame_a", GL_FLOAT_VEC4}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_s0", GL_FLOAT},
+  return {"lines_sample", "rects.vert", "lines_sample.frag",
+          rect_uniforms({{"u_kind", GL_INT}, {"u_frame_a", GL_FLOAT_VEC4}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_s0", GL_FLOAT},
            {"u_s1", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT},
-           {"u_disp_mode", GL_INT}, {"u_box", GL_FLOAT_VEC4}, {"u_frame_chain", GL_FLOAT_VEC4, 4}},
+           {"u_disp_mode", GL_INT}, {"u_box", GL_FLOAT_VEC4}, {"u_frame_chain", GL_FLOAT_VEC4, 4}}),
           {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
           2};
 }
 
 inline ProgramInterface lines_scan_program() {
-  return {"lines_scan", "fullscreen.vert", "lines_scan.frag", {{"u_offset", GL_INT}}, {{"t_in0", GL_SAMPLER_2D}}, 1};
+  return {"lines_scan", "rects.vert", "lines_scan.frag",
+          rect_uniforms({{"u_offset", GL_INT}}), {{"t_in0", GL_SAMPLER_2D}}, 1};
 }
 
 inline ProgramInterface lines_shell_program() {
-  return {"lines_shell", "fullscreen.vert", "lines_shell.frag",
-          {{"u_s2", GL_FLOAT}, {"u_film", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_back_mirror", GL_INT},
-           {"u_back_k", GL_FLOAT}},
+  return {"lines_shell", "rects.vert", "lines_shell.frag",
+          rect_uniforms({{"u_s2", GL_FLOAT}, {"u_film", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_back_mirror", GL_INT},
+           {"u_back_k", GL_FLOAT}}),
           {{"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}},
           1};
 }
 
 inline ProgramInterface lines_pyramid_program() {
-  return {"lines_pyramid", "fullscreen.vert", "lines_pyramid.frag",
-          {{"u_level", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2},
-           {"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}},
+  return {"lines_pyramid", "rects.vert", "lines_pyramid.frag",
+          rect_uniforms({{"u_level", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2},
+           {"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}}),
           {{"g_aux", GL_SAMPLER_2D}, {"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}},
           1};
 }
 
 inline ProgramInterface lines_march_program() {
-  return {"lines_march", "fullscreen.vert", "lines_march.frag",
-          {{"u_levels", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2},
-           {"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}},
+  return {"lines_march", "rects.vert", "lines_march.frag",
+          rect_uniforms({{"u_levels", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2},
+           {"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}}),
           {{"g_aux", GL_SAMPLER_2D}, {"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}},
           1};
 }

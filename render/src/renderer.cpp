@@ -128,7 +128,44 @@ struct Renderer::Impl {
   Framebuffer fb_ping, fb_pong;
   RenderStats stats;
 
-  explicit Impl(GLContext& c) : context(c) {}
+  // The current light's grid rectangles for rects.vert: two triangles each, corners in texels.
+  GLuint rect_vao = 0, rect_vbo = 0;
+  int rect_vertices = 0;
+
+  explicit Impl(GLContext& c) : context(c) {
+    glGenVertexArrays(1, &rect_vao);
+    glGenBuffers(1, &rect_vbo);
+    glBindVertexArray(rect_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, rect_vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, GLsizei(2 * sizeof(float)), nullptr);
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+  }
+  ~Impl() {
+    glDeleteBuffers(1, &rect_vbo);
+    glDeleteVertexArrays(1, &rect_vao);
+  }
+
+  void upload_rects(const LineGrid& G) {
+    std::vector<float> v;
+    v.reserve(G.rects.size() * 12);
+    for (const auto& r : G.rects) {
+      const float x0 = float(r[0]), y0 = float(r[1]), x1 = float(r[2]), y1 = float(r[3]);
+      v.insert(v.end(), {x0, y0, x1, y0, x1, y1, x0, y0, x1, y1, x0, y1});
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, rect_vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STREAM_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    rect_vertices = int(v.size() / 2);
+  }
+
+  // Draws the grid rectangles with `p` into a viewport of vw x vh texels, x scaled by x_scale.
+  void draw_rects(Program& p, float x_scale, int vw, int vh) {
+    p.set("u_texel_scale", x_scale, 1.0f);
+    p.set("u_viewport", float(vw), float(vh));
+    p.draw_triangles(rect_vao, rect_vertices);
+  }
 
   PassTiming& timing(const std::string& name) {
     for (PassTiming& p : stats.passes)
@@ -327,6 +364,8 @@ struct Renderer::Impl {
       fb.bind();
       glViewport(0, 0, G.samples, G.lines);
     };
+    upload_rects(G);  // every stage draws only the texels the lines use
+    auto draw = [&](Program& p) { draw_rects(p, 1.0f, G.samples, G.lines); };
     // 1. samples
     stage("shadow: grid samples", [&] {
     viewport(grid.fb_sample);
@@ -340,7 +379,7 @@ struct Renderer::Impl {
     lines_sample.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
     lines_sample.texture("g_geo", g.g_geo.id());
     lines_sample.texture("g_aux", g.g_aux.id());
-    lines_sample.draw();
+    draw(lines_sample);
     });
     // 2. segmented prefix sum along the lines, radix-4 Hillis-Steele: log4(samples) passes
     GLuint src = grid.info.id();
@@ -350,7 +389,7 @@ struct Renderer::Impl {
       viewport(grid.fb_scan[dst]);
       lines_scan.set("u_offset", off);
       lines_scan.texture("t_in0", src);
-      lines_scan.draw();
+      draw(lines_scan);
       src = grid.scan[dst].id();
       dst = 1 - dst;
     }
@@ -366,7 +405,7 @@ struct Renderer::Impl {
     lines_shell.texture("t_in0", src);
     lines_shell.texture("t_in1", grid.info.id());
     lines_shell.texture("t_in2", grid.surf.id());
-    lines_shell.draw();
+    draw(lines_shell);
     });
     // 4. block pyramid (odd levels in pyramid[1], even in pyramid[0]); the level being written is
     // never bound for sampling
@@ -380,7 +419,7 @@ struct Renderer::Impl {
       lines_pyramid.texture("t_in0", grid.shell.id());
       lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
       lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
-      lines_pyramid.draw();
+      draw_rects(lines_pyramid, 1.0f / float(1 << l), (G.samples + (1 << l) - 1) >> l, G.lines);
     }
     });
     // 5. the march
@@ -393,7 +432,7 @@ struct Renderer::Impl {
     lines_march.texture("t_in0", grid.shell.id());
     lines_march.texture("t_in1", grid.pyramid[1].id());
     lines_march.texture("t_in2", grid.pyramid[0].id());
-    lines_march.draw();
+    draw(lines_march);
     });
   }
 

@@ -2,6 +2,8 @@
 // mock3d/core/glsl/lines.glsl), on the CPU in double:
 //   - line_coords inverts line_position, and every pixel of the domain box lands inside the grid;
 //   - neighbouring lines are at most a pixel apart inside the box, and run toward the light;
+//   - the texel rectangles the stages draw hold everything the gather reads, and every row's
+//     first drawn sample is outside the box;
 //   - the segmented scan (radix-4 Hillis-Steele, as the GPU runs it) equals sequential per-segment sums;
 //   - the march that skips blocks with the min/max pyramid gives exactly what visiting every
 //     sample gives, on random shells.
@@ -116,6 +118,46 @@ TEST(LightLines, NeighbouringLinesAreAtMostAPixelApartAndRunTowardTheLight) {
         EXPECT_NEAR(length(a - foot) - length(b - foot), G.b[0], 1e-6);
       }
       EXPECT_NEAR(dot(line_dir_scene(F, j), normalize(step_scene)), 1.0, 1e-9);
+    }
+  }
+}
+
+// The stages draw only LineGrid::rects. Everything read must lie inside them: the gather's
+// footprint (the 4 x 4 samples around every pixel of the box), and each row's first drawn sample
+// must be outside the box (a segment head, so the scan never sums what lies left of it).
+TEST(LightLines, DrawnRectanglesHoldEverythingReadAndStartOutsideTheBox) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(kBox[0], kBox[2]), v(kBox[1], kBox[3]);
+  for (const Light& l : lights()) {
+    const render::LineGrid G = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
+    const LineFrame F = frame_of(G);
+    ASSERT_FALSE(G.rects.empty());
+    std::vector<int> first(std::size_t(G.lines), G.samples);  // each row's first drawn sample
+    long long drawn = 0;
+    for (const auto& r : G.rects) {
+      for (int j = r[1]; j < r[3]; ++j) first[std::size_t(j)] = std::min(first[std::size_t(j)], r[0]);
+      drawn += (long long)(r[2] - r[0]) * (r[3] - r[1]);
+    }
+    EXPECT_LE(drawn, G.texels());
+    const bool oblique = l.type == LightType::Point || (l.direction.x != 0 && l.direction.y != 0);
+    if (oblique) EXPECT_LT(drawn, G.texels()) << "kind " << G.kind << ": the rectangles save nothing";
+    for (int j = 0; j < G.lines; ++j) {
+      if (first[std::size_t(j)] >= G.samples) continue;
+      const vec2 p = line_position(F, first[std::size_t(j)], j);
+      EXPECT_FALSE(p.x >= kBox[0] && p.x <= kBox[2] && p.y >= kBox[1] && p.y <= kBox[3])
+          << "kind " << G.kind << " line " << j << " starts inside the box";
+    }
+    for (int n = 0; n < 4000; ++n) {
+      const vec2 c = line_coords(F, vec2(u(rng), v(rng)));
+      const int fi = int(std::floor(c.x)), fj = int(std::floor(c.y));
+      for (int dj = -1; dj <= 2; ++dj)
+        for (int di = -1; di <= 2; ++di) {
+          int ii = fi + di, jj = fj + dj;
+          if (G.kind == 2) jj = ((jj % G.lines) + G.lines) % G.lines;
+          if (ii < 0 || jj < 0 || ii >= G.samples || jj >= G.lines) continue;
+          ASSERT_GE(ii, first[std::size_t(jj)]) << "kind " << G.kind << ": sample " << ii << " of line " << jj
+                                                << " is read by the gather but not drawn";
+        }
     }
   }
 }

@@ -3,6 +3,7 @@
 // for one light and one layer, which lines and samples cover the layer's domain. Built on the CPU
 // for the GPU renderer and the CPU reference alike, so both march the same grid.
 #include <array>
+#include <vector>
 
 #include "mock3d/core/scene.h"
 
@@ -16,6 +17,11 @@ struct LineGrid {
   std::array<double, 4> b{};     ///< (pixels between samples, pixels between lines, r0, j of the chain's start)
   std::array<double, 4> box{};   ///< the domain box in pixels (u0, v0, u1, v1)
   std::array<double, 16> chain{};  ///< fans: glsl fan_chain(), column-major (4 columns of 4)
+  /// Texel rectangles (i0, j0, i1, j1), [i0, i1) x [j0, j1), that the grid stages draw: every
+  /// sample a line has from 3 before it enters the domain box on, with a margin of 3 lines, so
+  /// everything the march and the gather read. Each row's first drawn sample lies outside the box
+  /// (a segment head for the scan); what lies left of it is never needed.
+  std::vector<std::array<int, 4>> rects;
   int samples = 0;               ///< texels per line (grid width)
   int lines = 0;                 ///< lines (grid height)
   long long texels() const { return (long long)samples * lines; }
