@@ -12,7 +12,7 @@
 // composite_program().
 uniform sampler2DArray t_controls;
 uniform sampler2D t_shade;
-uniform sampler2D g_aux;          // (coverage, Z, n_x, n_y)
+uniform sampler2D g_aux;          // (coverage, n_z, n_x, n_y)
 uniform sampler2D g_geo;          // (G_x, G_y, T or -1 outside, Z)
 uniform sampler2D t_behind;       // premultiplied; mipmapped when u_translucency > 0
 uniform sampler2D t_env;          // premultiplied; mipmapped when the layer is glossy

@@ -6,7 +6,7 @@
 // combined, one per shading axis, then remapped. Output t_shade = (c_0, c_1, c_2, c_3).
 // Interface: shade_program().
 const int kMaxLights = 4;
-uniform sampler2D g_normal;
+uniform sampler2D g_aux;  // (coverage, n_z, n_x, n_y)
 uniform sampler2D t_ao;          // A in .r (a dummy when u_use_ao == 0)
 uniform sampler2D t_shadow;      // c_S per light (a dummy when u_use_shadow == 0)
 uniform vec2 u_size;
@@ -27,7 +27,8 @@ layout(location = 0) out vec4 t_shade;
 void main() {
   ivec2 ipx = ivec2(gl_FragCoord.xy);
   vec2 px = gl_FragCoord.xy;
-  vec3 n = texelFetch(g_normal, ipx, 0).xyz;
+  vec4 aux = texelFetch(g_aux, ipx, 0);
+  vec3 n = vec3(aux.z, aux.w, aux.y);
   vec3 p = vec3(pixel_to_scene(px, u_size), 0.0);
   bool product = u_combine == 0;
   float ca = (u_use_ao != 0) ? ao_term(texelFetch(t_ao, ipx, 0).r, u_ao_gain, product) : 1.0;

@@ -12,7 +12,7 @@ inline ProgramInterface decode_program() {
           {{"u_size", GL_FLOAT_VEC2}, {"u_flip", GL_FLOAT_VEC2}, {"u_quality", GL_FLOAT}, {"u_n2min", GL_FLOAT},
            {"u_blue", GL_INT}, {"u_has_alpha", GL_INT}, {"u_disp_mode", GL_INT}, {"u_lod", GL_FLOAT}},
           {{"t_shape", GL_SAMPLER_2D}, {"t_displacement", GL_SAMPLER_2D}},
-          3};
+          2};
 }
 
 inline ProgramInterface ao_program() {
@@ -105,7 +105,7 @@ inline ProgramInterface shade_program() {
            {"u_light_vec", GL_FLOAT_VEC3, kMaxLights}, {"u_light_falloff", GL_FLOAT, kMaxLights}, {"u_axes", GL_INT},
            {"u_remap", GL_FLOAT_VEC3}, {"u_use_ao", GL_INT}, {"u_use_shadow", GL_INT}, {"u_use_diffuse", GL_INT},
            {"u_ao_gain", GL_FLOAT}, {"u_combine", GL_INT}, {"u_weights", GL_FLOAT_VEC3}},
-          {{"g_normal", GL_SAMPLER_2D}, {"t_ao", GL_SAMPLER_2D}, {"t_shadow", GL_SAMPLER_2D}},
+          {{"g_aux", GL_SAMPLER_2D}, {"t_ao", GL_SAMPLER_2D}, {"t_shadow", GL_SAMPLER_2D}},
           1};
 }
 

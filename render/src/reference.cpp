@@ -228,11 +228,11 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
           const vec3 n = glsl::decode_normal(vec2(r, g), flip, o.quality, o.n2_min);
           const vec2 gr = glsl::gradient_from_normal(n);
           set4(P.normal, u, v, vec4(n, t));
-          set4(P.aux, u, v, vec4(cov, z, n.x, n.y));
+          set4(P.aux, u, v, vec4(cov, n.z, n.x, n.y));
           set4(P.geo, u, v, vec4(gr, t, z));
         } else {
           set4(P.normal, u, v, vec4(0, 0, 1, 0));
-          set4(P.aux, u, v, vec4(0, disp == 2 ? -1.0 : z, 0, 0));
+          set4(P.aux, u, v, vec4(0, 1, 0, 0));
           set4(P.geo, u, v, vec4(0, 0, -1, disp == 2 ? -1.0 : z));
         }
       }

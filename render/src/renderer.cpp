@@ -69,7 +69,7 @@ struct LayerGpu {
   bool controls_opaque = false;  ///< every control image has alpha 1 (the layer's alpha decides the rest)
   double box[4] = {0, 0, 1, 1};  ///< the domain's bounding box as fractions of the map (u0, v0, u1, v1)
   // Cached passes at the current output size, with the key they were computed for.
-  Texture g_normal, g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;
+  Texture g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;  // g_aux (coverage, n_z, n_x, n_y), g_geo (decode.frag)
   Framebuffer fb_geometry, fb_ao, fb_shadow, fb_shade;
   std::string key_decode, key_ao, key_shadow, key_shade;
 };
@@ -220,11 +220,10 @@ struct Renderer::Impl {
     fb_pong = Framebuffer::with({&pong});
     shadow_depth = Texture();
     for (LayerGpu& g : layers) {
-      g.g_normal = Texture::target(w, h, GL_RGBA32F);
       g.g_aux = Texture::target(w, h, GL_RGBA32F);
       g.g_geo = Texture::target(w, h, GL_RGBA32F);
       g.t_shade = Texture::target(w, h, GL_RGBA32F);
-      g.fb_geometry = Framebuffer::with({&g.g_normal, &g.g_aux, &g.g_geo});
+      g.fb_geometry = Framebuffer::with({&g.g_aux, &g.g_geo});
       g.fb_shade = Framebuffer::with({&g.t_shade});
       g.t_ao = Texture();
       g.t_shadow = Texture();
@@ -578,7 +577,7 @@ struct Renderer::Impl {
       shade.set("u_combine", int(layer.combine.mode));
       shade.set("u_weights", float(layer.combine.weight_diffuse), float(layer.combine.weight_ao),
                 float(layer.combine.weight_shadow));
-      shade.texture("g_normal", g.g_normal.id());
+      shade.texture("g_aux", g.g_aux.id());
       shade.texture("t_ao", use_ao ? g.t_ao.id() : dummy.id());
       shade.texture("t_shadow", use_shadow ? g.t_shadow.id() : dummy.id());
       shade.draw();
@@ -796,7 +795,16 @@ Image Renderer::render(const RenderOptions& options) {
   Image out;
   switch (options.view) {
     case View::Shading: out = read_texture(last.t_shade, 4, Encoding::Data); break;
-    case View::Normal: out = read_texture(last.g_normal, 4, Encoding::Data); break;
+    case View::Normal: {  // (n, T) from g_aux (coverage, n_z, n_x, n_y) and g_geo (G, T or -1, Z)
+      const Image aux = read_texture(last.g_aux, 4, Encoding::Data), geo = read_texture(last.g_geo, 4, Encoding::Data);
+      out = Image(aux.width, aux.height, 4, 0.0f, Encoding::Data);
+      for (std::size_t p = 0; p < out.pixel_count(); ++p) {
+        const float* a = &aux.pixels[p * 4];
+        float* o = &out.pixels[p * 4];
+        o[0] = a[2], o[1] = a[3], o[2] = a[1], o[3] = std::max(geo.pixels[p * 4 + 2], 0.0f);
+      }
+      break;
+    }
     case View::Coverage: out = read_texture(last.g_aux, 1, Encoding::Data); break;
     case View::AmbientOcclusion: out = read_texture(need(last.t_ao, "ambient occlusion"), 1, Encoding::Data); break;
     case View::Shadow: out = read_texture(need(last.t_shadow, "shadow"), 4, Encoding::Data); break;

@@ -15,7 +15,7 @@ namespace mock3d::render {
 /// The intermediate results of one layer, as the GPU keeps them (same channels as its views).
 struct ReferencePasses {
   Image normal;   ///< (n, T)
-  Image aux;      ///< (coverage, Z, n_x, n_y)
+  Image aux;      ///< (coverage, n_z, n_x, n_y)
   Image geo;      ///< (G_x, G_y, T or -1 outside, Z)
   Image ao;       ///< A (1 channel), empty without AO
   Image shadow;   ///< c_S per light (4 channels), empty without shadows

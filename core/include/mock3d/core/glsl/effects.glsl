@@ -5,7 +5,7 @@
 // W x H grid (texel (u, v), row 0 on top, clamped to the grid by the accessor):
 //   vec4 texel_geo(ivec2 t)  = (G_x, G_y, T, Z)     slope G = -(n_x, n_y)/n_z, thickness (-1 outside
 //                                                   the domain), displacement
-//   vec4 texel_aux(ivec2 t)  = (coverage, Z, n_x, n_y)
+//   vec4 texel_aux(ivec2 t)  = (coverage, n_z, n_x, n_y)
 //   ivec2 grid_size()
 // Positions are continuous pixel coordinates (texel centres at integer + 0.5); directions and
 // lengths are in scene space (y up), converted with S = max(W, H) pixels per scene unit.
