@@ -17,8 +17,10 @@ uniform int u_max_steps;
 uniform sampler2D t_in0;
 uniform sampler2D t_in1;
 uniform sampler2D t_in2;
+uniform sampler2D t_in3;  // (front, status) of each sample
 layout(location = 0) out vec4 o0;
-vec4 line_bounds_at(ivec2 t) { return texelFetch(t_in0, t, 0); }
+vec4 line_bounds_at(ivec2 t) { return vec4(texelFetch(t_in0, t, 0).xy, texelFetch(t_in3, t, 0).xy); }
+vec2 line_shell_at(ivec2 t) { return texelFetch(t_in0, t, 0).xy; }
 vec4 line_result_at(ivec2 t) { return vec4(0.0); }
 vec2 line_block_at(int level, int block, int line) {
   ivec2 x = ivec2(u_level_offset[level] + block, line);

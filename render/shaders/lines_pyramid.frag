@@ -5,7 +5,7 @@
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
 // The block pyramid of the lines shadow method: level u_level's (min A, max B) per block of 2^level
-// samples (lines.glsl line_interval), from the shell t_in0 (level 1) or the level below, odd
+// samples (lines.glsl line_interval), from the packed shell t_in0 (level 1) or the level below, odd
 // levels in t_in1's texture, even in t_in2's. Interface: lines_pyramid_program().
 uniform int u_level;
 uniform int u_level_offset[16];
@@ -18,7 +18,9 @@ uniform sampler2D t_in0;
 uniform sampler2D t_in1;
 uniform sampler2D t_in2;
 layout(location = 0) out vec4 o0;
-vec4 line_bounds_at(ivec2 t) { return texelFetch(t_in0, t, 0); }
+vec4 shell_unpack(vec2 sh);  // lines.glsl
+vec4 line_bounds_at(ivec2 t) { return shell_unpack(texelFetch(t_in0, t, 0).xy); }
+vec2 line_shell_at(ivec2 t) { return texelFetch(t_in0, t, 0).xy; }
 vec4 line_result_at(ivec2 t) { return vec4(0.0); }
 vec2 line_block_at(int level, int block, int line) {
   ivec2 x = ivec2(u_level_offset[level] + block, line);

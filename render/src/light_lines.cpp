@@ -13,6 +13,7 @@ ivec2 grid_size() { return ivec2(1, 1); }  // the texture accessors the kernels 
 vec4 texel_geo(ivec2) { return vec4(0.0); }
 vec4 texel_aux(ivec2) { return vec4(0.0); }
 vec4 line_bounds_at(ivec2) { return vec4(0.0); }
+vec2 line_shell_at(ivec2) { return vec2(0.0); }
 vec4 line_result_at(ivec2) { return vec4(0.0); }
 vec2 line_block_at(int, int, int) { return vec2(0.0); }
 #define INOUT(T) T&

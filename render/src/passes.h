@@ -80,7 +80,7 @@ inline ProgramInterface lines_shell_program() {
           rect_uniforms({{"u_s2", GL_FLOAT}, {"u_film", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_back_mirror", GL_INT},
            {"u_back_k", GL_FLOAT}}),
           {{"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}},
-          1};
+          2};
 }
 
 inline ProgramInterface lines_pyramid_program() {
@@ -95,7 +95,7 @@ inline ProgramInterface lines_march_program() {
   return {"lines_march", "rects.vert", "lines_march.frag",
           rect_uniforms({{"u_levels", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2},
            {"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}}),
-          {{"g_aux", GL_SAMPLER_2D}, {"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}},
+          {{"g_aux", GL_SAMPLER_2D}, {"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}, {"t_in3", GL_SAMPLER_2D}},
           1};
 }
 

@@ -44,6 +44,8 @@ vec4 texel_aux(ivec2 t) { return texel_of_image(*g_grid.aux, t); }
 #pragma GCC diagnostic ignored "-Wunused-function"
 #include "mock3d/core/glsl/effects.glsl"
 vec4 line_bounds_at(ivec2 t) { return g_lines->bounds[std::size_t(t.y) * std::size_t(g_lines->w) + std::size_t(t.x)]; }
+vec2 shell_pack(vec4 bounds);
+vec2 line_shell_at(ivec2 t) { return shell_pack(line_bounds_at(t)); }
 vec4 line_result_at(ivec2 t) { return g_lines->result[std::size_t(t.y) * std::size_t(g_lines->w) + std::size_t(t.x)]; }
 vec2 line_block_at(int, int, int) { return vec2(0.0); }  // the reference marches every sample
 #include "mock3d/core/glsl/lines.glsl"

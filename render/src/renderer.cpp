@@ -114,11 +114,11 @@ struct Renderer::Impl {
   bool has_scene = false;
 
   // The light-line grids of the `lines` shadow method, shared by all layers (grow-only): sample
-  // info and surface, the scan's two buffers, the shell, the pyramid's odd and even levels, and
+  // info and surface, the scan's two buffers, the shell (packed) and the samples' fronts, the pyramid's odd and even levels, and
   // one march result per light for the gather.
   struct LineTargets {
     int w = 0, h = 0;
-    Texture info, surf, scan[2], shell, pyramid[2], result[kMaxLights];
+    Texture info, surf, scan[2], shell, front, pyramid[2], result[kMaxLights];
     Framebuffer fb_sample, fb_scan[2], fb_shell, fb_pyramid[2], fb_result[kMaxLights];
   } grid;
 
@@ -329,8 +329,9 @@ struct Renderer::Impl {
       t.pyramid[k] = Texture::target(t.w, t.h, GL_RG32F);
       t.fb_pyramid[k] = Framebuffer::with({&t.pyramid[k]});
     }
-    t.shell = Texture::target(t.w, t.h, GL_RGBA32F);
-    t.fb_shell = Framebuffer::with({&t.shell});
+    t.shell = Texture::target(t.w, t.h, GL_RG32F);  // lines.glsl shell_pack: what the march reads a step
+    t.front = Texture::target(t.w, t.h, GL_RG32F);  // (front, status)
+    t.fb_shell = Framebuffer::with({&t.shell, &t.front});
     for (int k = 0; k < kMaxLights; ++k) {  // results of the lights in use, reallocated on demand
       t.result[k] = Texture();
       t.fb_result[k] = Framebuffer();
@@ -431,6 +432,7 @@ struct Renderer::Impl {
     lines_march.texture("t_in0", grid.shell.id());
     lines_march.texture("t_in1", grid.pyramid[1].id());
     lines_march.texture("t_in2", grid.pyramid[0].id());
+    lines_march.texture("t_in3", grid.front.id());
     draw(lines_march);
     });
   }

@@ -32,6 +32,8 @@ ivec2 grid_size() { return ivec2(256, 256); }
 vec4 texel_geo(ivec2) { return vec4(0.0, 0.0, 1.0, 0.0); }
 vec4 texel_aux(ivec2) { return vec4(1.0, 0.0, 0.0, 0.0); }
 vec4 line_bounds_at(ivec2 t) { return g_arrays->bounds[std::size_t(t.y * g_arrays->w + t.x)]; }
+vec2 shell_pack(vec4 bounds);
+vec2 line_shell_at(ivec2 t) { return shell_pack(line_bounds_at(t)); }
 vec4 line_result_at(ivec2) { return vec4(0.0); }
 vec2 line_block_at(int level, int block, int line) {
   const int blocks = (g_arrays->w + (1 << level) - 1) >> level;

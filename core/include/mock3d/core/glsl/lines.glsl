@@ -19,6 +19,7 @@
 //
 // Requires effects.glsl. The includer defines, for steps 4 and 5,
 //   vec4 line_bounds_at(ivec2 t)  = (hi, lo, front, status) of grid texel t (step 3's output)
+//   vec2 line_shell_at(ivec2 t)   = shell_pack of it: what the march reads at every step
 //   vec4 line_result_at(ivec2 t)  = (L_own, L_cast, h0, valid) of grid texel t (step 4's output)
 // where t is inside the grid (callers check).
 
@@ -209,6 +210,15 @@ vec2 scan_combine(vec2 left, vec2 right) {
 
 // Step 3: from the summed increments (x) and step 1's (status, absolute height) and surface,
 // the shell at the sample: (hi = front + film, lo = back, front, status).
+// The shell as the march reads it, one two-channel texel a step: (hi, lo) in the domain,
+// (-1e30, 1e30) outside it (no ray is inside), (-3e30, 1e30) where rays stop (off the image or the
+// domain's box, past the light).
+vec2 shell_pack(vec4 bounds) { return bounds.w < -0.5 ? vec2(-3.0e30, 1.0e30) : vec2(bounds.x, bounds.y); }
+bool shell_stops(vec2 sh) { return sh.x < -2.0e30; }
+bool shell_in_domain(vec2 sh) { return sh.x > -1.0e29; }
+// (hi, lo, 0, status) back from shell_pack (the front is not kept).
+vec4 shell_unpack(vec2 sh) { return vec4(sh.x, sh.y, 0.0, shell_stops(sh) ? -1.0 : (shell_in_domain(sh) ? 1.0 : 0.0)); }
+
 vec4 line_shell(real summed, vec4 sample_info, vec4 surf, ShadowParams P) {
   if (sample_info.z < 0.5) return vec4(-1.0e30, 1.0e30, 0.0, sample_info.z);
   real front = summed + sample_info.w;
@@ -293,12 +303,12 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
         if (block_outside(line_block_at(l, next >> l, t.y), q)) {
           k = next + (1 << l) - 1;
           want = l + 1;
-          vec4 bk = line_bounds_at(ivec2(k, t.y));
-          if (bk.w < -0.5) break;
+          vec2 bk = line_shell_at(ivec2(k, t.y));
+          if (shell_stops(bk)) break;
           real s_k = P.step * real(k - t.x);
           if (s_k > dist) break;
           real ray_k = h0 + s_k * rise;
-          margin_prev = min(bk.w > 0.5 ? min(bk.x - ray_k, ray_k - bk.y) : -1.0, 0.0);  // skipped: outside
+          margin_prev = min(shell_in_domain(bk) ? min(bk.x - ray_k, ray_k - bk.y) : -1.0, 0.0);  // skipped: outside
           continue;
         }
         want = l - 1;
@@ -308,10 +318,10 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
     want = 1;
     real s = P.step * real(next - t.x);
     if (s > dist) break;
-    vec4 b = line_bounds_at(ivec2(next, t.y));
-    if (b.w < -0.5) break;  // off the image or the domain's box: nothing further occludes
+    vec2 b = line_shell_at(ivec2(next, t.y));
+    if (shell_stops(b)) break;  // off the image or the domain's box: nothing further occludes
     real ray_h = h0 + s * rise;
-    real margin = b.w > 0.5 ? min(b.x - ray_h, ray_h - b.y) : -1.0;
+    real margin = shell_in_domain(b) ? min(b.x - ray_h, ray_h - b.y) : -1.0;
     add_step(margin_prev, margin, seg, own, l_own, l_cast);
     margin_prev = margin;
     k = next;
