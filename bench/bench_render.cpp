@@ -177,6 +177,10 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
                             {"full stack, `rays` shadows", true, true, true, rays}};
   for (int n : sizes) {
     double base = 0;
+    {  // a throwaway cold render first, so that the first row pays no one-time costs
+      Bench b = torus_scene(n);
+      median_render_ms(r, b, 1, true, false);
+    }
     for (const Config& c : configs) {
       Bench b = torus_scene(n);
       Layer& l = b.scene.layers[0];
@@ -201,42 +205,52 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
   return rows;
 }
 
-// Where the time goes at n^2: the passes and the steps inside them, for the full stack cold and
-// per light move, and for diffuse only cold (medians), printed.
-void print_profile(render::Renderer& r, int n, int repeats) {
-  for (int run = 0; run < 3; ++run) {
-    const bool full = run < 2, move = run == 1;  // full stack cold, full stack light move, diffuse only cold
-    Bench b = torus_scene(n);
-    if (full) enable_all(b.scene.layers[0]);
-    std::map<std::string, std::vector<double>> t;
-    std::vector<std::string> order;
-    auto add = [&](const std::string& name, double ms) {
-      if (!t.count(name)) order.push_back(name);
-      t[name].push_back(ms);
-    };
-    r.set_scene(b.scene, b.assets);
-    r.render();
-    for (int i = 0; i < repeats; ++i) {
-      std::vector<Light> lights = b.scene.lights;
-      lights[0].position.x += 0.01 * (i + 1);
-      const auto t0 = std::chrono::steady_clock::now();
-      if (!move) r.set_scene(b.scene, b.assets);
-      const double upload = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      render::RenderOptions o;
-      o.lights = lights;
-      o.profile = true;
-      r.render(o);
-      const render::RenderStats& st = r.stats();
-      if (!move) add("upload", upload);
-      add("render targets", st.targets_ms);
-      for (const auto& p : st.passes) add("pass " + p.name, p.gpu_ms);
-      for (const auto& p : st.stages) add("  " + p.name, p.gpu_ms);
-      add("readback", st.readback_ms);
-      add("total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+// Where the time goes at n^2 (medians of `repeats`): the passes and the steps inside them, in order
+// of first use, for one run kind: 0 full stack cold, 1 full stack light move, 2 diffuse only cold.
+std::vector<std::pair<std::string, double>> time_profile(render::Renderer& r, int n, int repeats, int kind) {
+  const bool full = kind < 2, move = kind == 1;
+  Bench b = torus_scene(n);
+  if (full) enable_all(b.scene.layers[0]);
+  std::map<std::string, std::vector<double>> t;
+  std::vector<std::string> order;
+  auto add = [&](const std::string& name, double ms) {
+    if (!t.count(name)) order.push_back(name);
+    t[name].push_back(ms);
+  };
+  r.set_scene(b.scene, b.assets);
+  r.render();
+  for (int i = 0; i < repeats; ++i) {
+    std::vector<Light> lights = b.scene.lights;
+    lights[0].position.x += 0.01 * (i + 1);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!move) r.set_scene(b.scene, b.assets);
+    const double upload = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    render::RenderOptions o;
+    o.lights = lights;
+    o.profile = true;
+    r.render(o);
+    const render::RenderStats& st = r.stats();
+    if (!move) add("upload", upload);
+    if (!move) add("render targets", st.targets_ms);
+    for (const auto& p : st.passes) {
+      if (p.runs == 0) continue;
+      add("pass " + p.name, p.gpu_ms);
+      for (const auto& q : st.stages)  // the steps of this pass ("shadow: scan" belongs to "shadow")
+        if (q.name.rfind(p.name + ":", 0) == 0) add("  " + q.name, q.gpu_ms);
     }
-    std::printf("%s, %s at %d^2 (medians of %d):\n", full ? "full stack" : "diffuse only", move ? "light move" : "cold", n,
-                repeats);
-    for (const std::string& name : order) std::printf("  %-26s %9.1f ms\n", name.c_str(), bench::median(t[name]));
+    add("readback", st.readback_ms);
+    add("total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::vector<std::pair<std::string, double>> out;
+  for (const std::string& name : order) out.push_back({name, bench::median(t[name])});
+  return out;
+}
+
+void print_profile(render::Renderer& r, int n, int repeats) {
+  const char* names[] = {"full stack, cold", "full stack, light move", "diffuse only, cold"};
+  for (int kind = 0; kind < 3; ++kind) {
+    std::printf("%s at %d^2 (medians of %d):\n", names[kind], n, repeats);
+    for (const auto& [name, ms] : time_profile(r, n, repeats, kind)) std::printf("  %-26s %9.1f ms\n", name.c_str(), ms);
   }
 }
 
@@ -436,6 +450,48 @@ int main(int argc, char** argv) {
         "default `lines` method unless the row says `rays`. Ratios to the diffuse-only render are at the same size.\n\n";
   rows = cost_rows(r, sizes, repeats, cost_tmp_dir());
   md += bench::markdown_table(cost_header(), rows);
+  md += "\n";
+  for (int n : sizes) {  // the two ratios the cache and the planner are for, spelled out
+    auto value = [&](const char* effects, int column) {
+      for (const auto& row : rows)
+        if (row[0] == fmt("%d^2", n) && row[1] == effects) return std::atof(row[std::size_t(column)].c_str());
+      return 0.0;
+    };
+    const double full_cold = value("full stack", 3), full_move = value("full stack", 4), full_files = value("full stack", 2);
+    const double diffuse_cold = value("diffuse only", 3), diffuse_move = value("diffuse only", 4);
+    md += fmt("- %d^2: a light move on the full stack costs %.2f of a cold render (%.2f of one from files); a diffuse-only "
+              "scene costs %.2f of the full stack cold, %.2f per light move.\n",
+              n, full_move / full_cold, full_move / full_files, diffuse_cold / full_cold, diffuse_move / full_move);
+  }
+
+  // 6. Where the time goes: passes and the steps inside them (RenderOptions::profile).
+  md += "\n### Where the time goes\n\nFull stack (AO, shadows, optics) on the torus; each step finished before the next "
+        "(`--profile N` prints this at one size). Indented rows are steps of the pass above them.\n\n";
+  {
+    std::vector<std::string> header = {"step"};
+    std::vector<std::vector<std::pair<std::string, double>>> columns;
+    for (int n : sizes)
+      for (int kind = 0; kind < 2; ++kind) {
+        header.push_back(fmt("%d^2 %s ms", n, kind == 0 ? "cold" : "light move"));
+        columns.push_back(time_profile(r, n, repeats, kind));
+      }
+    std::vector<std::string> names;
+    for (const auto& c : columns)
+      for (const auto& [name, ms] : c)
+        if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    std::vector<std::vector<std::string>> prof;
+    for (const std::string& name : names) {
+      std::vector<std::string> row = {name[0] == ' ' ? "&nbsp;&nbsp;" + name.substr(2) : name};
+      for (const auto& c : columns) {
+        std::string cell = "-";
+        for (const auto& [k, ms] : c)
+          if (k == name) cell = fmt("%.1f", ms);
+        row.push_back(cell);
+      }
+      prof.push_back(row);
+    }
+    md += bench::markdown_table(header, prof);
+  }
 
   // Plot: error against time, log-log, one point per setting.
   const std::string dat = out_dir + "/render-accuracy-time.dat";  // removed after plotting
