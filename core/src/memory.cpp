@@ -8,11 +8,10 @@ namespace mock3d {
 
 bool keep_freed_memory() {
 #if defined(__GLIBC__)
-  // Serve large blocks from the heap rather than from their own mappings (which free() unmaps),
-  // and never trim the heap's top back to the kernel.
-  constexpr int kLarge = 1 << 30;
-  const bool mmap_ok = mallopt(M_MMAP_THRESHOLD, kLarge) == 1;
-  const bool trim_ok = mallopt(M_TRIM_THRESHOLD, kLarge) == 1;
+  // Serve blocks up to 1 GB from the heap rather than from their own mappings (which free()
+  // unmaps), and never trim the heap's top back to the kernel (-1 turns trimming off).
+  const bool mmap_ok = mallopt(M_MMAP_THRESHOLD, 1 << 30) == 1;
+  const bool trim_ok = mallopt(M_TRIM_THRESHOLD, -1) == 1;
   return mmap_ok && trim_ok;
 #else
   return false;

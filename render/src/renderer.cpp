@@ -124,6 +124,9 @@ struct Renderer::Impl {
 
   int out_w = 0, out_h = 0;
   Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers
+  /// The last scene's textures and targets, until the next render has taken what it can use
+  /// (a scene of the same size reuses their memory instead of faulting in new pages).
+  TexturePool pool;
   Texture ping, pong;
   Framebuffer fb_ping, fb_pong;
   RenderStats stats;
@@ -212,22 +215,28 @@ struct Renderer::Impl {
     stats.stages.push_back({name, 1, ms_since(t0), 0});
   }
 
+  // Every texture of the layers and the output targets back to the pool.
+  void pool_targets() {
+    pool.give(std::move(ping));
+    pool.give(std::move(pong));
+    pool.give(std::move(shadow_depth));
+    for (LayerGpu& g : layers)
+      for (Texture* t : {&g.g_aux, &g.g_geo, &g.t_shade, &g.t_ao, &g.t_shadow, &g.t_detail}) pool.give(std::move(*t));
+  }
+
   void ensure_targets(int w, int h) {
     if (w == out_w && h == out_h) return;
-    ping = Texture::target(w, h, GL_RGBA32F);
-    pong = Texture::target(w, h, GL_RGBA32F);
+    pool_targets();
+    ping = pool.target(w, h, GL_RGBA32F);
+    pong = pool.target(w, h, GL_RGBA32F);
     fb_ping = Framebuffer::with({&ping});
     fb_pong = Framebuffer::with({&pong});
-    shadow_depth = Texture();
     for (LayerGpu& g : layers) {
-      g.g_aux = Texture::target(w, h, GL_RGBA32F);
-      g.g_geo = Texture::target(w, h, GL_RGBA32F);
-      g.t_shade = Texture::target(w, h, GL_RGBA32F);
+      g.g_aux = pool.target(w, h, GL_RGBA32F);
+      g.g_geo = pool.target(w, h, GL_RGBA32F);
+      g.t_shade = pool.target(w, h, GL_RGBA32F);
       g.fb_geometry = Framebuffer::with({&g.g_aux, &g.g_geo});
       g.fb_shade = Framebuffer::with({&g.t_shade});
-      g.t_ao = Texture();
-      g.t_shadow = Texture();
-      g.t_detail = Texture();
       g.key_decode = g.key_ao = g.key_shadow = g.key_shade = "";
     }
     out_w = w;
@@ -268,7 +277,7 @@ struct Renderer::Impl {
     const std::string key = g.key_decode + key_of({double(a.radius), a.spacing, double(a.gaussian)});
     if (key == g.key_ao) return reused("ambient_occlusion");
     if (!g.t_ao) {
-      g.t_ao = Texture::target(w, h, GL_RGBA32F);
+      g.t_ao = pool.target(w, h, GL_RGBA32F);
       g.fb_ao = Framebuffer::with({&g.t_ao});
     }
     timed("ambient_occlusion", [&] {
@@ -368,72 +377,72 @@ struct Renderer::Impl {
     auto draw = [&](Program& p) { draw_rects(p, 1.0f, G.samples, G.lines); };
     // 1. samples
     stage("shadow: grid samples", [&] {
-    viewport(grid.fb_sample);
-    frame(lines_sample, true);
-    lines_sample.set("u_s0", float(s.normal_scale));
-    lines_sample.set("u_s1", float(s.displacement_scale));
-    lines_sample.set("u_n2min", n2min);
-    lines_sample.set("u_quantum", float(s.quantum));
-    lines_sample.set("u_disp_mode", disp);
-    lines_sample.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
-    lines_sample.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
-    lines_sample.texture("g_geo", g.g_geo.id());
-    lines_sample.texture("g_aux", g.g_aux.id());
-    draw(lines_sample);
+      viewport(grid.fb_sample);
+      frame(lines_sample, true);
+      lines_sample.set("u_s0", float(s.normal_scale));
+      lines_sample.set("u_s1", float(s.displacement_scale));
+      lines_sample.set("u_n2min", n2min);
+      lines_sample.set("u_quantum", float(s.quantum));
+      lines_sample.set("u_disp_mode", disp);
+      lines_sample.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
+      lines_sample.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
+      lines_sample.texture("g_geo", g.g_geo.id());
+      lines_sample.texture("g_aux", g.g_aux.id());
+      draw(lines_sample);
     });
     // 2. segmented prefix sum along the lines, radix-4 Hillis-Steele: log4(samples) passes
     GLuint src = grid.info.id();
     int dst = 0;
     stage("shadow: scan", [&] {
-    for (int off = 1; off < G.samples; off *= 4) {
-      viewport(grid.fb_scan[dst]);
-      lines_scan.set("u_offset", off);
-      lines_scan.texture("t_in0", src);
-      draw(lines_scan);
-      src = grid.scan[dst].id();
-      dst = 1 - dst;
-    }
+      for (int off = 1; off < G.samples; off *= 4) {
+        viewport(grid.fb_scan[dst]);
+        lines_scan.set("u_offset", off);
+        lines_scan.texture("t_in0", src);
+        draw(lines_scan);
+        src = grid.scan[dst].id();
+        dst = 1 - dst;
+      }
     });
     // 3. the shell
     stage("shadow: shell", [&] {
-    viewport(grid.fb_shell);
-    lines_shell.set("u_s2", float(s.thickness_scale));
-    lines_shell.set("u_film", float(s.film));
-    lines_shell.set("u_n2min", n2min);
-    lines_shell.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
-    lines_shell.set("u_back_k", float(s.back_mirror));
-    lines_shell.texture("t_in0", src);
-    lines_shell.texture("t_in1", grid.info.id());
-    lines_shell.texture("t_in2", grid.surf.id());
-    draw(lines_shell);
+      viewport(grid.fb_shell);
+      lines_shell.set("u_s2", float(s.thickness_scale));
+      lines_shell.set("u_film", float(s.film));
+      lines_shell.set("u_n2min", n2min);
+      lines_shell.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
+      lines_shell.set("u_back_k", float(s.back_mirror));
+      lines_shell.texture("t_in0", src);
+      lines_shell.texture("t_in1", grid.info.id());
+      lines_shell.texture("t_in2", grid.surf.id());
+      draw(lines_shell);
     });
     // 4. block pyramid (odd levels in pyramid[1], even in pyramid[0]); the level being written is
     // never bound for sampling
     stage("shadow: pyramid", [&] {
-    frame(lines_pyramid, false);
-    for (int l = 1; l <= levels; ++l) {
-      grid.fb_pyramid[l & 1].bind();
-      glViewport(offsets[std::size_t(l)], 0, (G.samples + (1 << l) - 1) >> l, G.lines);
-      lines_pyramid.set("u_level", l);
-      lines_pyramid.texture("g_aux", g.g_aux.id());
-      lines_pyramid.texture("t_in0", grid.shell.id());
-      lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
-      lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
-      draw_rects(lines_pyramid, 1.0f / float(1 << l), (G.samples + (1 << l) - 1) >> l, G.lines);
-    }
+      frame(lines_pyramid, false);
+      for (int l = 1; l <= levels; ++l) {
+        grid.fb_pyramid[l & 1].bind();
+        glViewport(offsets[std::size_t(l)], 0, (G.samples + (1 << l) - 1) >> l, G.lines);
+        lines_pyramid.set("u_level", l);
+        lines_pyramid.texture("g_aux", g.g_aux.id());
+        lines_pyramid.texture("t_in0", grid.shell.id());
+        lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
+        lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
+        draw_rects(lines_pyramid, 1.0f / float(1 << l), (G.samples + (1 << l) - 1) >> l, G.lines);
+      }
     });
     // 5. the march
     stage("shadow: grid march", [&] {
-    viewport(grid.fb_result[k]);
-    frame(lines_march, false);
-    lines_march.set("u_levels", levels);
-    lines_march.set("u_max_steps", s.max_steps);
-    lines_march.texture("g_aux", g.g_aux.id());
-    lines_march.texture("t_in0", grid.shell.id());
-    lines_march.texture("t_in1", grid.pyramid[1].id());
-    lines_march.texture("t_in2", grid.pyramid[0].id());
-    lines_march.texture("t_in3", grid.front.id());
-    draw(lines_march);
+      viewport(grid.fb_result[k]);
+      frame(lines_march, false);
+      lines_march.set("u_levels", levels);
+      lines_march.set("u_max_steps", s.max_steps);
+      lines_march.texture("g_aux", g.g_aux.id());
+      lines_march.texture("t_in0", grid.shell.id());
+      lines_march.texture("t_in1", grid.pyramid[1].id());
+      lines_march.texture("t_in2", grid.pyramid[0].id());
+      lines_march.texture("t_in3", grid.front.id());
+      draw(lines_march);
     });
   }
 
@@ -449,9 +458,9 @@ struct Renderer::Impl {
     const std::string key = g.key_decode + key_of(v);
     if (key == g.key_shadow) return reused("shadow");
     if (!g.t_shadow) {
-      if (!shadow_depth) shadow_depth = Texture::target(w, h, GL_DEPTH_COMPONENT32F);
-      g.t_shadow = Texture::target(w, h, GL_RGBA32F);
-      g.t_detail = Texture::target(w, h, GL_RGBA32F);
+      if (!shadow_depth) shadow_depth = pool.target(w, h, GL_DEPTH_COMPONENT32F);
+      g.t_shadow = pool.target(w, h, GL_RGBA32F);
+      g.t_detail = pool.target(w, h, GL_RGBA32F);
       g.fb_shadow = Framebuffer::with({&g.t_shadow, &g.t_detail}, &shadow_depth);
     }
     // One pixel of margin for bilinear footprints and resampling.
@@ -510,10 +519,10 @@ struct Renderer::Impl {
       for (std::size_t k = 0; k < lights.size(); ++k) {
         const LineGrid& G = grids[k];
         const Light& light = lights[k];
-        const glm::dvec3 v = light.type == LightType::Point ? light.position : light.direction;
+        const glm::dvec3 to_light = light.type == LightType::Point ? light.position : light.direction;
         auto frame = [&](Program& p) {
           p.set("u_light_type", light.type == LightType::Point ? 0 : 1);
-          p.set("u_light_vec", float(v.x), float(v.y), float(v.z));
+          p.set("u_light_vec", float(to_light.x), float(to_light.y), float(to_light.z));
           p.set("u_frame_kind", G.kind);
           p.set("u_frame_a", float(G.a[0]), float(G.a[1]), float(G.a[2]), float(G.a[3]));
           p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3]));
@@ -671,6 +680,12 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   if (assets.layers.size() != scene.layers.size()) fail(scene.source_path, "scene and its assets disagree on the layer count");
+  m.pool.created = m.pool.reused = 0;
+  m.pool_targets();  // the new scene reuses what it can of the old one's textures
+  for (LayerGpu& g : m.layers)
+    for (Texture* t : {&g.shape, &g.displacement, &g.controls, &g.gloss}) m.pool.give(std::move(*t));
+  m.pool.give(std::move(m.background));
+  m.pool.give(std::move(m.environment));
   m.layers.clear();
   m.out_w = m.out_h = 0;  // targets are made for the new layers at the next render
   m.plan = plan_render(scene, assets);
@@ -678,17 +693,17 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     const Layer& layer = scene.layers[i];
     const LayerAssets& la = assets.layers[i];
     LayerGpu g;
-    g.shape = Texture::from_image(la.shape_encoded, false);  // mip chains: when first needed (lod_with_mips)
+    g.shape = m.pool.image(la.shape_encoded, false);  // mip chains: when first needed (lod_with_mips)
     g.has_alpha = la.shape_encoded.channels >= 4;
     if (la.shape.displacement_mode != DisplacementMode::None && !la.shape.displacement.empty()) {
       Image raw = la.shape.displacement;  // back to the file's [0, 1] encoding
       for (float& z : raw.pixels) z = 0.5f * (z + 1.0f);
-      g.displacement = Texture::from_image(raw, false);
+      g.displacement = m.pool.image(raw, false);
     }
-    if (!la.gloss.empty()) g.gloss = Texture::from_image(la.gloss, false);
+    if (!la.gloss.empty()) g.gloss = m.pool.image(la.gloss, false);
     std::vector<Image> controls;
     for (const Image& c : la.controls) controls.push_back(prepare_colour(c, scene.blend));
-    g.controls = Texture::array_from_images(controls, false);
+    g.controls = m.pool.image_array(controls, false);
     g.images = int(controls.size());
     g.axes = layer.controls.axes;
     g.per_axis = layer.controls.per_axis();
@@ -698,9 +713,9 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     if (g.per_axis < 2) fail(scene.source_path, "layers[" + std::to_string(i) + "].controls: not K^axes images");
     m.layers.push_back(std::move(g));
   }
-  m.background = Texture::from_image(prepare_colour(assets.background, scene.blend), false);
+  m.background = m.pool.image(prepare_colour(assets.background, scene.blend), false);
   const auto t_env = Clock::now();
-  m.environment = Texture::from_image(prepare_colour(assets.environment, scene.blend), m.plan.environment_mips);
+  m.environment = m.pool.image(prepare_colour(assets.environment, scene.blend), m.plan.environment_mips);
   if (m.plan.environment_mips) {
     glFinish();
     m.pending_env_mips_ms = ms_since(t_env);
@@ -823,6 +838,9 @@ Image Renderer::render(const RenderOptions& options) {
     }
   }
   m.stats.readback_ms = ms_since(t_read);
+  m.stats.textures_created = m.pool.created;
+  m.stats.textures_reused = m.pool.reused;
+  m.pool.clear();  // what this scene did not reuse of the last one's
   m.stats.total_ms = ms_since(t_start);
   return out;
 }

@@ -1,5 +1,6 @@
 #include "texture.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "mock3d/core/error.h"
@@ -37,6 +38,8 @@ Texture& Texture::operator=(Texture&& o) noexcept {
     width_ = o.width_;
     height_ = o.height_;
     target_ = o.target_;
+    format_ = o.format_;
+    layers_ = o.layers_;
     mipmapped_ = o.mipmapped_;
   }
   return *this;
@@ -56,6 +59,7 @@ Texture Texture::from_image(const Image& image, bool mipmaps) {
   Texture t;
   t.width_ = image.width;
   t.height_ = image.height;
+  t.format_ = GL_RGBA32F;
   std::vector<float> rgba;  // 4-channel images go up as they are, without a copy
   if (image.channels != 4) rgba = to_rgba(image);
   glGenTextures(1, &t.id_);
@@ -77,6 +81,7 @@ Texture Texture::target(int width, int height, GLenum internal_format) {
   Texture t;
   t.width_ = width;
   t.height_ = height;
+  t.format_ = internal_format;
   glGenTextures(1, &t.id_);
   glBindTexture(GL_TEXTURE_2D, t.id_);
   const bool depth = internal_format == GL_DEPTH_COMPONENT32F || internal_format == GL_DEPTH_COMPONENT24;
@@ -100,6 +105,8 @@ Texture Texture::array_from_images(const std::vector<Image>& images, bool mipmap
   t.width_ = w;
   t.height_ = h;
   t.target_ = GL_TEXTURE_2D_ARRAY;
+  t.format_ = GL_RGBA32F;
+  t.layers_ = int(images.size());
   glGenTextures(1, &t.id_);
   glBindTexture(GL_TEXTURE_2D_ARRAY, t.id_);
   glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, w, h, GLsizei(images.size()), 0, GL_RGBA, GL_FLOAT, nullptr);
@@ -116,6 +123,75 @@ Texture Texture::array_from_images(const std::vector<Image>& images, bool mipmap
   check_gl("uploading control images");
   if (mipmaps) t.ensure_mipmaps();
   return t;
+}
+
+void Texture::upload(const std::vector<const Image*>& images) {
+  if (format_ != GL_RGBA32F || int(images.size()) != std::max(layers_, 1)) fail("OpenGL", "upload: not this texture's kind");
+  glBindTexture(target_, id_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const Image& im = *images[i];
+    if (im.width != width_ || im.height != height_) fail("OpenGL", "upload: the image is not this texture's size");
+    std::vector<float> rgba;
+    if (im.channels != 4) rgba = to_rgba(im);
+    const float* data = im.channels == 4 ? im.pixels.data() : rgba.data();
+    if (target_ == GL_TEXTURE_2D_ARRAY)
+      glTexSubImage3D(target_, 0, 0, 0, GLint(i), width_, height_, 1, GL_RGBA, GL_FLOAT, data);
+    else
+      glTexSubImage2D(target_, 0, 0, 0, width_, height_, GL_RGBA, GL_FLOAT, data);
+  }
+  glTexParameteri(target_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(target_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(target_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(target_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  mipmapped_ = false;
+  check_gl("uploading an image");
+}
+
+Texture TexturePool::take(int width, int height, GLenum internal_format, int layers) {
+  for (std::size_t i = 0; i < kept_.size(); ++i)
+    if (kept_[i].matches(width, height, internal_format, layers)) {
+      Texture t = std::move(kept_[i]);
+      kept_.erase(kept_.begin() + std::ptrdiff_t(i));
+      reused += 1;
+      return t;
+    }
+  created += 1;
+  return Texture();
+}
+
+Texture TexturePool::target(int width, int height, GLenum internal_format) {
+  Texture t = take(width, height, internal_format, 0);
+  if (!t) return Texture::target(width, height, internal_format);
+  glBindTexture(GL_TEXTURE_2D, t.id());  // as Texture::target leaves it
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
+Texture TexturePool::image(const Image& image, bool mipmaps) {
+  Texture t = take(image.width, image.height, GL_RGBA32F, 0);
+  if (!t) return Texture::from_image(image, mipmaps);
+  t.upload({&image});
+  if (mipmaps) t.ensure_mipmaps();
+  return t;
+}
+
+Texture TexturePool::image_array(const std::vector<Image>& images, bool mipmaps) {
+  if (images.empty()) return Texture::array_from_images(images, mipmaps);  // (its error)
+  Texture t = take(images[0].width, images[0].height, GL_RGBA32F, int(images.size()));
+  if (!t) return Texture::array_from_images(images, mipmaps);
+  std::vector<const Image*> list;
+  for (const Image& im : images) list.push_back(&im);
+  t.upload(list);
+  if (mipmaps) t.ensure_mipmaps();
+  return t;
+}
+
+void TexturePool::give(Texture&& texture) {
+  if (texture) kept_.push_back(std::move(texture));
 }
 
 Framebuffer::~Framebuffer() {

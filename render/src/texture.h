@@ -32,6 +32,15 @@ class Texture {
   void ensure_mipmaps();
   bool mipmapped() const { return mipmapped_; }
 
+  /// Replaces the contents of an RGBA32F 2D texture (array: one image per layer) by images of its
+  /// size, in place; the mip chain is dropped (ensure_mipmaps builds it again).
+  void upload(const std::vector<const Image*>& images);
+
+  /// Of this size, internal format and layers (0: a 2D texture)?
+  bool matches(int width, int height, GLenum internal_format, int layers) const {
+    return id_ && width_ == width && height_ == height && format_ == internal_format && layers_ == layers;
+  }
+
   GLuint id() const { return id_; }
   int width() const { return width_; }
   int height() const { return height_; }
@@ -41,7 +50,29 @@ class Texture {
   GLuint id_ = 0;
   int width_ = 0, height_ = 0;
   GLenum target_ = GL_TEXTURE_2D;
+  GLenum format_ = 0;
+  int layers_ = 0;
   bool mipmapped_ = false;
+};
+
+/// Textures kept for reuse. Whoever needs one of a size and format takes a kept one if there is
+/// one, else gets a new one. A texture's memory is paid for when first touched (a page fault per
+/// 4 KiB, slow on virtual machines: ~170 ms for a 64 MB RGBA32F target at 2048^2); a scene of the
+/// same size as the last one reuses the last one's textures instead.
+class TexturePool {
+ public:
+  Texture target(int width, int height, GLenum internal_format);  ///< as Texture::target
+  Texture image(const Image& image, bool mipmaps);                ///< as Texture::from_image
+  Texture image_array(const std::vector<Image>& images, bool mipmaps);  ///< as Texture::array_from_images
+  void give(Texture&& texture);  ///< keeps it (an empty texture is ignored)
+  void clear() { kept_.clear(); }
+  std::size_t size() const { return kept_.size(); }
+  int reused = 0;   ///< textures handed out from the pool (counts for the caller to reset)
+  int created = 0;  ///< textures made new because none kept matched
+
+ private:
+  Texture take(int width, int height, GLenum internal_format, int layers);
+  std::vector<Texture> kept_;
 };
 
 /// A framebuffer with up to 4 colour attachments, and optionally a depth texture.

@@ -92,6 +92,32 @@ TEST(Cache, MovingTheLightReRunsNoAoAndNoDecode) {
   EXPECT_EQ(r.stats().total_runs.at("ambient_occlusion"), 1);
 }
 
+// set_scene keeps the old scene's textures for the next: a scene of the same size allocates
+// nothing, and what it renders is what a fresh renderer renders (no old contents leak through).
+TEST(Cache, ASceneOfTheSameSizeReusesTheLastScenesTextures) {
+  const Fixture a = make(true, true, true, true, 0.7);
+  Fixture b = make(true, true, true, true, 0.7);
+  b.assets = test::assets_for(b.scene, data::rasterise_shape(data::torus(0.25, 0.1), 32, 32, {0.5, 0.5}, 1));
+  b.scene.layers[0].alpha = 0.6;
+  render::Renderer r(test::gl_context());
+  r.set_scene(a.scene, a.assets);
+  r.render();
+  EXPECT_GT(r.stats().textures_created, 0);
+  r.set_scene(b.scene, b.assets);
+  const Image reused = r.render();
+  EXPECT_EQ(r.stats().textures_created, 0);
+  EXPECT_GT(r.stats().textures_reused, 5);
+
+  render::Renderer fresh(test::gl_context());
+  fresh.set_scene(b.scene, b.assets);
+  const Image expected = fresh.render();
+  ASSERT_EQ(reused.pixels.size(), expected.pixels.size());
+  for (std::size_t i = 0; i < expected.pixels.size(); ++i) ASSERT_EQ(reused.pixels[i], expected.pixels[i]) << "value " << i;
+
+  r.render({48, 48, std::nullopt, render::View::Composite});  // a new size needs new targets
+  EXPECT_GT(r.stats().textures_created, 0);
+}
+
 TEST(Cache, ACompositingParameterReRunsOnlyCompositing) {
   Fixture f = make(true, true, true, true, 0.5);
   render::Renderer r(test::gl_context());

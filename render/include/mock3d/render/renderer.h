@@ -48,6 +48,9 @@ struct RenderStats {
   std::map<std::string, int> total_runs;  ///< runs of each pass since set_scene()
   double upload_ms = 0.0;
   double targets_ms = 0.0;  ///< allocating render targets in the last render() (a new size or scene)
+  /// Textures and targets made since set_scene() up to the end of the last render(), and those
+  /// reused instead from the previous scene (a scene of the same size creates none).
+  int textures_created = 0, textures_reused = 0;
   double total_ms = 0.0;
   double readback_ms = 0.0;
 
