@@ -26,6 +26,7 @@ vec2 line_block_at(int level, int block, int line) {
   ivec2 x = ivec2(u_level_offset[level] + block, line);
   return ((level & 1) == 1 ? texelFetch(t_in1, x, 0) : texelFetch(t_in2, x, 0)).xy;
 }
+#include "mock3d/core/glsl/line_grid.glsl"
 #include "mock3d/core/glsl/lines.glsl"
 
 void main() {

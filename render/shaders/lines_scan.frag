@@ -15,6 +15,7 @@ vec4 line_bounds_at(ivec2 t) { return vec4(0.0); }
 vec2 line_shell_at(ivec2 t) { return vec2(0.0); }
 vec4 line_result_at(ivec2 t) { return vec4(0.0); }
 vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
+#include "mock3d/core/glsl/line_grid.glsl"
 #include "mock3d/core/glsl/lines.glsl"
 
 void main() {

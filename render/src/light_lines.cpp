@@ -3,30 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+// line_grid.glsl in double (glsl_math.h): the grid is built by the functions the stages use.
 #include "mock3d/core/glsl_math.h"
 #include <glm/gtc/type_ptr.hpp>
-
-// The grid geometry of lines.glsl, in double: the grid is built from the functions the stages use.
-namespace mock3d::glsl {
-namespace {
-ivec2 grid_size() { return ivec2(1, 1); }  // the texture accessors the kernels declare; unused here
-vec4 texel_geo(ivec2) { return vec4(0.0); }
-vec4 texel_aux(ivec2) { return vec4(0.0); }
-vec4 line_bounds_at(ivec2) { return vec4(0.0); }
-vec2 line_shell_at(ivec2) { return vec2(0.0); }
-vec4 line_result_at(ivec2) { return vec4(0.0); }
-vec2 line_block_at(int, int, int) { return vec2(0.0); }
-#define INOUT(T) T&
-#define OUT(T) T&
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#include "mock3d/core/glsl/effects.glsl"
-#include "mock3d/core/glsl/lines.glsl"
-#pragma GCC diagnostic pop
-#undef INOUT
-#undef OUT
-}  // namespace
-}  // namespace mock3d::glsl
 
 namespace mock3d::render {
 namespace {

@@ -142,7 +142,9 @@ TEST(LightLines, DrawnRectanglesHoldEverythingReadAndStartOutsideTheBox) {
     }
     EXPECT_LE(drawn, G.texels());
     const bool oblique = l.type == LightType::Point || (l.direction.x != 0 && l.direction.y != 0);
-    if (oblique) EXPECT_LT(drawn, G.texels()) << "kind " << G.kind << ": the rectangles save nothing";
+    if (oblique) {
+      EXPECT_LT(drawn, G.texels()) << "kind " << G.kind << ": the rectangles save nothing";
+    }
     for (int j = 0; j < G.lines; ++j) {
       if (first[std::size_t(j)] >= G.samples) continue;
       const vec2 p = line_position(F, first[std::size_t(j)], j);

@@ -26,6 +26,7 @@ namespace {
 #include "mock3d/core/glsl/shape.glsl"
 #include "mock3d/core/glsl/shading.glsl"
 #include "mock3d/core/glsl/bake.glsl"
+#include "mock3d/core/glsl/line_grid.glsl"
 }  // namespace
 #pragma GCC diagnostic pop
 #undef INOUT
