@@ -10,39 +10,71 @@
 // translucency), EI the environment (reflected, blurred for gloss), f the Fresnel term (0 when the
 // layer does not reflect). Outside the domain: the image behind, unchanged. Interface:
 // composite_program().
+// Specialisation constants (composite_program): K_REFLECT, K_REFRACT (the layer's optics),
+// K_GLOSS_IMAGE and K_FRESNEL_CURVES (with K_REFLECT), K_TRANSLUCENT (with K_REFRACT). A variant
+// declares only the uniforms its code reads.
+// Defaults: the fullest variant, which the build validates; Program defines each for real.
+#ifndef K_REFLECT
+#define K_REFLECT 1
+#endif
+#ifndef K_REFRACT
+#define K_REFRACT 1
+#endif
+#ifndef K_GLOSS_IMAGE
+#define K_GLOSS_IMAGE 1
+#endif
+#ifndef K_FRESNEL_CURVES
+#define K_FRESNEL_CURVES 1
+#endif
+#ifndef K_TRANSLUCENT
+#define K_TRANSLUCENT 1
+#endif
 uniform sampler2DArray t_controls;
 uniform sampler2D t_shade;
 uniform sampler2D g_aux;          // (coverage, n_z, n_x, n_y)
-uniform sampler2D g_geo;          // (G_x, G_y, T or -1 outside, Z)
-uniform sampler2D t_behind;       // premultiplied; mipmapped when u_translucency > 0
-uniform sampler2D t_env;          // premultiplied; mipmapped when the layer is glossy
-uniform sampler2D t_gloss;        // roughness in .r when u_gloss_image != 0 (else a dummy)
+uniform sampler2D t_behind;       // premultiplied; mipmapped when translucent
 uniform vec2 u_size;
-uniform vec2 u_extent;            // (W/S, H/S)
 uniform int u_axes;
 uniform int u_per_axis;           // K
 uniform int u_images;             // K^axes
 uniform float u_alpha_global;
 uniform float u_lod;              // mip level of the control images
-uniform int u_reflect;
-uniform int u_refract;
+#if K_REFLECT || K_REFRACT
+uniform vec2 u_extent;            // (W/S, H/S)
+#endif
+#if K_REFLECT
+uniform sampler2D t_env;          // premultiplied; mipmapped when the layer is glossy
 uniform float u_refl_offset;      // k
 uniform float u_follow;           // g_L
 uniform vec2 u_light_xy;
-uniform float u_gloss;
-uniform int u_gloss_image;
 uniform float u_env_levels;       // mip levels of t_env above 0
 uniform int u_env_wrap;
-uniform float u_a;                // log2(eta)
-uniform float u_depth;
-uniform float u_translucency;
-uniform int u_behind_wrap;
-uniform float u_fresnel_constant; // >= 0: f is this; < 0: the curves
+#if K_GLOSS_IMAGE
+uniform sampler2D t_gloss;        // roughness in .r
+#else
+uniform float u_gloss;
+#endif
+#if K_FRESNEL_CURVES
 uniform float u_fresnel_s;
 uniform vec4 u_fresnel_minus[4];
 uniform vec4 u_fresnel_plus[4];
 uniform int u_fresnel_minus_n;
 uniform int u_fresnel_plus_n;
+#else
+uniform float u_fresnel_constant; // f
+#endif
+#endif
+#if K_REFRACT || (K_REFLECT && K_FRESNEL_CURVES)
+uniform float u_a;                // log2(eta): the refraction and the Fresnel curves' blend
+#endif
+#if K_REFRACT
+uniform sampler2D g_geo;          // (G_x, G_y, T or -1 outside, Z)
+uniform float u_depth;
+uniform int u_behind_wrap;
+#if K_TRANSLUCENT
+uniform float u_translucency;
+#endif
+#endif
 layout(location = 0) out vec4 o_colour;
 
 void main() {
@@ -62,37 +94,45 @@ void main() {
     I += w * textureLod(t_controls, vec3(uv, float(i)), u_lod);
   }
   vec4 seen = behind;  // what shows through where alpha_C < 1
-  if (u_reflect != 0 || u_refract != 0) {
-    vec2 n_xy = aux.zw;
-    float T = texelFetch(g_geo, px, 0).z;
-    vec2 p = pixel_to_scene(gl_FragCoord.xy, u_size);
-    float S = max(u_size.x, u_size.y);
-    vec4 refracted = behind;
-    if (u_refract != 0) {
-      float t = u_depth * T;
-      vec2 q = refraction_position(p, n_xy, u_a, t);
-      float blur_px = u_translucency * abs(u_a) * t * length(n_xy) * S;
-      refracted = textureLod(t_behind, wrap_uv(q, u_extent, u_behind_wrap), log2(1.0 + blur_px));
-    }
-    float f = 0.0;
-    vec4 reflected = vec4(0.0);
-    if (u_reflect != 0) {
-      vec2 r = reflection_position(p, n_xy, 0.0, u_refl_offset, u_follow, u_light_xy, 0.5 * u_extent);
-      float rough = (u_gloss_image != 0) ? texture(t_gloss, uv).r : u_gloss;
-      reflected = textureLod(t_env, wrap_uv(r, u_extent, u_env_wrap), clamp(rough, 0.0, 1.0) * u_env_levels);
-      if (u_fresnel_constant >= 0.0) {
-        f = u_fresnel_constant;
-      } else {
-        float tf = fresnel_t(n_xy, u_fresnel_s);
-        float fm = piecewise_linear(u_fresnel_minus[0], u_fresnel_minus[1], u_fresnel_minus[2], u_fresnel_minus[3],
-                                    u_fresnel_minus_n, tf);
-        float fp = piecewise_linear(u_fresnel_plus[0], u_fresnel_plus[1], u_fresnel_plus[2], u_fresnel_plus[3],
-                                    u_fresnel_plus_n, tf);
-        f = clamp(fresnel_blend(fm, fp, u_a), 0.0, 1.0);
-      }
-    }
-    seen = f * reflected + (1.0 - f) * refracted;
-  }
+#if K_REFLECT || K_REFRACT
+  vec2 n_xy = aux.zw;
+  vec2 p = pixel_to_scene(gl_FragCoord.xy, u_size);
+  vec4 refracted = behind;
+#if K_REFRACT
+  float T = texelFetch(g_geo, px, 0).z;
+  float t = u_depth * T;
+  vec2 q = refraction_position(p, n_xy, u_a, t);
+#if K_TRANSLUCENT
+  float S = max(u_size.x, u_size.y);
+  float blur_px = u_translucency * abs(u_a) * t * length(n_xy) * S;
+  refracted = textureLod(t_behind, wrap_uv(q, u_extent, u_behind_wrap), log2(1.0 + blur_px));
+#else
+  refracted = textureLod(t_behind, wrap_uv(q, u_extent, u_behind_wrap), 0.0);
+#endif
+#endif
+  float f = 0.0;
+  vec4 reflected = vec4(0.0);
+#if K_REFLECT
+  vec2 r = reflection_position(p, n_xy, 0.0, u_refl_offset, u_follow, u_light_xy, 0.5 * u_extent);
+#if K_GLOSS_IMAGE
+  float rough = texture(t_gloss, uv).r;
+#else
+  float rough = u_gloss;
+#endif
+  reflected = textureLod(t_env, wrap_uv(r, u_extent, u_env_wrap), clamp(rough, 0.0, 1.0) * u_env_levels);
+#if K_FRESNEL_CURVES
+  float tf = fresnel_t(n_xy, u_fresnel_s);
+  float fm = piecewise_linear(u_fresnel_minus[0], u_fresnel_minus[1], u_fresnel_minus[2], u_fresnel_minus[3],
+                              u_fresnel_minus_n, tf);
+  float fp = piecewise_linear(u_fresnel_plus[0], u_fresnel_plus[1], u_fresnel_plus[2], u_fresnel_plus[3],
+                              u_fresnel_plus_n, tf);
+  f = clamp(fresnel_blend(fm, fp, u_a), 0.0, 1.0);
+#else
+  f = u_fresnel_constant;
+#endif
+#endif
+  seen = f * reflected + (1.0 - f) * refracted;
+#endif
   vec4 layer = u_alpha_global * I + (1.0 - u_alpha_global * I.a) * seen;
   o_colour = coverage * layer + (1.0 - coverage) * behind;
 }

@@ -7,12 +7,31 @@ namespace mock3d::render {
 
 constexpr int kMaxLights = 4;
 
-inline ProgramInterface decode_program() {
-  return {"decode", "fullscreen.vert", "decode.frag",
-          {{"u_size", GL_FLOAT_VEC2}, {"u_flip", GL_FLOAT_VEC2}, {"u_quality", GL_FLOAT}, {"u_n2min", GL_FLOAT},
-           {"u_blue", GL_INT}, {"u_has_alpha", GL_INT}, {"u_disp_mode", GL_INT}, {"u_lod", GL_FLOAT}},
-          {{"t_shape", GL_SAMPLER_2D}, {"t_displacement", GL_SAMPLER_2D}},
-          2};
+/// decode.frag's variant: blue channel 0 thickness, 1 n2, 2 0.5(n2 + 1); coverage from alpha;
+/// displacement 0 none, 1 relative, 2 absolute.
+struct DecodeVariant {
+  int blue = 0;
+  bool alpha = false;
+  int displacement = 0;
+};
+
+inline ProgramInterface decode_program(const DecodeVariant& v = {}) {
+  ProgramInterface p{"decode", "fullscreen.vert", "decode.frag",
+                     {{"u_size", GL_FLOAT_VEC2}, {"u_flip", GL_FLOAT_VEC2}, {"u_quality", GL_FLOAT}, {"u_n2min", GL_FLOAT},
+                      {"u_lod", GL_FLOAT}},
+                     {{"t_shape", GL_SAMPLER_2D}},
+                     2,
+                     {{"K_BLUE", v.blue}, {"K_ALPHA", v.alpha}, {"K_DISP", v.displacement}}};
+  if (v.displacement != 0) p.samplers.push_back({"t_displacement", GL_SAMPLER_2D});
+  return p;
+}
+
+inline std::vector<ProgramInterface> decode_programs() {
+  std::vector<ProgramInterface> out;
+  for (int blue = 0; blue < 3; ++blue)
+    for (int alpha = 0; alpha < 2; ++alpha)
+      for (int disp = 0; disp < 3; ++disp) out.push_back(decode_program({blue, bool(alpha), disp}));
+  return out;
 }
 
 inline ProgramInterface ao_program() {
@@ -99,28 +118,94 @@ inline ProgramInterface lines_march_program() {
           1};
 }
 
-inline ProgramInterface shade_program() {
-  return {"shade", "fullscreen.vert", "shade.frag",
-          {{"u_size", GL_FLOAT_VEC2}, {"u_light_count", GL_INT}, {"u_light_type", GL_INT, kMaxLights},
-           {"u_light_vec", GL_FLOAT_VEC3, kMaxLights}, {"u_light_falloff", GL_FLOAT, kMaxLights}, {"u_axes", GL_INT},
-           {"u_remap", GL_FLOAT_VEC3}, {"u_use_ao", GL_INT}, {"u_use_shadow", GL_INT}, {"u_use_diffuse", GL_INT},
-           {"u_ao_gain", GL_FLOAT}, {"u_combine", GL_INT}, {"u_weights", GL_FLOAT_VEC3}},
-          {{"g_aux", GL_SAMPLER_2D}, {"t_ao", GL_SAMPLER_2D}, {"t_shadow", GL_SAMPLER_2D}},
-          1};
+/// shade.frag's variant: the light count (1-4), which terms the layer has, the combination mode
+/// (0 product, 1 mean, 2 geometric).
+struct ShadeVariant {
+  int lights = 1;
+  bool diffuse = true, ao = false, shadow = false;
+  int combine = 0;
+};
+
+inline ProgramInterface shade_program(const ShadeVariant& v = {}) {
+  ProgramInterface p{"shade", "fullscreen.vert", "shade.frag",
+                     {{"u_axes", GL_INT}, {"u_remap", GL_FLOAT_VEC3}},
+                     {},
+                     1,
+                     {{"K_LIGHTS", v.lights}, {"K_DIFFUSE", v.diffuse}, {"K_AO", v.ao}, {"K_SHADOW", v.shadow},
+                      {"K_COMBINE", v.combine}}};
+  if (v.diffuse) {
+    p.samplers.push_back({"g_aux", GL_SAMPLER_2D});
+    p.uniforms.insert(p.uniforms.end(), {{"u_size", GL_FLOAT_VEC2}, {"u_light_type", GL_INT, v.lights},
+                                         {"u_light_vec", GL_FLOAT_VEC3, v.lights}, {"u_light_falloff", GL_FLOAT, v.lights}});
+  }
+  if (v.ao) {
+    p.samplers.push_back({"t_ao", GL_SAMPLER_2D});
+    p.uniforms.push_back({"u_ao_gain", GL_FLOAT});
+  }
+  if (v.shadow) p.samplers.push_back({"t_shadow", GL_SAMPLER_2D});
+  if (v.combine != 0 && (v.diffuse || v.ao || v.shadow)) p.uniforms.push_back({"u_weights", GL_FLOAT_VEC3});
+  return p;
 }
 
-inline ProgramInterface composite_program() {
-  return {"composite", "fullscreen.vert", "composite.frag",
-          {{"u_size", GL_FLOAT_VEC2}, {"u_extent", GL_FLOAT_VEC2}, {"u_axes", GL_INT}, {"u_per_axis", GL_INT},
-           {"u_images", GL_INT}, {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}, {"u_reflect", GL_INT},
-           {"u_refract", GL_INT}, {"u_refl_offset", GL_FLOAT}, {"u_follow", GL_FLOAT}, {"u_light_xy", GL_FLOAT_VEC2},
-           {"u_gloss", GL_FLOAT}, {"u_gloss_image", GL_INT}, {"u_env_levels", GL_FLOAT}, {"u_env_wrap", GL_INT},
-           {"u_a", GL_FLOAT}, {"u_depth", GL_FLOAT}, {"u_translucency", GL_FLOAT}, {"u_behind_wrap", GL_INT},
-           {"u_fresnel_constant", GL_FLOAT}, {"u_fresnel_s", GL_FLOAT}, {"u_fresnel_minus", GL_FLOAT_VEC4, 4},
-           {"u_fresnel_plus", GL_FLOAT_VEC4, 4}, {"u_fresnel_minus_n", GL_INT}, {"u_fresnel_plus_n", GL_INT}},
-          {{"t_controls", GL_SAMPLER_2D_ARRAY}, {"t_shade", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D},
-           {"g_geo", GL_SAMPLER_2D}, {"t_behind", GL_SAMPLER_2D}, {"t_env", GL_SAMPLER_2D}, {"t_gloss", GL_SAMPLER_2D}},
-          1};
+inline std::vector<ProgramInterface> shade_programs() {
+  std::vector<ProgramInterface> out;
+  for (int lights = 1; lights <= kMaxLights; ++lights)
+    for (int m = 0; m < 8; ++m)
+      for (int combine = 0; combine < 3; ++combine)
+        out.push_back(shade_program({lights, bool(m & 1), bool(m & 2), bool(m & 4), combine}));
+  return out;
+}
+
+/// The composite's variant: which of the optics the layer uses (composite.frag's constants).
+struct CompositeVariant {
+  bool reflect = false, refract = false;
+  bool gloss_image = false;     ///< roughness from an image (with reflect)
+  bool fresnel_curves = false;  ///< the two artist curves, not a constant (with reflect)
+  bool translucent = false;     ///< blur by translucency (with refract)
+};
+
+inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
+  const bool r = v.reflect, t = v.refract, gi = r && v.gloss_image, fc = r && v.fresnel_curves, tl = t && v.translucent;
+  ProgramInterface p{"composite", "fullscreen.vert", "composite.frag",
+                     {{"u_size", GL_FLOAT_VEC2}, {"u_axes", GL_INT}, {"u_per_axis", GL_INT}, {"u_images", GL_INT},
+                      {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}},
+                     {{"t_controls", GL_SAMPLER_2D_ARRAY}, {"t_shade", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D},
+                      {"t_behind", GL_SAMPLER_2D}},
+                     1,
+                     {{"K_REFLECT", r}, {"K_REFRACT", t}, {"K_GLOSS_IMAGE", gi}, {"K_FRESNEL_CURVES", fc},
+                      {"K_TRANSLUCENT", tl}}};
+  auto& u = p.uniforms;
+  if (r || t) u.push_back({"u_extent", GL_FLOAT_VEC2});
+  if (r) {
+    p.samplers.push_back({"t_env", GL_SAMPLER_2D});
+    u.insert(u.end(), {{"u_refl_offset", GL_FLOAT}, {"u_follow", GL_FLOAT}, {"u_light_xy", GL_FLOAT_VEC2},
+                       {"u_env_levels", GL_FLOAT}, {"u_env_wrap", GL_INT}});
+    if (gi) p.samplers.push_back({"t_gloss", GL_SAMPLER_2D});
+    else u.push_back({"u_gloss", GL_FLOAT});
+    if (fc)
+      u.insert(u.end(), {{"u_fresnel_s", GL_FLOAT}, {"u_fresnel_minus", GL_FLOAT_VEC4, 4}, {"u_fresnel_plus", GL_FLOAT_VEC4, 4},
+                         {"u_fresnel_minus_n", GL_INT}, {"u_fresnel_plus_n", GL_INT}});
+    else
+      u.push_back({"u_fresnel_constant", GL_FLOAT});
+  }
+  if (t || fc) u.push_back({"u_a", GL_FLOAT});
+  if (t) {
+    p.samplers.push_back({"g_geo", GL_SAMPLER_2D});
+    u.insert(u.end(), {{"u_depth", GL_FLOAT}, {"u_behind_wrap", GL_INT}});
+    if (tl) u.push_back({"u_translucency", GL_FLOAT});
+  }
+  return p;
+}
+
+/// Every composite variant (for the interface test).
+inline std::vector<ProgramInterface> composite_programs() {
+  std::vector<ProgramInterface> out;
+  for (int m = 0; m < 32; ++m) {
+    const CompositeVariant v{bool(m & 1), bool(m & 2), bool(m & 4), bool(m & 8), bool(m & 16)};
+    if ((!v.reflect && (v.gloss_image || v.fresnel_curves)) || (!v.refract && v.translucent)) continue;  // same as another
+    out.push_back(composite_program(v));
+  }
+  return out;
 }
 
 inline ProgramInterface blit_program() {

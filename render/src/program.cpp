@@ -43,6 +43,23 @@ std::string first_lines(const std::string& log) {
 
 }  // namespace
 
+std::string ProgramInterface::variant() const {
+  if (constants.empty()) return name;
+  std::string v = name + "[";
+  for (std::size_t i = 0; i < constants.size(); ++i)
+    v += (i ? "," : "") + constants[i].name + "=" + std::to_string(constants[i].value);
+  return v + "]";
+}
+
+std::string with_constants(const std::string& source, const std::vector<ConstantDecl>& constants) {
+  if (constants.empty()) return source;
+  std::string defines;
+  for (const ConstantDecl& c : constants) defines += "#define " + c.name + " " + std::to_string(c.value) + "\n";
+  const std::size_t eol = source.find('\n');
+  if (source.rfind("#version", 0) != 0 || eol == std::string::npos) return defines + source;
+  return source.substr(0, eol + 1) + defines + source.substr(eol + 1);
+}
+
 GLuint compile_stage(GLenum stage, const std::string& name, const std::string& source) {
   const GLuint s = glCreateShader(stage);
   const char* src = source.c_str();
@@ -62,8 +79,9 @@ GLuint compile_stage(GLenum stage, const std::string& name, const std::string& s
 }
 
 Program::Program(const ProgramInterface& decl) : decl_(decl) {
-  const GLuint vs = compile_stage(GL_VERTEX_SHADER, decl.vertex, shader_source(decl.vertex));
-  const GLuint fs = compile_stage(GL_FRAGMENT_SHADER, decl.fragment, shader_source(decl.fragment));
+  const GLuint vs = compile_stage(GL_VERTEX_SHADER, decl.vertex, with_constants(shader_source(decl.vertex), decl.constants));
+  const GLuint fs =
+      compile_stage(GL_FRAGMENT_SHADER, decl.fragment, with_constants(shader_source(decl.fragment), decl.constants));
   id_ = glCreateProgram();
   glAttachShader(id_, vs);
   glAttachShader(id_, fs);
@@ -77,7 +95,7 @@ Program::Program(const ProgramInterface& decl) : decl_(decl) {
     glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &len);
     std::string log(std::size_t(std::max(len, 1)), '\0');
     glGetProgramInfoLog(id_, len, nullptr, log.data());
-    fail("program " + decl.name, "does not link: " + first_lines(log));
+    fail("program " + decl.variant(), "does not link: " + first_lines(log));
   }
 
   // Reflection: what GL sees must be exactly what the C++ side declared.
@@ -94,7 +112,7 @@ Program::Program(const ProgramInterface& decl) : decl_(decl) {
     if (n.size() > 3 && n.compare(n.size() - 3, 3, "[0]") == 0) n.resize(n.size() - 3);
     active[n] = {type, size};
   }
-  const std::string where = "program " + decl.name;
+  const std::string where = "program " + decl.variant();
   std::set<std::string> declared;
   for (const UniformDecl& u : decl.uniforms) {
     declared.insert(u.name);
@@ -142,9 +160,9 @@ void Program::use() { glUseProgram(id_); }
 
 Program::Slot& Program::slot(const std::string& name, GLenum type, int count) {
   auto it = uniforms_.find(name);
-  if (it == uniforms_.end()) fail("program " + decl_.name, "sets uniform " + name + ", which it does not declare");
+  if (it == uniforms_.end()) fail("program " + decl_.variant(), "sets uniform " + name + ", which it does not declare");
   if (it->second.type != type || count > it->second.array_size)
-    fail("program " + decl_.name, "sets uniform " + name + " as " + type_name(type) + "[" + std::to_string(count) +
+    fail("program " + decl_.variant(), "sets uniform " + name + " as " + type_name(type) + "[" + std::to_string(count) +
                                       "] but it is declared " + type_name(it->second.type) + "[" +
                                       std::to_string(it->second.array_size) + "]");
   it->second.set = true;
@@ -177,8 +195,8 @@ void Program::set_array_vec4(const std::string& n, const std::vector<float>& v) 
 
 void Program::texture(const std::string& n, GLuint tex) {
   auto it = samplers_.find(n);
-  if (it == samplers_.end()) fail("program " + decl_.name, "binds sampler " + n + ", which it does not declare");
-  if (tex == 0) fail("program " + decl_.name, "binds texture 0 to sampler " + n);
+  if (it == samplers_.end()) fail("program " + decl_.variant(), "binds sampler " + n + ", which it does not declare");
+  if (tex == 0) fail("program " + decl_.variant(), "binds texture 0 to sampler " + n);
   it->second.bound = tex;
 }
 
@@ -187,9 +205,9 @@ void Program::bind_for_draw() {
   std::map<std::string, SamplerSlot> bound = samplers_;
   for (auto& [n, s] : samplers_) s.bound = 0;
   for (const auto& [n, s] : uniforms_)
-    if (!s.set) fail("program " + decl_.name, "draw with uniform " + n + " never set");
+    if (!s.set) fail("program " + decl_.variant(), "draw with uniform " + n + " never set");
   for (const auto& [n, s] : bound)
-    if (!s.bound) fail("program " + decl_.name, "draw with sampler " + n + " unbound");
+    if (!s.bound) fail("program " + decl_.variant(), "draw with sampler " + n + " unbound");
   use();
   for (const auto& [n, s] : bound) {
     glActiveTexture(GLenum(GL_TEXTURE0 + s.unit));
@@ -209,7 +227,7 @@ void Program::draw() {
 
 void Program::draw_triangles(GLuint vao, int vertex_count) {
   if (vao == 0 || vertex_count < 0 || vertex_count % 3 != 0)
-    fail("program " + decl_.name, "draw_triangles needs a vertex array and a multiple of 3 vertices");
+    fail("program " + decl_.variant(), "draw_triangles needs a vertex array and a multiple of 3 vertices");
   bind_for_draw();
   glBindVertexArray(vao);
   glDrawArrays(GL_TRIANGLES, 0, vertex_count);

@@ -23,6 +23,16 @@ struct SamplerDecl {
   GLenum type;        ///< GL_SAMPLER_2D, GL_SAMPLER_2D_ARRAY
 };
 
+/// A specialisation constant: `#define name value` ahead of both stages' source. A program's
+/// variant is compiled for one scene's choices (which effects, which light type) and carries no
+/// code for the others: a branch on a uniform costs both sides on SIMD hardware, and llvmpipe
+/// executes every side of every such branch. The variant's uniforms are only those its code
+/// uses, and the reflection check below holds each variant to its own declaration.
+struct ConstantDecl {
+  std::string name;  ///< K_... by convention
+  int value = 0;
+};
+
 struct ProgramInterface {
   std::string name;
   std::string vertex;    ///< embedded stage name, e.g. "fullscreen.vert"
@@ -30,7 +40,14 @@ struct ProgramInterface {
   std::vector<UniformDecl> uniforms;
   std::vector<SamplerDecl> samplers;
   int outputs = 1;       ///< colour attachments written
+  std::vector<ConstantDecl> constants;  ///< the variant (empty: the program has one)
+
+  /// "composite[K_REFLECT=1,K_REFRACT=0]": the name with the variant's constants, in order.
+  std::string variant() const;
 };
+
+/// `source` with `#define` lines for `constants` after its `#version` line.
+std::string with_constants(const std::string& source, const std::vector<ConstantDecl>& constants);
 
 class Program {
  public:

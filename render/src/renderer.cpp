@@ -89,7 +89,6 @@ int RenderStats::reused(const std::string& pass) const {
 
 struct Renderer::Impl {
   GLContext& context;
-  Program decode{decode_program()};
   Program ao{ao_program()};
   Program shadow{shadow_program()};
   Program shadow_lines_interp{shadow_lines_interp_program()};
@@ -99,10 +98,22 @@ struct Renderer::Impl {
   Program lines_shell{lines_shell_program()};
   Program lines_pyramid{lines_pyramid_program()};
   Program lines_march{lines_march_program()};
-  Program shade{shade_program()};
-  Program composite{composite_program()};
   Program blit{blit_program()};
   Texture dummy = Texture::from_image(Image(1, 1, 4, 0.0f), false);
+
+  /// Programs with variants (passes.h), by ProgramInterface::variant(): each compiled, and
+  /// checked against its declaration, the first time a scene needs it.
+  std::map<std::string, std::unique_ptr<Program>> variants;
+  Program& program(const ProgramInterface& decl) {
+    std::unique_ptr<Program>& p = variants[decl.variant()];
+    if (!p) {
+      const auto t0 = Clock::now();
+      p = std::make_unique<Program>(decl);
+      stats.programs_compiled += 1;
+      stats.compile_ms += ms_since(t0);
+    }
+    return *p;
+  }
 
   Scene scene;
   Plan plan;
@@ -253,18 +264,17 @@ struct Renderer::Impl {
     if (key == g.key_decode) return reused("decode");
     const float lod = lod_with_mips(g.shape, w, h);
     if (g.displacement) lod_with_mips(g.displacement, w, h);
+    Program& decode =
+        program(decode_program({o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2, g.has_alpha, disp}));
     timed("decode", [&] {
       g.fb_geometry.bind();
       decode.set("u_size", float(w), float(h));
       decode.set("u_flip", o.flip_x ? -1.f : 1.f, o.flip_y ? -1.f : 1.f);
       decode.set("u_quality", float(o.quality));
       decode.set("u_n2min", float(o.n2_min));
-      decode.set("u_blue", o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2);
-      decode.set("u_has_alpha", g.has_alpha ? 1 : 0);
-      decode.set("u_disp_mode", disp);
       decode.set("u_lod", lod);
       decode.texture("t_shape", g.shape.id());
-      decode.texture("t_displacement", g.displacement ? g.displacement.id() : dummy.id());
+      if (disp != 0) decode.texture("t_displacement", g.displacement.id());
       decode.draw();
     });
     g.key_decode = key;
@@ -292,7 +302,10 @@ struct Renderer::Impl {
     g.key_shade = "";
   }
 
-  void light_uniforms(Program& p, const std::vector<Light>& lights, bool with_falloff) {
+  // The light arrays and u_light_count, padded to kMaxLights; or, where the program's variant has
+  // the count as a constant (K_LIGHTS), arrays of exactly that size.
+  void light_uniforms(Program& p, const std::vector<Light>& lights, bool with_falloff, bool count_is_constant = false) {
+    const std::size_t slots = count_is_constant ? lights.size() : std::size_t(kMaxLights);
     std::vector<int> types;
     std::vector<float> vecs, falloff;
     for (const Light& l : lights) {
@@ -301,12 +314,12 @@ struct Renderer::Impl {
       vecs.insert(vecs.end(), {float(v.x), float(v.y), float(v.z)});
       falloff.push_back(float(l.falloff_distance));
     }
-    while (types.size() < std::size_t(kMaxLights)) {
+    while (types.size() < slots) {
       types.push_back(0);
       vecs.insert(vecs.end(), {0.f, 0.f, 1.f});
       falloff.push_back(0.f);
     }
-    p.set("u_light_count", int(lights.size()));
+    if (!count_is_constant) p.set("u_light_count", int(lights.size()));
     p.set_array("u_light_type", types);
     p.set_array_vec3("u_light_vec", vecs);
     if (with_falloff) p.set_array("u_light_falloff", falloff);
@@ -575,22 +588,25 @@ struct Renderer::Impl {
     v.insert(v.end(), lv.begin(), lv.end());
     const std::string key = g.key_decode + (use_ao ? g.key_ao : "") + (use_shadow ? g.key_shadow : "") + key_of(v);
     if (key == g.key_shade) return reused("shade");
+    const int combine = int(layer.combine.mode);
+    Program& shade = program(shade_program({int(lights.size()), use_diffuse, use_ao, use_shadow, combine}));
     timed("shade", [&] {
       g.fb_shade.bind();
-      shade.set("u_size", float(w), float(h));
-      light_uniforms(shade, lights, true);
       shade.set("u_axes", g.axes);
       shade.set("u_remap", float(layer.remap.center), float(layer.remap.width), float(layer.remap.bands));
-      shade.set("u_use_ao", use_ao ? 1 : 0);
-      shade.set("u_use_shadow", use_shadow ? 1 : 0);
-      shade.set("u_use_diffuse", use_diffuse ? 1 : 0);
-      shade.set("u_ao_gain", float(layer.ao.gain));
-      shade.set("u_combine", int(layer.combine.mode));
-      shade.set("u_weights", float(layer.combine.weight_diffuse), float(layer.combine.weight_ao),
-                float(layer.combine.weight_shadow));
-      shade.texture("g_aux", g.g_aux.id());
-      shade.texture("t_ao", use_ao ? g.t_ao.id() : dummy.id());
-      shade.texture("t_shadow", use_shadow ? g.t_shadow.id() : dummy.id());
+      if (use_diffuse) {
+        shade.set("u_size", float(w), float(h));
+        light_uniforms(shade, lights, true, true);
+        shade.texture("g_aux", g.g_aux.id());
+      }
+      if (use_ao) {
+        shade.set("u_ao_gain", float(layer.ao.gain));
+        shade.texture("t_ao", g.t_ao.id());
+      }
+      if (use_shadow) shade.texture("t_shadow", g.t_shadow.id());
+      if (combine != 0 && (use_diffuse || use_ao || use_shadow))
+        shade.set("u_weights", float(layer.combine.weight_diffuse), float(layer.combine.weight_ao),
+                  float(layer.combine.weight_shadow));
       shade.draw();
     });
     g.key_shade = key;
@@ -619,52 +635,66 @@ struct Renderer::Impl {
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, refract ? GL_LINEAR : GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, refract ? GL_LINEAR : GL_NEAREST);
     }
+    CompositeVariant variant;
+    variant.reflect = reflect;
+    variant.refract = refract;
+    variant.gloss_image = bool(g.gloss);
+    variant.fresnel_curves = fr.constant < 0;
+    variant.translucent = rr.translucency > 0;
+    Program& composite = program(composite_program(variant));
     timed("composite", [&] {
       target.bind();
-      const float S = float(std::max(w, h));
       composite.set("u_size", float(w), float(h));
-      composite.set("u_extent", float(w) / S, float(h) / S);
       composite.set("u_axes", g.axes);
       composite.set("u_per_axis", g.per_axis);
       composite.set("u_images", g.images);
       composite.set("u_alpha_global", float(layer.alpha));
       composite.set("u_lod", controls_lod);
-      composite.set("u_reflect", reflect ? 1 : 0);
-      composite.set("u_refract", refract ? 1 : 0);
-      composite.set("u_refl_offset", float(rf.offset));
-      composite.set("u_follow", float(rf.light_follow));
-      const Light& l0 = lights[0];
-      const glm::dvec3 lv = l0.type == LightType::Point ? l0.position : glm::normalize(l0.direction);
-      composite.set("u_light_xy", float(lv.x), float(lv.y));
-      composite.set("u_gloss", float(rf.gloss));
-      composite.set("u_gloss_image", g.gloss ? 1 : 0);
-      composite.set("u_env_levels", environment_mipped ? float(mip_levels(environment.width(), environment.height())) : 0.0f);
-      composite.set("u_env_wrap", wrap_code(rf.wrap));
-      composite.set("u_a", float(std::log2(std::clamp(rr.ior, 0.5, 2.0))));
-      composite.set("u_depth", float(rr.depth));
-      composite.set("u_translucency", float(rr.translucency));
-      composite.set("u_behind_wrap", wrap_code(rr.wrap));
-      composite.set("u_fresnel_constant", float(fr.constant));
-      composite.set("u_fresnel_s", float(fr.sensitivity));
-      auto pack = [](const std::vector<std::array<double, 2>>& c) {
-        std::vector<float> v(16, 0.0f);
-        for (std::size_t k = 0; k < c.size() && k < 8; ++k) {
-          v[k * 2] = float(c[k][0]);
-          v[k * 2 + 1] = float(c[k][1]);
+      if (reflect || refract) {
+        const float S = float(std::max(w, h));
+        composite.set("u_extent", float(w) / S, float(h) / S);
+      }
+      if (refract || (reflect && variant.fresnel_curves)) composite.set("u_a", float(std::log2(std::clamp(rr.ior, 0.5, 2.0))));
+      if (reflect) {
+        composite.set("u_refl_offset", float(rf.offset));
+        composite.set("u_follow", float(rf.light_follow));
+        const Light& l0 = lights[0];
+        const glm::dvec3 lv = l0.type == LightType::Point ? l0.position : glm::normalize(l0.direction);
+        composite.set("u_light_xy", float(lv.x), float(lv.y));
+        composite.set("u_env_levels",
+                      environment_mipped ? float(mip_levels(environment.width(), environment.height())) : 0.0f);
+        composite.set("u_env_wrap", wrap_code(rf.wrap));
+        composite.texture("t_env", environment.id());
+        if (variant.gloss_image) composite.texture("t_gloss", g.gloss.id());
+        else composite.set("u_gloss", float(rf.gloss));
+        if (variant.fresnel_curves) {
+          auto pack = [](const std::vector<std::array<double, 2>>& c) {
+            std::vector<float> v(16, 0.0f);
+            for (std::size_t k = 0; k < c.size() && k < 8; ++k) {
+              v[k * 2] = float(c[k][0]);
+              v[k * 2 + 1] = float(c[k][1]);
+            }
+            return v;
+          };
+          composite.set("u_fresnel_s", float(fr.sensitivity));
+          composite.set_array_vec4("u_fresnel_minus", pack(fr.minus));
+          composite.set_array_vec4("u_fresnel_plus", pack(fr.plus));
+          composite.set("u_fresnel_minus_n", int(fr.minus.size()));
+          composite.set("u_fresnel_plus_n", int(fr.plus.size()));
+        } else {
+          composite.set("u_fresnel_constant", float(fr.constant));
         }
-        return v;
-      };
-      composite.set_array_vec4("u_fresnel_minus", pack(fr.minus));
-      composite.set_array_vec4("u_fresnel_plus", pack(fr.plus));
-      composite.set("u_fresnel_minus_n", int(fr.minus.size()));
-      composite.set("u_fresnel_plus_n", int(fr.plus.size()));
+      }
+      if (refract) {
+        composite.texture("g_geo", g.g_geo.id());
+        composite.set("u_depth", float(rr.depth));
+        composite.set("u_behind_wrap", wrap_code(rr.wrap));
+        if (variant.translucent) composite.set("u_translucency", float(rr.translucency));
+      }
       composite.texture("t_controls", g.controls.id());
       composite.texture("t_shade", g.t_shade.id());
       composite.texture("g_aux", g.g_aux.id());
-      composite.texture("g_geo", g.g_geo.id());
       composite.texture("t_behind", behind.id());
-      composite.texture("t_env", environment.id());
-      composite.texture("t_gloss", g.gloss ? g.gloss.id() : dummy.id());
       composite.draw();
     });
   }
@@ -762,6 +792,8 @@ Image Renderer::render(const RenderOptions& options) {
   const auto t_start = Clock::now();
   m.stats.passes.clear();
   m.stats.stages.clear();
+  m.stats.programs_compiled = 0;
+  m.stats.compile_ms = 0;
   m.profile = options.profile;
   if (m.pending_env_mips_ms >= 0) {  // built at upload: reported once, with the first render
     m.stats.passes.push_back({"environment_mips", 1, m.pending_env_mips_ms, 0});

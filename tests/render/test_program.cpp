@@ -21,8 +21,10 @@ std::string error_of(const std::function<void()>& f) {
 
 TEST(Program, EveryShippedProgramMatchesItsDeclaration) {
   test::gl_context();
-  for (const ProgramInterface& p : {decode_program(), shade_program(), composite_program(), blit_program()})
-    EXPECT_EQ(error_of([&] { Program prog(p); }), "") << p.name;
+  std::vector<ProgramInterface> all = {blit_program()};
+  for (const auto& family : {decode_programs(), shade_programs(), composite_programs()})
+    all.insert(all.end(), family.begin(), family.end());
+  for (const ProgramInterface& p : all) EXPECT_EQ(error_of([&] { Program prog(p); }), "") << p.variant();
 }
 
 TEST(Program, AWrongTypeOrAMissingOrAnUndeclaredUniformIsRefusedAtLink) {

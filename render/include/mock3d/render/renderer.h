@@ -51,6 +51,10 @@ struct RenderStats {
   /// Textures and targets made since set_scene() up to the end of the last render(), and those
   /// reused instead from the previous scene (a scene of the same size creates none).
   int textures_created = 0, textures_reused = 0;
+  /// Program variants compiled in the last render(): the first scene that needs a variant (its
+  /// effects, its light types) compiles it; the renderer keeps it for every later render.
+  int programs_compiled = 0;
+  double compile_ms = 0.0;
   double total_ms = 0.0;
   double readback_ms = 0.0;
 
@@ -60,7 +64,8 @@ struct RenderStats {
 
 class Renderer {
  public:
-  /// Needs a current context (it stays the caller's); compiles and checks every program.
+  /// Needs a current context (it stays the caller's); compiles and checks the programs that have
+  /// one variant. The others compile when a scene first needs their variant (RenderStats).
   explicit Renderer(GLContext& context);
   ~Renderer();
   Renderer(const Renderer&) = delete;
