@@ -5,12 +5,14 @@
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
 // Step 4 of the lines shadow method: o0 = (L_own, L_cast, h0, valid) of each grid sample's ray
-// (lines.glsl line_march), skipping u_levels pyramid levels. Interface: lines_march_program().
+// (lines.glsl line_march), skipping u_levels pyramid levels. Interface: lines_march_program(type).
 uniform int u_levels;
 uniform int u_level_offset[16];
 uniform vec4 u_frame_b;
 uniform vec2 u_frame_n;
-uniform int u_light_type;
+#ifndef K_LIGHT_TYPE  // the light's type, 0 point, 1 directional (the build validates 0)
+#define K_LIGHT_TYPE 0
+#endif
 uniform vec3 u_light_vec;
 uniform float u_step;
 uniform int u_max_steps;
@@ -32,5 +34,5 @@ vec2 line_block_at(int level, int block, int line) {
 void main() {
   LineFrame F = LineFrame(1, vec4(0.0), u_frame_b, vec4(0.0), ivec2(u_frame_n), mat4(0.0));
   ShadowParams P = ShadowParams(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u_step, u_max_steps, 0, 0, 0.0, vec4(0.0));
-  o0 = line_march(F, ivec2(gl_FragCoord.xy), u_light_type, u_light_vec, P, u_levels);
+  o0 = line_march(F, ivec2(gl_FragCoord.xy), K_LIGHT_TYPE, u_light_vec, P, u_levels);
 }

@@ -6,12 +6,14 @@
 #include "mock3d/core/glsl/effects.glsl"
 // The block pyramid of the lines shadow method: level u_level's (min A, max B) per block of 2^level
 // samples (lines.glsl line_interval), from the packed shell t_in0 (level 1) or the level below, odd
-// levels in t_in1's texture, even in t_in2's. Interface: lines_pyramid_program().
+// levels in t_in1's texture, even in t_in2's. Interface: lines_pyramid_program(type).
 uniform int u_level;
 uniform int u_level_offset[16];
 uniform vec4 u_frame_b;
 uniform vec2 u_frame_n;
-uniform int u_light_type;
+#ifndef K_LIGHT_TYPE  // the light's type, 0 point, 1 directional (the build validates 0)
+#define K_LIGHT_TYPE 0
+#endif
 uniform vec3 u_light_vec;
 uniform float u_step;
 uniform sampler2D t_in0;
@@ -38,7 +40,7 @@ void main() {
   if (u_level == 1) {
     for (int d = 0; d <= 1; ++d) {
       ivec2 s = ivec2(2 * b + d, t.y);
-      if (s.x < F.n.x) iv = interval_union(iv, line_interval(F, s, line_bounds_at(s), u_light_type, u_light_vec, P));
+      if (s.x < F.n.x) iv = interval_union(iv, line_interval(F, s, line_bounds_at(s), K_LIGHT_TYPE, u_light_vec, P));
     }
   } else {
     int below = (F.n.x + (1 << (u_level - 1)) - 1) >> (u_level - 1);  // blocks of the level below

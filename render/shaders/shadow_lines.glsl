@@ -1,7 +1,7 @@
 // One light's gather of the `lines` shadow method (lines.glsl step 5), shared by its two passes:
 // shadow_lines_interp.frag interpolates every pixel and marks in the depth buffer the pixels that
 // need an exact march; shadow_lines_exact.frag then runs only there (the depth test culls the
-// rest before shading). A frame kind < 0 (the light has no grid) makes the exact pass march every
+// rest before shading). K_FRAME_KIND < 0 (the light has no grid) makes the exact pass march every
 // pixel's own ray. o_shadow = c_S (the renderer's colour mask keeps channel k of light k),
 // o_detail = (own height, L_own, L_cast, 0) (kept for light 0).
 #include "mock3d/core/glsl/prelude.glsl"
@@ -9,9 +9,15 @@
 #include "mock3d/core/glsl/shading.glsl"
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
-uniform int u_light_type;
+// Specialisation constants: K_LIGHT_TYPE (0 point, 1 directional), K_FRAME_KIND (the grid's kind,
+// -1 none: only the exact pass runs, over every pixel); defaults are what the build validates.
+#ifndef K_LIGHT_TYPE
+#define K_LIGHT_TYPE 0
+#endif
+#ifndef K_FRAME_KIND
+#define K_FRAME_KIND 2
+#endif
 uniform vec3 u_light_vec;
-uniform int u_frame_kind;
 uniform vec4 u_frame_a;
 uniform vec4 u_frame_b;
 uniform vec2 u_frame_n;           // (samples, lines)
@@ -30,11 +36,11 @@ layout(location = 0) out vec4 o_shadow;
 layout(location = 1) out vec4 o_detail;
 
 LineFrame light_frame() {
-  return LineFrame(u_frame_kind, u_frame_a, u_frame_b, u_box, ivec2(u_frame_n),
+  return LineFrame(K_FRAME_KIND, u_frame_a, u_frame_b, u_box, ivec2(u_frame_n),
                    mat4(u_frame_chain[0], u_frame_chain[1], u_frame_chain[2], u_frame_chain[3]));
 }
 
-LightRay pixel_ray() { return light_ray(pixel_to_scene(gl_FragCoord.xy, vec2(grid_size())), u_light_type, u_light_vec); }
+LightRay pixel_ray() { return light_ray(pixel_to_scene(gl_FragCoord.xy, vec2(grid_size())), K_LIGHT_TYPE, u_light_vec); }
 
 void write_shadow(vec3 l) {
   o_shadow = vec4(shadow_term(l.xy, u_film, u_gain));

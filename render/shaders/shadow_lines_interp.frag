@@ -1,7 +1,7 @@
 #version 330 core
 // The first pass of one light's `lines` gather (shadow_lines.glsl): interpolation everywhere;
 // depth 0 where the pixel needs an exact march, 1 where it does not. Interface:
-// shadow_lines_interp_program().
+// shadow_lines_interp_program(type, kind).
 #include "shadow_lines.glsl"
 
 void main() {

@@ -51,25 +51,34 @@ inline ProgramInterface shadow_program() {
           2};
 }
 
-// One light's `lines` gather, in two passes (shadow_lines.glsl).
-inline std::vector<UniformDecl> shadow_lines_uniforms() {
-  return {{"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_frame_kind", GL_INT}, {"u_frame_a", GL_FLOAT_VEC4},
-          {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2}, {"u_frame_chain", GL_FLOAT_VEC4, 4},
-          {"u_film", GL_FLOAT}, {"u_gain", GL_FLOAT}, {"u_box", GL_FLOAT_VEC4}};
+// One light's `lines` gather, in two passes (shadow_lines.glsl), specialised for the light's
+// type (0 point, 1 directional) and its grid's kind (-1 none, 0 parallel, 1 fan, 2 wrapped fan).
+inline std::vector<UniformDecl> shadow_lines_uniforms(int kind) {
+  std::vector<UniformDecl> u = {{"u_light_vec", GL_FLOAT_VEC3}, {"u_film", GL_FLOAT}, {"u_gain", GL_FLOAT}};
+  if (kind >= 0) u.insert(u.end(), {{"u_frame_a", GL_FLOAT_VEC4}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2}});
+  if (kind >= 1) u.insert(u.end(), {{"u_frame_chain", GL_FLOAT_VEC4, 4}, {"u_box", GL_FLOAT_VEC4}});  // the fan's edges
+  return u;
 }
 
-inline ProgramInterface shadow_lines_interp_program() {
-  return {"shadow_lines_interp", "fullscreen.vert", "shadow_lines_interp.frag", shadow_lines_uniforms(),
-          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines", GL_SAMPLER_2D}}, 2};
+inline ProgramInterface shadow_lines_interp_program(int light_type = 0, int kind = 1) {
+  return {"shadow_lines_interp", "fullscreen.vert", "shadow_lines_interp.frag", shadow_lines_uniforms(kind),
+          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines", GL_SAMPLER_2D}}, 2,
+          {{"K_LIGHT_TYPE", light_type}, {"K_FRAME_KIND", kind}}};
 }
 
-inline ProgramInterface shadow_lines_exact_program() {
-  std::vector<UniformDecl> u = shadow_lines_uniforms();
-  u.insert(u.end(), {{"u_s0", GL_FLOAT}, {"u_s1", GL_FLOAT}, {"u_s2", GL_FLOAT}, {"u_n2min", GL_FLOAT},
-                     {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}, {"u_disp_mode", GL_INT},
-                     {"u_back_mirror", GL_INT}, {"u_back_k", GL_FLOAT}});
-  return {"shadow_lines_exact", "fullscreen.vert", "shadow_lines_exact.frag", u,
-          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}, {"t_lines", GL_SAMPLER_2D}}, 2};
+/// Also the layer's displacement (0 none, 1 relative, 2 absolute) and back side (mirrored or not).
+inline ProgramInterface shadow_lines_exact_program(int light_type = 0, int kind = 1, int disp = 0, bool mirror = false) {
+  std::vector<UniformDecl> u = shadow_lines_uniforms(kind);
+  u.insert(u.end(), {{"u_s0", GL_FLOAT}, {"u_s2", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_step", GL_FLOAT},
+                     {"u_max_steps", GL_INT}});
+  if (kind < 1) u.push_back({"u_box", GL_FLOAT_VEC4});  // the march's own box
+  if (disp != 0) u.push_back({"u_s1", GL_FLOAT});
+  if (disp == 1) u.push_back({"u_quantum", GL_FLOAT});
+  if (mirror) u.push_back({"u_back_k", GL_FLOAT});
+  std::vector<SamplerDecl> t = {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}};
+  if (kind >= 0) t.push_back({"t_lines", GL_SAMPLER_2D});
+  return {"shadow_lines_exact", "fullscreen.vert", "shadow_lines_exact.frag", u, t, 2,
+          {{"K_LIGHT_TYPE", light_type}, {"K_FRAME_KIND", kind}, {"K_DISP", disp}, {"K_BACK_MIRROR", mirror}}};
 }
 
 // The light-line grid stages of the `lines` shadow method (lines_*.frag, lines.glsl steps 1-4),
@@ -80,13 +89,15 @@ inline std::vector<UniformDecl> rect_uniforms(std::vector<UniformDecl> u) {
   return u;
 }
 
-inline ProgramInterface lines_sample_program() {
-  return {"lines_sample", "rects.vert", "lines_sample.frag",
-          rect_uniforms({{"u_kind", GL_INT}, {"u_frame_a", GL_FLOAT_VEC4}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_s0", GL_FLOAT},
-           {"u_s1", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT},
-           {"u_disp_mode", GL_INT}, {"u_box", GL_FLOAT_VEC4}, {"u_frame_chain", GL_FLOAT_VEC4, 4}}),
-          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
-          2};
+inline ProgramInterface lines_sample_program(int kind = 1, int disp = 0) {
+  std::vector<UniformDecl> u = {{"u_frame_a", GL_FLOAT_VEC4}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_s0", GL_FLOAT},
+                                {"u_step", GL_FLOAT}, {"u_box", GL_FLOAT_VEC4}};
+  if (kind >= 1) u.push_back({"u_frame_chain", GL_FLOAT_VEC4, 4});
+  if (disp == 2) u.push_back({"u_n2min", GL_FLOAT});
+  if (disp != 0) u.push_back({"u_s1", GL_FLOAT});
+  if (disp == 1) u.push_back({"u_quantum", GL_FLOAT});
+  return {"lines_sample", "rects.vert", "lines_sample.frag", rect_uniforms(u),
+          {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}}, 2, {{"K_FRAME_KIND", kind}, {"K_DISP", disp}}};
 }
 
 inline ProgramInterface lines_scan_program() {
@@ -94,28 +105,52 @@ inline ProgramInterface lines_scan_program() {
           rect_uniforms({{"u_offset", GL_INT}}), {{"t_in0", GL_SAMPLER_2D}}, 1};
 }
 
-inline ProgramInterface lines_shell_program() {
-  return {"lines_shell", "rects.vert", "lines_shell.frag",
-          rect_uniforms({{"u_s2", GL_FLOAT}, {"u_film", GL_FLOAT}, {"u_n2min", GL_FLOAT}, {"u_back_mirror", GL_INT},
-           {"u_back_k", GL_FLOAT}}),
-          {{"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}},
-          2};
+inline ProgramInterface lines_shell_program(bool mirror = false) {
+  std::vector<UniformDecl> u = {{"u_s2", GL_FLOAT}, {"u_film", GL_FLOAT}, {"u_n2min", GL_FLOAT}};
+  if (mirror) u.push_back({"u_back_k", GL_FLOAT});
+  return {"lines_shell", "rects.vert", "lines_shell.frag", rect_uniforms(u),
+          {{"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}}, 2, {{"K_BACK_MIRROR", mirror}}};
 }
 
-inline ProgramInterface lines_pyramid_program() {
-  return {"lines_pyramid", "rects.vert", "lines_pyramid.frag",
-          rect_uniforms({{"u_level", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2},
-           {"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}}),
-          {{"g_aux", GL_SAMPLER_2D}, {"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}},
-          1};
+// Light type 0 (point) or 1 (directional): K_LIGHT_TYPE. A directional light's rays rise at one
+// rate everywhere, so its variant reads nothing of the fan's geometry.
+inline ProgramInterface lines_pyramid_program(int light_type = 0) {
+  std::vector<UniformDecl> u = {{"u_level", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_light_vec", GL_FLOAT_VEC3},
+                                {"u_frame_n", GL_FLOAT_VEC2}};
+  if (light_type == 0) u.push_back({"u_frame_b", GL_FLOAT_VEC4});
+  else u.push_back({"u_step", GL_FLOAT});
+  std::vector<SamplerDecl> t = {{"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}};
+  if (light_type == 0) t.push_back({"g_aux", GL_SAMPLER_2D});
+  return {"lines_pyramid", "rects.vert", "lines_pyramid.frag", rect_uniforms(u), t, 1, {{"K_LIGHT_TYPE", light_type}}};
 }
 
-inline ProgramInterface lines_march_program() {
-  return {"lines_march", "rects.vert", "lines_march.frag",
-          rect_uniforms({{"u_levels", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_b", GL_FLOAT_VEC4}, {"u_frame_n", GL_FLOAT_VEC2},
-           {"u_light_type", GL_INT}, {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}}),
-          {{"g_aux", GL_SAMPLER_2D}, {"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}, {"t_in3", GL_SAMPLER_2D}},
-          1};
+inline ProgramInterface lines_march_program(int light_type = 0) {
+  std::vector<UniformDecl> u = {{"u_levels", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_n", GL_FLOAT_VEC2},
+                                {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}};
+  std::vector<SamplerDecl> t = {{"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D},
+                                {"t_in3", GL_SAMPLER_2D}};
+  if (light_type == 0) {
+    u.push_back({"u_frame_b", GL_FLOAT_VEC4});
+    t.push_back({"g_aux", GL_SAMPLER_2D});
+  }
+  return {"lines_march", "rects.vert", "lines_march.frag", rect_uniforms(u), t, 1, {{"K_LIGHT_TYPE", light_type}}};
+}
+
+/// Every variant of the `lines` shadow programs (for the interface test).
+inline std::vector<ProgramInterface> shadow_lines_programs() {
+  std::vector<ProgramInterface> out;
+  for (int type = 0; type < 2; ++type) {
+    out.insert(out.end(), {lines_pyramid_program(type), lines_march_program(type)});
+    for (int kind : type == 0 ? std::vector<int>{-1, 1, 2} : std::vector<int>{-1, 0}) {
+      if (kind >= 0) out.push_back(shadow_lines_interp_program(type, kind));
+      for (int disp = 0; disp < 3; ++disp) {
+        if (kind >= 0) out.push_back(lines_sample_program(kind, disp));
+        for (int mirror = 0; mirror < 2; ++mirror) out.push_back(shadow_lines_exact_program(type, kind, disp, mirror));
+      }
+    }
+  }
+  out.insert(out.end(), {lines_shell_program(false), lines_shell_program(true)});
+  return out;
 }
 
 /// shade.frag's variant: the light count (1-4), which terms the layer has, the combination mode

@@ -91,13 +91,7 @@ struct Renderer::Impl {
   GLContext& context;
   Program ao{ao_program()};
   Program shadow{shadow_program()};
-  Program shadow_lines_interp{shadow_lines_interp_program()};
-  Program shadow_lines_exact{shadow_lines_exact_program()};
-  Program lines_sample{lines_sample_program()};
   Program lines_scan{lines_scan_program()};
-  Program lines_shell{lines_shell_program()};
-  Program lines_pyramid{lines_pyramid_program()};
-  Program lines_march{lines_march_program()};
   Program blit{blit_program()};
   Texture dummy = Texture::from_image(Image(1, 1, 4, 0.0f), false);
 
@@ -368,19 +362,22 @@ struct Renderer::Impl {
     const int levels = line_pyramid_levels(G.samples);
     std::vector<int> offsets(16, 0);
     for (int l = 1; l <= levels; ++l) offsets[std::size_t(l)] = line_pyramid_offset(G.samples, l);
+    auto frame_b = [&](Program& p) { p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3])); };
     auto frame = [&](Program& p, bool with_a) {
       if (with_a) {
-        p.set("u_kind", G.kind);
         p.set("u_frame_a", float(G.a[0]), float(G.a[1]), float(G.a[2]), float(G.a[3]));
+        frame_b(p);
+        p.set("u_step", float(s.step));
       } else {
-        p.set("u_frame_n", float(G.samples), float(G.lines));
-        p.set("u_light_type", type);
         p.set("u_light_vec", float(v.x), float(v.y), float(v.z));
         p.set_array("u_level_offset", offsets);
       }
-      p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3]));
-      p.set("u_step", float(s.step));
     };
+    const bool mirror = s.back == BackSide::Mirror;
+    Program& lines_sample = program(lines_sample_program(G.kind, disp));
+    Program& lines_shell = program(lines_shell_program(mirror));
+    Program& lines_pyramid = program(lines_pyramid_program(type));
+    Program& lines_march = program(lines_march_program(type));
     const GLuint d = dummy.id();
     auto viewport = [&](const Framebuffer& fb) {
       fb.bind();
@@ -393,12 +390,11 @@ struct Renderer::Impl {
       viewport(grid.fb_sample);
       frame(lines_sample, true);
       lines_sample.set("u_s0", float(s.normal_scale));
-      lines_sample.set("u_s1", float(s.displacement_scale));
-      lines_sample.set("u_n2min", n2min);
-      lines_sample.set("u_quantum", float(s.quantum));
-      lines_sample.set("u_disp_mode", disp);
+      if (disp != 0) lines_sample.set("u_s1", float(s.displacement_scale));
+      if (disp == 1) lines_sample.set("u_quantum", float(s.quantum));
+      if (disp == 2) lines_sample.set("u_n2min", n2min);
       lines_sample.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
-      lines_sample.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
+      if (G.kind >= 1) lines_sample.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
       lines_sample.texture("g_geo", g.g_geo.id());
       lines_sample.texture("g_aux", g.g_aux.id());
       draw(lines_sample);
@@ -422,8 +418,7 @@ struct Renderer::Impl {
       lines_shell.set("u_s2", float(s.thickness_scale));
       lines_shell.set("u_film", float(s.film));
       lines_shell.set("u_n2min", n2min);
-      lines_shell.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
-      lines_shell.set("u_back_k", float(s.back_mirror));
+      if (mirror) lines_shell.set("u_back_k", float(s.back_mirror));
       lines_shell.texture("t_in0", src);
       lines_shell.texture("t_in1", grid.info.id());
       lines_shell.texture("t_in2", grid.surf.id());
@@ -433,11 +428,17 @@ struct Renderer::Impl {
     // never bound for sampling
     stage("shadow: pyramid", [&] {
       frame(lines_pyramid, false);
+      lines_pyramid.set("u_frame_n", float(G.samples), float(G.lines));
+      if (type == 0) {
+        frame_b(lines_pyramid);
+      } else {
+        lines_pyramid.set("u_step", float(s.step));
+      }
       for (int l = 1; l <= levels; ++l) {
         grid.fb_pyramid[l & 1].bind();
         glViewport(offsets[std::size_t(l)], 0, (G.samples + (1 << l) - 1) >> l, G.lines);
         lines_pyramid.set("u_level", l);
-        lines_pyramid.texture("g_aux", g.g_aux.id());
+        if (type == 0) lines_pyramid.texture("g_aux", g.g_aux.id());
         lines_pyramid.texture("t_in0", grid.shell.id());
         lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
         lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
@@ -448,9 +449,14 @@ struct Renderer::Impl {
     stage("shadow: grid march", [&] {
       viewport(grid.fb_result[k]);
       frame(lines_march, false);
+      lines_march.set("u_frame_n", float(G.samples), float(G.lines));
+      lines_march.set("u_step", float(s.step));
+      if (type == 0) {
+        frame_b(lines_march);
+        lines_march.texture("g_aux", g.g_aux.id());
+      }
       lines_march.set("u_levels", levels);
       lines_march.set("u_max_steps", s.max_steps);
-      lines_march.texture("g_aux", g.g_aux.id());
       lines_march.texture("t_in0", grid.shell.id());
       lines_march.texture("t_in1", grid.pyramid[1].id());
       lines_march.texture("t_in2", grid.pyramid[0].id());
@@ -478,26 +484,28 @@ struct Renderer::Impl {
     }
     // One pixel of margin for bilinear footprints and resampling.
     const std::array<double, 4> box = {g.box[0] * w - 1, g.box[1] * h - 1, g.box[2] * w + 1, g.box[3] * h + 1};
-    auto params = [&](Program& p) {
+    auto params = [&](Program& p, bool constants) {  // constants: disp and the back side are the variant's
       p.set("u_s0", float(s.normal_scale));
-      p.set("u_s1", float(s.displacement_scale));
       p.set("u_s2", float(s.thickness_scale));
       p.set("u_film", float(s.film));
       p.set("u_n2min", float(layer.shape_options.n2_min));
-      p.set("u_quantum", float(s.quantum));
       p.set("u_step", float(s.step));
       p.set("u_max_steps", s.max_steps);
-      p.set("u_disp_mode", disp);
-      p.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
-      p.set("u_back_k", float(s.back_mirror));
       p.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
+      if (!constants) {
+        p.set("u_disp_mode", disp);
+        p.set("u_back_mirror", s.back == BackSide::Mirror ? 1 : 0);
+      }
+      if (!constants || disp != 0) p.set("u_s1", float(s.displacement_scale));
+      if (!constants || disp == 1) p.set("u_quantum", float(s.quantum));
+      if (!constants || s.back == BackSide::Mirror) p.set("u_back_k", float(s.back_mirror));
     };
     timed("shadow", [&] {
       if (s.method == ShadowMethod::Rays) {
         stage("shadow: rays", [&] {
           g.fb_shadow.bind();
           light_uniforms(shadow, lights, false);
-          params(shadow);
+          params(shadow, false);
           shadow.set("u_gain", float(s.gain));
           shadow.texture("g_geo", g.g_geo.id());
           shadow.texture("g_aux", g.g_aux.id());
@@ -533,21 +541,24 @@ struct Renderer::Impl {
         const LineGrid& G = grids[k];
         const Light& light = lights[k];
         const glm::dvec3 to_light = light.type == LightType::Point ? light.position : light.direction;
+        const int type = light.type == LightType::Point ? 0 : 1;
         auto frame = [&](Program& p) {
-          p.set("u_light_type", light.type == LightType::Point ? 0 : 1);
           p.set("u_light_vec", float(to_light.x), float(to_light.y), float(to_light.z));
-          p.set("u_frame_kind", G.kind);
-          p.set("u_frame_a", float(G.a[0]), float(G.a[1]), float(G.a[2]), float(G.a[3]));
-          p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3]));
-          p.set("u_frame_n", float(G.samples), float(G.lines));
-          p.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
+          if (G.kind >= 0) {
+            p.set("u_frame_a", float(G.a[0]), float(G.a[1]), float(G.a[2]), float(G.a[3]));
+            p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3]));
+            p.set("u_frame_n", float(G.samples), float(G.lines));
+            if (G.kind >= 1) p.set_array_vec4("u_frame_chain", std::vector<float>(G.chain.begin(), G.chain.end()));
+            p.texture("t_lines", grid.result[k].id());
+          }
           p.set("u_film", float(s.film));
           p.set("u_gain", float(s.gain));
-          p.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
+          if (G.kind >= 1) p.set("u_box", float(box[0]), float(box[1]), float(box[2]), float(box[3]));
           p.texture("g_geo", g.g_geo.id());
           p.texture("g_aux", g.g_aux.id());
-          p.texture("t_lines", G.kind >= 0 ? grid.result[k].id() : dummy.id());
         };
+        Program* interp = G.kind >= 0 ? &program(shadow_lines_interp_program(type, G.kind)) : nullptr;
+        Program& exact = program(shadow_lines_exact_program(type, G.kind, disp, s.back == BackSide::Mirror));
         const GLboolean k0 = k == 0 ? GL_TRUE : GL_FALSE;
         glColorMaski(0, k0, k == 1 ? GL_TRUE : GL_FALSE, k == 2 ? GL_TRUE : GL_FALSE, k == 3 ? GL_TRUE : GL_FALSE);
         glColorMaski(1, k0, k0, k0, k0);
@@ -555,16 +566,16 @@ struct Renderer::Impl {
           stage("shadow: gather", [&] {
             glDepthFunc(GL_ALWAYS);
             glDepthMask(GL_TRUE);
-            frame(shadow_lines_interp);
-            shadow_lines_interp.draw();
+            frame(*interp);
+            interp->draw();
           });
         }
         stage("shadow: exact marches", [&] {
           glDepthFunc(G.kind >= 0 ? GL_GREATER : GL_ALWAYS);  // the pass draws at depth 1/2: marked pixels hold 0
           glDepthMask(GL_FALSE);
-          frame(shadow_lines_exact);
-          params(shadow_lines_exact);
-          shadow_lines_exact.draw();
+          frame(exact);
+          params(exact, true);
+          exact.draw();
         });
       }
       glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
