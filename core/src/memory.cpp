@@ -1,5 +1,6 @@
 #include "mock3d/core/memory.h"
 
+#include <cstddef>  // defines __GLIBC__ (through <features.h>) where the C library is glibc
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
