@@ -232,8 +232,8 @@ struct Renderer::Impl {
   void ensure_targets(int w, int h) {
     if (w == out_w && h == out_h) return;
     pool_targets();
-    ping = pool.target(w, h, GL_RGBA32F);
-    pong = pool.target(w, h, GL_RGBA32F);
+    ping = pool.target(w, h, GL_RGBA32F, plan.behind_mips);  // translucency blurs through mips of what is behind
+    pong = pool.target(w, h, GL_RGBA32F, plan.behind_mips);
     fb_ping = Framebuffer::with({&ping});
     fb_pong = Framebuffer::with({&pong});
     for (LayerGpu& g : layers) {

@@ -1,6 +1,7 @@
 #include "texture.h"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "mock3d/core/error.h"
@@ -41,6 +42,7 @@ Texture& Texture::operator=(Texture&& o) noexcept {
     format_ = o.format_;
     layers_ = o.layers_;
     mipmapped_ = o.mipmapped_;
+    has_levels_ = o.has_levels_;
   }
   return *this;
 }
@@ -51,6 +53,7 @@ void Texture::ensure_mipmaps() {
   glGenerateMipmap(target_);
   glTexParameteri(target_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   mipmapped_ = true;
+  has_levels_ = true;
   check_gl("building mipmaps");
 }
 
@@ -76,7 +79,7 @@ Texture Texture::from_image(const Image& image, bool mipmaps) {
   return t;
 }
 
-Texture Texture::target(int width, int height, GLenum internal_format) {
+Texture Texture::target(int width, int height, GLenum internal_format, bool levels) {
   check_size(width, height);
   Texture t;
   t.width_ = width;
@@ -85,8 +88,15 @@ Texture Texture::target(int width, int height, GLenum internal_format) {
   glGenTextures(1, &t.id_);
   glBindTexture(GL_TEXTURE_2D, t.id_);
   const bool depth = internal_format == GL_DEPTH_COMPONENT32F || internal_format == GL_DEPTH_COMPONENT24;
-  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal_format), width, height, 0, depth ? GL_DEPTH_COMPONENT : GL_RGBA,
-               GL_FLOAT, nullptr);
+  const int count = levels ? 1 + int(std::floor(std::log2(double(std::max(width, height))))) : 1;
+  if (levels && (epoxy_gl_version() >= 42 || epoxy_has_gl_extension("GL_ARB_texture_storage"))) {
+    glTexStorage2D(GL_TEXTURE_2D, count, internal_format, width, height);
+  } else {
+    for (int l = 0; l < count; ++l)
+      glTexImage2D(GL_TEXTURE_2D, l, GLint(internal_format), std::max(width >> l, 1), std::max(height >> l, 1), 0,
+                   depth ? GL_DEPTH_COMPONENT : GL_RGBA, GL_FLOAT, nullptr);
+  }
+  t.has_levels_ = levels;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -148,21 +158,22 @@ void Texture::upload(const std::vector<const Image*>& images) {
   check_gl("uploading an image");
 }
 
-Texture TexturePool::take(int width, int height, GLenum internal_format, int layers) {
-  for (std::size_t i = 0; i < kept_.size(); ++i)
-    if (kept_[i].matches(width, height, internal_format, layers)) {
-      Texture t = std::move(kept_[i]);
-      kept_.erase(kept_.begin() + std::ptrdiff_t(i));
-      reused += 1;
-      return t;
-    }
+Texture TexturePool::take(int width, int height, GLenum internal_format, int layers, bool levels) {
+  for (int pass = 0; pass < 2; ++pass)  // first one whose mip storage is as wanted, then any
+    for (std::size_t i = 0; i < kept_.size(); ++i)
+      if (kept_[i].matches(width, height, internal_format, layers) && (pass == 1 || kept_[i].has_levels() == levels)) {
+        Texture t = std::move(kept_[i]);
+        kept_.erase(kept_.begin() + std::ptrdiff_t(i));
+        reused += 1;
+        return t;
+      }
   created += 1;
   return Texture();
 }
 
-Texture TexturePool::target(int width, int height, GLenum internal_format) {
-  Texture t = take(width, height, internal_format, 0);
-  if (!t) return Texture::target(width, height, internal_format);
+Texture TexturePool::target(int width, int height, GLenum internal_format, bool levels) {
+  Texture t = take(width, height, internal_format, 0, levels);
+  if (!t) return Texture::target(width, height, internal_format, levels);
   glBindTexture(GL_TEXTURE_2D, t.id());  // as Texture::target leaves it
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -172,7 +183,7 @@ Texture TexturePool::target(int width, int height, GLenum internal_format) {
 }
 
 Texture TexturePool::image(const Image& image, bool mipmaps) {
-  Texture t = take(image.width, image.height, GL_RGBA32F, 0);
+  Texture t = take(image.width, image.height, GL_RGBA32F, 0, mipmaps);
   if (!t) return Texture::from_image(image, mipmaps);
   t.upload({&image});
   if (mipmaps) t.ensure_mipmaps();
@@ -181,7 +192,7 @@ Texture TexturePool::image(const Image& image, bool mipmaps) {
 
 Texture TexturePool::image_array(const std::vector<Image>& images, bool mipmaps) {
   if (images.empty()) return Texture::array_from_images(images, mipmaps);  // (its error)
-  Texture t = take(images[0].width, images[0].height, GL_RGBA32F, int(images.size()));
+  Texture t = take(images[0].width, images[0].height, GL_RGBA32F, int(images.size()), mipmaps);
   if (!t) return Texture::array_from_images(images, mipmaps);
   std::vector<const Image*> list;
   for (const Image& im : images) list.push_back(&im);

@@ -21,8 +21,10 @@ class Texture {
   /// filtering, clamp to edge; with `mipmaps`, trilinear minification (see ensure_mipmaps).
   static Texture from_image(const Image& image, bool mipmaps);
   /// An empty float render target (GL_RGBA32F, or GL_R32F etc., or a depth format such as
-  /// GL_DEPTH_COMPONENT32F), nearest filtering.
-  static Texture target(int width, int height, GLenum internal_format);
+  /// GL_DEPTH_COMPONENT32F), nearest filtering. With `levels`, storage for a whole mip chain is
+  /// allocated with it (immutable storage where the driver has it), so that ensure_mipmaps or
+  /// glGenerateMipmap fills levels instead of reallocating the texture and copying level 0.
+  static Texture target(int width, int height, GLenum internal_format, bool levels = false);
   /// An RGBA32F 2D array, one layer per image (all of one size); bilinear, or with `mipmaps`
   /// trilinear.
   static Texture array_from_images(const std::vector<Image>& images, bool mipmaps);
@@ -31,6 +33,9 @@ class Texture {
   /// without one and get it when first sampled below their own resolution.
   void ensure_mipmaps();
   bool mipmapped() const { return mipmapped_; }
+  /// Storage for the mip levels exists (allocated with the texture, or by an earlier mip build),
+  /// whether or not they hold the current contents.
+  bool has_levels() const { return has_levels_; }
 
   /// Replaces the contents of an RGBA32F 2D texture (array: one image per layer) by images of its
   /// size, in place; the mip chain is dropped (ensure_mipmaps builds it again).
@@ -53,6 +58,7 @@ class Texture {
   GLenum format_ = 0;
   int layers_ = 0;
   bool mipmapped_ = false;
+  bool has_levels_ = false;
 };
 
 /// Textures kept for reuse. Whoever needs one of a size and format takes a kept one if there is
@@ -61,8 +67,10 @@ class Texture {
 /// same size as the last one reuses the last one's textures instead.
 class TexturePool {
  public:
-  Texture target(int width, int height, GLenum internal_format);  ///< as Texture::target
-  Texture image(const Image& image, bool mipmaps);                ///< as Texture::from_image
+  /// As Texture::target; with `levels`, a kept texture that has mip storage is preferred (and
+  /// one that has none, without).
+  Texture target(int width, int height, GLenum internal_format, bool levels = false);
+  Texture image(const Image& image, bool mipmaps);  ///< as Texture::from_image (and the same preference)
   Texture image_array(const std::vector<Image>& images, bool mipmaps);  ///< as Texture::array_from_images
   void give(Texture&& texture);  ///< keeps it (an empty texture is ignored)
   void clear() { kept_.clear(); }
@@ -71,7 +79,7 @@ class TexturePool {
   int created = 0;  ///< textures made new because none kept matched
 
  private:
-  Texture take(int width, int height, GLenum internal_format, int layers);
+  Texture take(int width, int height, GLenum internal_format, int layers, bool levels);
   std::vector<Texture> kept_;
 };
 
