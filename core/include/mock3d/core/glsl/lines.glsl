@@ -149,8 +149,7 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
     if (next > last) break;
     if (levels > 0 && !own && margin_prev <= 0.0 && want > 0) {
       // The block at `next` of level min(want, levels, next's alignment), within reach.
-      int low = next & (-next);  // next's lowest set bit
-      int l = min(min(want, levels), next == 0 ? levels : int(round(log2(real(low)))));
+      int l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));  // next's alignment
       while (l > 0 && next + (1 << l) - 1 > last) l = l - 1;
       if (l > 0) {
         if (block_outside(line_block_at(l, next >> l, t.y), q)) {
