@@ -149,11 +149,13 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
     if (next > last) break;
     if (levels > 0 && !own && margin_prev <= 0.0 && want > 0) {
       // The block at `next` of level min(want, levels, next's alignment), within reach.
+      // A block may reach past `last` (the line's end, or max_steps): its interval covers the
+      // samples up to `last` too, so skipping it ends the march exactly as marching them would.
       int l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));  // next's alignment
-      while (l > 0 && next + (1 << l) - 1 > last) l = l - 1;
       if (l > 0) {
         if (block_outside(line_block_at(l, next >> l, t.y), q)) {
           k = next + (1 << l) - 1;
+          if (k >= last) break;  // outside the shell up to the end
           want = l + 1;
           vec2 bk = line_shell_at(ivec2(k, t.y));
           if (shell_stops(bk)) break;
