@@ -136,6 +136,9 @@ void run_render(const RenderArgs& a) {
         std::fprintf(stderr, "  %-18s %8s             %s\n", p.name.c_str(), "\"", p.reason.c_str());
     }
     for (const std::string& s : renderer.plan().skipped) std::fprintf(stderr, "  skipped: %s\n", s.c_str());
+    if (st.programs_compiled > 0)
+      std::fprintf(stderr, "  compiled %d program variant%s for this scene's effects and lights: %.2f ms (once per renderer)\n",
+                   st.programs_compiled, st.programs_compiled == 1 ? "" : "s", st.compile_ms);
     std::fprintf(stderr, "  render total %.2f ms (a pass that runs for several layers shows its summed time once)\n", st.total_ms);
   }
   if (a.stats) {
@@ -148,6 +151,7 @@ void run_render(const RenderArgs& a) {
     std::fprintf(stderr, "  render targets   %9.2f ms\n", st.targets_ms);
     for (const auto& p : st.passes) std::fprintf(stderr, "  pass %-10s %9.2f ms (%d run%s)\n", p.name.c_str(), p.gpu_ms, p.runs, p.runs == 1 ? "" : "s");
     for (const auto& p : st.stages) std::fprintf(stderr, "    %-20s %7.2f ms\n", p.name.c_str(), p.gpu_ms);
+    std::fprintf(stderr, "  compile variants %9.2f ms (%d)\n", st.compile_ms, st.programs_compiled);
     std::fprintf(stderr, "readback         %9.2f ms\n", st.readback_ms);
     std::fprintf(stderr, "render total     %9.2f ms\n", ms(t_rendered - t_ready));
     std::fprintf(stderr, "write output     %9.2f ms\n", ms(t_written - t_rendered));

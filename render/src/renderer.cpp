@@ -185,11 +185,12 @@ struct Renderer::Impl {
   template <typename F>
   void timed(const std::string& name, F&& f) {
     const auto t0 = Clock::now();
+    const double compile0 = stats.compile_ms;
     f();
     glFinish();
     PassTiming& p = timing(name);
     p.runs += 1;
-    p.gpu_ms += ms_since(t0);
+    p.gpu_ms += ms_since(t0) - (stats.compile_ms - compile0);  // a variant compiled on first use is not the pass's time
     stats.total_runs[name] += 1;
   }
   void reused(const std::string& name) { timing(name).cached += 1; }
