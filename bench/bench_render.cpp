@@ -98,7 +98,9 @@ Image render_once(render::Renderer& r, const Bench& b, render::View view, double
   return out;
 }
 
-double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool cold, bool move_light) {
+// move_light: 1 across (the light's foot moves: every shadow stage re-runs), 2 up (only its
+// height changes: the light lines and their shell are reused).
+double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool cold, int move_light) {
   std::vector<double> t;
   r.set_scene(b.scene, b.assets);
   r.render();
@@ -106,7 +108,8 @@ double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool c
     double ms = 0;
     if (move_light) {
       std::vector<Light> lights = b.scene.lights;
-      lights[0].position.x += 0.01 * (i + 1);
+      if (move_light == 2) lights[0].position.z += 0.01 * (i + 1);
+      else lights[0].position.x += 0.01 * (i + 1);
       const auto t0 = std::chrono::steady_clock::now();
       r.render({0, 0, lights, render::View::Composite});
       ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -153,8 +156,8 @@ std::string cost_tmp_dir() {
 }
 
 std::vector<std::string> cost_header() {
-  return {"size", "effects", "cold from files ms", "cold ms", "light move ms", "cold / diffuse-only", "light move / cold",
-          "light move / cold from files"};
+  return {"size", "effects", "cold from files ms", "cold ms", "light move ms", "light raised ms", "cold / diffuse-only",
+          "light move / cold", "light raised / cold", "light move / cold from files"};
 }
 
 struct Config {
@@ -179,7 +182,7 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
     double base = 0;
     {  // a throwaway cold render first, so that the first row pays no one-time costs
       Bench b = torus_scene(n);
-      median_render_ms(r, b, 1, true, false);
+      median_render_ms(r, b, 1, true, 0);
     }
     for (const Config& c : configs) {
       Bench b = torus_scene(n);
@@ -193,13 +196,15 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
         l.refraction.translucency = 0.5;
       }
       const int reps = n >= 2048 && c.shadow && c.method == rays ? 1 : repeats;
-      const double cold = median_render_ms(r, b, reps, true, false);
-      const double moved = median_render_ms(r, b, reps, false, true);
+      const double cold = median_render_ms(r, b, reps, true, 0);
+      const double moved = median_render_ms(r, b, reps, false, 1);
+      const double raised = median_render_ms(r, b, reps, false, 2);
       const double from_files = median_cold_from_files_ms(r, b, tmp_dir, n >= 2048 ? 1 : reps);
       if (base == 0) base = cold;
       rows.push_back({fmt("%d^2", n), c.name, fmt("%.0f", from_files), fmt("%.0f", cold), fmt("%.0f", moved),
-                      fmt("%.2f", cold / base), fmt("%.2f", moved / cold), fmt("%.2f", moved / from_files)});
-      std::fprintf(stderr, "%s at %d: cold %.0f ms, light move %.0f ms\n", c.name, n, cold, moved);
+                      fmt("%.0f", raised), fmt("%.2f", cold / base), fmt("%.2f", moved / cold), fmt("%.2f", raised / cold),
+                      fmt("%.2f", moved / from_files)});
+      std::fprintf(stderr, "%s at %d: cold %.0f ms, light move %.0f ms, light raised %.0f ms\n", c.name, n, cold, moved, raised);
     }
   }
   return rows;
@@ -321,7 +326,7 @@ int main(int argc, char** argv) {
         const Image c = r.render({0, 0, std::nullopt, render::View::Shading});
         const Image rgb = r.render();
         const bool slow = n >= 2048 && method == ShadowMethod::Rays;
-        const double ms = median_render_ms(r, b, slow ? 1 : repeats, false, true);
+        const double ms = median_render_ms(r, b, slow ? 1 : repeats, false, 1);
         const Errors ec = errors(c, ref_c, 1), ergb = errors(rgb, ref_rgb, 3);
         rows.push_back({fmt("%d^2", n), name, fmt("%g px", px), fmt("%.4f", ec.mean), fmt("%.4f", ec.p99),
                         fmt("%.2f", ergb.mean * 255), fmt("%.1f", ergb.p99 * 255), fmt("%.0f", ms)});
@@ -446,7 +451,9 @@ int main(int argc, char** argv) {
   md += "\n### Cost of each effect\n\nTorus scene, point light with its foot inside the shape's box. \"cold from files\" "
         "reads the scene file and its PNGs, uploads them and renders every pass (what opening a scene costs, the GL "
         "context and programs aside); \"cold\" uploads images already in memory and renders every pass; \"light move\" "
-        "renders again with the light moved (decode and AO come from the cache, the shadows re-run). Shadows use the "
+        "renders again with the light moved across (decode and AO come from the cache, the shadows re-run); \"light raised\" "
+        "moves it only up (the shadows' light lines and their shell come from the cache too; the block pyramid and the "
+        "march re-run). Shadows use the "
         "default `lines` method unless the row says `rays`. Ratios to the diffuse-only render are at the same size.\n\n";
   rows = cost_rows(r, sizes, repeats, cost_tmp_dir());
   md += bench::markdown_table(cost_header(), rows);
@@ -458,10 +465,12 @@ int main(int argc, char** argv) {
       return 0.0;
     };
     const double full_cold = value("full stack", 3), full_move = value("full stack", 4), full_files = value("full stack", 2);
+    const double full_raised = value("full stack", 5);
     const double diffuse_cold = value("diffuse only", 3), diffuse_move = value("diffuse only", 4);
-    md += fmt("- %d^2: a light move on the full stack costs %.2f of a cold render (%.2f of one from files); a diffuse-only "
-              "scene costs %.2f of the full stack cold, %.2f per light move.\n",
-              n, full_move / full_cold, full_move / full_files, diffuse_cold / full_cold, diffuse_move / full_move);
+    md += fmt("- %d^2: a light move on the full stack costs %.2f of a cold render (%.2f of one from files), raising the "
+              "light %.2f; a diffuse-only scene costs %.2f of the full stack cold, %.2f per light move.\n",
+              n, full_move / full_cold, full_move / full_files, full_raised / full_cold, diffuse_cold / full_cold,
+              diffuse_move / full_move);
   }
 
   // 6. Where the time goes: passes and the steps inside them (RenderOptions::profile).

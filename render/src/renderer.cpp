@@ -119,12 +119,16 @@ struct Renderer::Impl {
   bool has_scene = false;
 
   // The light-line grids of the `lines` shadow method, shared by all layers (grow-only): sample
-  // info and surface, the scan's two buffers, the shell (packed) and the samples' fronts, the pyramid's odd and even levels, and
-  // one march result per light for the gather.
+  // info and surface, the scan's two buffers and the pyramid's odd and even levels; per light, the
+  // shell (packed) and the samples' fronts, and the march result the gather reads.
   struct LineTargets {
     int w = 0, h = 0;
-    Texture info, surf, scan[2], shell, front, pyramid[2], result[kMaxLights];
-    Framebuffer fb_sample, fb_scan[2], fb_shell, fb_pyramid[2], fb_result[kMaxLights];
+    Texture info, surf, scan[2], pyramid[2], shell[kMaxLights], front[kMaxLights], result[kMaxLights];
+    Framebuffer fb_sample, fb_scan[2], fb_pyramid[2], fb_shell[kMaxLights], fb_result[kMaxLights];
+    /// What light k's shell was built from (the layer, its geometry, the grid, the shadow's
+    /// shell parameters): none of it is the light's height or elevation, so a light that only
+    /// rises or sinks reuses the shell and re-runs only the pyramid and the march.
+    std::string shell_key[kMaxLights];
   } grid;
 
   int out_w = 0, out_h = 0;
@@ -332,6 +336,10 @@ struct Renderer::Impl {
     if (!t.result[k]) {
       t.result[k] = Texture::target(t.w, t.h, GL_RGBA32F);
       t.fb_result[k] = Framebuffer::with({&t.result[k]});
+      t.shell[k] = Texture::target(t.w, t.h, GL_RG32F);  // lines.glsl shell_pack: what the march reads a step
+      t.front[k] = Texture::target(t.w, t.h, GL_RG32F);  // (front, status)
+      t.fb_shell[k] = Framebuffer::with({&t.shell[k], &t.front[k]});
+      t.shell_key[k].clear();
     }
   }
 
@@ -346,18 +354,17 @@ struct Renderer::Impl {
       t.pyramid[k] = Texture::target(t.w, t.h, GL_RG32F);
       t.fb_pyramid[k] = Framebuffer::with({&t.pyramid[k]});
     }
-    t.shell = Texture::target(t.w, t.h, GL_RG32F);  // lines.glsl shell_pack: what the march reads a step
-    t.front = Texture::target(t.w, t.h, GL_RG32F);  // (front, status)
-    t.fb_shell = Framebuffer::with({&t.shell, &t.front});
-    for (int k = 0; k < kMaxLights; ++k) {  // results of the lights in use, reallocated on demand
-      t.result[k] = Texture();
+    for (int k = 0; k < kMaxLights; ++k) {  // per light, for the lights in use: reallocated on demand
+      for (Texture* x : {&t.result[k], &t.shell[k], &t.front[k]}) *x = Texture();
       t.fb_result[k] = Framebuffer();
+      t.fb_shell[k] = Framebuffer();
+      t.shell_key[k].clear();
     }
   }
 
   // Builds light k's grid and marches it (lines.glsl steps 1-4) into grid.result[k].
   void run_line_grid(int k, const LineGrid& G, const Light& light, const Shadow& s, int disp, float n2min,
-                     const std::array<double, 4>& box, const LayerGpu& g) {
+                     const std::array<double, 4>& box, const LayerGpu& g, const std::string& shell_key) {
     const int type = light.type == LightType::Point ? 0 : 1;
     const glm::dvec3 v = light.type == LightType::Point ? light.position : light.direction;
     const int levels = line_pyramid_levels(G.samples);
@@ -386,8 +393,13 @@ struct Renderer::Impl {
     };
     upload_rects(G);  // every stage draws only the texels the lines use
     auto draw = [&](Program& p) { draw_rects(p, 1.0f, G.samples, G.lines); };
+    // Steps 1-3 depend on the light's foot or direction, not on its height or elevation.
+    const bool shell_cached = grid.shell_key[k] == shell_key;
+    if (shell_cached) stats.line_shells_reused += 1;
+    else stats.line_shells_built += 1;
+    grid.shell_key[k] = shell_key;
     // 1. samples
-    stage("shadow: grid samples", [&] {
+    if (!shell_cached) stage("shadow: grid samples", [&] {
       viewport(grid.fb_sample);
       frame(lines_sample, true);
       lines_sample.set("u_s0", float(s.normal_scale));
@@ -403,7 +415,7 @@ struct Renderer::Impl {
     // 2. segmented prefix sum along the lines, radix-4 Hillis-Steele: log4(samples) passes
     GLuint src = grid.info.id();
     int dst = 0;
-    stage("shadow: scan", [&] {
+    if (!shell_cached) stage("shadow: scan", [&] {
       for (int off = 1; off < G.samples; off *= 4) {
         viewport(grid.fb_scan[dst]);
         lines_scan.set("u_offset", off);
@@ -414,8 +426,8 @@ struct Renderer::Impl {
       }
     });
     // 3. the shell
-    stage("shadow: shell", [&] {
-      viewport(grid.fb_shell);
+    if (!shell_cached) stage("shadow: shell", [&] {
+      viewport(grid.fb_shell[k]);
       lines_shell.set("u_s2", float(s.thickness_scale));
       lines_shell.set("u_film", float(s.film));
       lines_shell.set("u_n2min", n2min);
@@ -440,7 +452,7 @@ struct Renderer::Impl {
         glViewport(offsets[std::size_t(l)], 0, (G.samples + (1 << l) - 1) >> l, G.lines);
         lines_pyramid.set("u_level", l);
         if (type == 0) lines_pyramid.texture("g_aux", g.g_aux.id());
-        lines_pyramid.texture("t_in0", grid.shell.id());
+        lines_pyramid.texture("t_in0", grid.shell[k].id());
         lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
         lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
         draw_rects(lines_pyramid, 1.0f / float(1 << l), (G.samples + (1 << l) - 1) >> l, G.lines);
@@ -458,10 +470,10 @@ struct Renderer::Impl {
       }
       lines_march.set("u_levels", levels);
       lines_march.set("u_max_steps", s.max_steps);
-      lines_march.texture("t_in0", grid.shell.id());
+      lines_march.texture("t_in0", grid.shell[k].id());
       lines_march.texture("t_in1", grid.pyramid[1].id());
       lines_march.texture("t_in2", grid.pyramid[0].id());
-      lines_march.texture("t_in3", grid.front.id());
+      lines_march.texture("t_in3", grid.front[k].id());
       draw(lines_march);
     });
   }
@@ -529,7 +541,13 @@ struct Renderer::Impl {
       for (std::size_t k = 0; k < lights.size(); ++k) {
         if (grids[k].kind < 0) continue;
         ensure_grid(need_w, need_h, int(k));
-        run_line_grid(int(k), grids[k], lights[k], s, disp, float(layer.shape_options.n2_min), box, g);
+        const LineGrid& G = grids[k];
+        std::vector<double> kv = {double(i), double(G.kind), double(G.samples), double(G.lines), s.step, s.normal_scale,
+                                  s.displacement_scale, s.quantum, double(disp), layer.shape_options.n2_min,
+                                  s.thickness_scale, s.film, double(int(s.back)), s.back_mirror};
+        for (const auto* arr : {&G.a, &G.b, &G.box}) kv.insert(kv.end(), arr->begin(), arr->end());
+        kv.insert(kv.end(), G.chain.begin(), G.chain.end());
+        run_line_grid(int(k), G, lights[k], s, disp, float(layer.shape_options.n2_min), box, g, g.key_decode + key_of(kv));
       }
       // The gather, light by light into channel k: interpolation everywhere, marking in the depth
       // buffer where a pixel needs its own march; then those marches, the depth test culling the rest.
@@ -730,6 +748,7 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
   m.pool.give(std::move(m.environment));
   m.layers.clear();
   m.out_w = m.out_h = 0;  // targets are made for the new layers at the next render
+  for (std::string& k : m.grid.shell_key) k.clear();  // built from the old scene's shapes
   m.plan = plan_render(scene, assets);
   for (std::size_t i = 0; i < scene.layers.size(); ++i) {
     const Layer& layer = scene.layers[i];
@@ -806,6 +825,7 @@ Image Renderer::render(const RenderOptions& options) {
   m.stats.stages.clear();
   m.stats.programs_compiled = 0;
   m.stats.compile_ms = 0;
+  m.stats.line_shells_built = m.stats.line_shells_reused = 0;
   m.profile = options.profile;
   if (m.pending_env_mips_ms >= 0) {  // built at upload: reported once, with the first render
     m.stats.passes.push_back({"environment_mips", 1, m.pending_env_mips_ms, 0});

@@ -92,6 +92,56 @@ TEST(Cache, MovingTheLightReRunsNoAoAndNoDecode) {
   EXPECT_EQ(r.stats().total_runs.at("ambient_occlusion"), 1);
 }
 
+// The `lines` shadows' shell along the light lines depends on where the lines run (a point
+// light's foot, a directional light's azimuth), not on how high the light is: a light that only
+// rises reuses it, and renders what a fresh renderer renders, bit for bit. Moving the foot builds
+// it again; a second light keeps its own.
+TEST(Cache, RaisingALightReusesItsLineShellAndMatchesAFreshRender) {
+  Fixture f = make(false, true, false, false);
+  f.scene.layers[0].shadow.step = 1.0 / 64;
+  Light point;
+  point.position = {0.2, 0.7, 0.4};
+  Light sun;
+  sun.type = LightType::Directional;
+  sun.direction = {-0.6, 0.3, 0.5};
+  for (const Light& first : {point, sun}) {
+    SCOPED_TRACE(first.type == LightType::Point ? "point light" : "directional light");
+    render::Renderer r(test::gl_context());
+    r.set_scene(f.scene, f.assets);
+    r.render({0, 0, std::vector<Light>{first}, render::View::Shadow});
+    EXPECT_EQ(r.stats().line_shells_built, 1);
+    EXPECT_EQ(r.stats().line_shells_reused, 0);
+
+    Light raised = first;
+    if (first.type == LightType::Point) raised.position.z = 0.9;
+    else raised.direction = {-0.6, 0.3, 1.5};  // same azimuth, higher
+    const Image cached = r.render({0, 0, std::vector<Light>{raised}, render::View::Shadow});
+    EXPECT_EQ(r.stats().runs("shadow"), 1);
+    EXPECT_EQ(r.stats().line_shells_built, 0);
+    EXPECT_EQ(r.stats().line_shells_reused, 1);
+    render::Renderer fresh(test::gl_context());
+    fresh.set_scene(f.scene, f.assets);
+    const Image expected = fresh.render({0, 0, std::vector<Light>{raised}, render::View::Shadow});
+    ASSERT_EQ(cached.pixels.size(), expected.pixels.size());
+    for (std::size_t p = 0; p < expected.pixels.size(); ++p) ASSERT_EQ(cached.pixels[p], expected.pixels[p]) << "value " << p;
+
+    Light moved = raised;  // a new foot or azimuth: new lines
+    if (first.type == LightType::Point) moved.position.x = 0.6;
+    else moved.direction = {0.6, 0.3, 1.5};
+    r.render({0, 0, std::vector<Light>{moved, raised}, render::View::Shadow});
+    EXPECT_EQ(r.stats().line_shells_built, 2);  // light 1 had none yet
+    Light moved_up = moved;
+    if (first.type == LightType::Point) moved_up.position.z = 0.3;
+    else moved_up.direction = {0.6, 0.3, 0.9};
+    Light raised_across = raised;  // light 1's foot or azimuth moves
+    if (first.type == LightType::Point) raised_across.position.y = 0.2;
+    else raised_across.direction = {-0.6, -0.3, 1.5};
+    r.render({0, 0, std::vector<Light>{moved_up, raised_across}, render::View::Shadow});
+    EXPECT_EQ(r.stats().line_shells_reused, 1);  // light 0 only rose
+    EXPECT_EQ(r.stats().line_shells_built, 1);   // light 1 moved across
+  }
+}
+
 // set_scene keeps the old scene's textures for the next: a scene of the same size allocates
 // nothing, and what it renders is what a fresh renderer renders (no old contents leak through).
 TEST(Cache, ASceneOfTheSameSizeReusesTheLastScenesTextures) {

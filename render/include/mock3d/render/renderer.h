@@ -55,6 +55,9 @@ struct RenderStats {
   /// effects, its light types) compiles it; the renderer keeps it for every later render.
   int programs_compiled = 0;
   double compile_ms = 0.0;
+  /// `lines` shadows, last render(): light-line shells built (grid samples, scan, shell), and
+  /// those reused because only the lights' heights (or elevations) changed since.
+  int line_shells_built = 0, line_shells_reused = 0;
   double total_ms = 0.0;
   double readback_ms = 0.0;
 
