@@ -98,9 +98,7 @@ Image render_once(render::Renderer& r, const Bench& b, render::View view, double
   return out;
 }
 
-// move_light: 1 across (the light's foot moves: every shadow stage re-runs), 2 up (only its
-// height changes: the light lines and their shell are reused).
-double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool cold, int move_light) {
+double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool cold, bool move_light) {
   std::vector<double> t;
   r.set_scene(b.scene, b.assets);
   r.render();
@@ -108,8 +106,7 @@ double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool c
     double ms = 0;
     if (move_light) {
       std::vector<Light> lights = b.scene.lights;
-      if (move_light == 2) lights[0].position.z += 0.01 * (i + 1);
-      else lights[0].position.x += 0.01 * (i + 1);
+      lights[0].position.x += 0.01 * (i + 1);
       const auto t0 = std::chrono::steady_clock::now();
       r.render({0, 0, lights, render::View::Composite});
       ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -119,6 +116,36 @@ double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool c
     t.push_back(ms);
   }
   return bench::median(t);
+}
+
+// Medians of a cold render, a light move across (the light's foot moves: every shadow stage
+// re-runs) and a light raised after it (only its height changes: the light lines and their
+// shell are reused), measured in turn within each repetition so that a slow spell of the machine
+// weighs on all three alike.
+struct ColdMoveRaise {
+  double cold, moved, raised;
+};
+ColdMoveRaise cold_move_raise_ms(render::Renderer& r, const Bench& b, int repeats) {
+  std::vector<double> cold, moved, raised;
+  r.set_scene(b.scene, b.assets);
+  r.render();
+  auto timed_ms = [](auto&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (int i = 0; i < repeats; ++i) {
+    cold.push_back(timed_ms([&] {
+      r.set_scene(b.scene, b.assets);
+      r.render();
+    }));
+    std::vector<Light> lights = b.scene.lights;
+    lights[0].position.x += 0.01 * (i + 1);
+    moved.push_back(timed_ms([&] { r.render({0, 0, lights, render::View::Composite}); }));
+    lights[0].position.z += 0.02;
+    raised.push_back(timed_ms([&] { r.render({0, 0, lights, render::View::Composite}); }));
+  }
+  return {bench::median(cold), bench::median(moved), bench::median(raised)};
 }
 
 // A cold render as a user starts one: the scene file and its images read from disk (written
@@ -182,7 +209,7 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
     double base = 0;
     {  // a throwaway cold render first, so that the first row pays no one-time costs
       Bench b = torus_scene(n);
-      median_render_ms(r, b, 1, true, 0);
+      median_render_ms(r, b, 1, true, false);
     }
     for (const Config& c : configs) {
       Bench b = torus_scene(n);
@@ -196,9 +223,8 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
         l.refraction.translucency = 0.5;
       }
       const int reps = n >= 2048 && c.shadow && c.method == rays ? 1 : repeats;
-      const double cold = median_render_ms(r, b, reps, true, 0);
-      const double moved = median_render_ms(r, b, reps, false, 1);
-      const double raised = median_render_ms(r, b, reps, false, 2);
+      const ColdMoveRaise t = cold_move_raise_ms(r, b, reps);
+      const double cold = t.cold, moved = t.moved, raised = t.raised;
       const double from_files = median_cold_from_files_ms(r, b, tmp_dir, n >= 2048 ? 1 : reps);
       if (base == 0) base = cold;
       rows.push_back({fmt("%d^2", n), c.name, fmt("%.0f", from_files), fmt("%.0f", cold), fmt("%.0f", moved),
@@ -326,7 +352,7 @@ int main(int argc, char** argv) {
         const Image c = r.render({0, 0, std::nullopt, render::View::Shading});
         const Image rgb = r.render();
         const bool slow = n >= 2048 && method == ShadowMethod::Rays;
-        const double ms = median_render_ms(r, b, slow ? 1 : repeats, false, 1);
+        const double ms = median_render_ms(r, b, slow ? 1 : repeats, false, true);
         const Errors ec = errors(c, ref_c, 1), ergb = errors(rgb, ref_rgb, 3);
         rows.push_back({fmt("%d^2", n), name, fmt("%g px", px), fmt("%.4f", ec.mean), fmt("%.4f", ec.p99),
                         fmt("%.2f", ergb.mean * 255), fmt("%.1f", ergb.p99 * 255), fmt("%.0f", ms)});
