@@ -4,9 +4,10 @@
 #include "mock3d/core/glsl/shading.glsl"
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
-// The block pyramid of the lines shadow method: level u_level's (min A, max B) per block of 2^level
-// samples (lines.glsl line_interval), from the packed shell t_in0 (level 1) or the level below, odd
-// levels in t_in1's texture, even in t_in2's. Interface: lines_pyramid_program(type).
+// The interval pyramid of the lines shadow method: at level 0 each sample's interval
+// (lines.glsl line_interval) from the packed shell t_in0; at level u_level >= 1 (min A, max B) per
+// block of 2^level samples from the level below. Even levels (0 among them) go to t_in2's
+// texture, odd ones to t_in1's, at columns u_level_offset[level]. Interface: lines_pyramid_program(type).
 uniform int u_level;
 uniform int u_level_offset[16];
 uniform vec4 u_frame_b;
@@ -22,7 +23,6 @@ uniform sampler2D t_in2;
 layout(location = 0) out vec4 o0;
 vec4 shell_unpack(vec2 sh);  // lines.glsl
 vec4 line_bounds_at(ivec2 t) { return shell_unpack(texelFetch(t_in0, t, 0).xy); }
-vec2 line_shell_at(ivec2 t) { return texelFetch(t_in0, t, 0).xy; }
 vec4 line_result_at(ivec2 t) { return vec4(0.0); }
 vec2 line_block_at(int level, int block, int line) {
   ivec2 x = ivec2(u_level_offset[level] + block, line);
@@ -37,11 +37,9 @@ void main() {
   ShadowParams P = ShadowParams(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, u_step, 0, 0, 0, 0.0, vec4(0.0));
   int b = t.x - u_level_offset[u_level];
   vec2 iv = vec2(1.0e30, -1.0e30);
-  if (u_level == 1) {
-    for (int d = 0; d <= 1; ++d) {
-      ivec2 s = ivec2(2 * b + d, t.y);
-      if (s.x < F.n.x) iv = interval_union(iv, line_interval(F, s, line_bounds_at(s), K_LIGHT_TYPE, u_light_vec, P));
-    }
+  if (u_level == 0) {
+    ivec2 s = ivec2(b, t.y);
+    iv = line_interval(F, s, line_bounds_at(s), K_LIGHT_TYPE, u_light_vec, P);
   } else {
     int below = (F.n.x + (1 << (u_level - 1)) - 1) >> (u_level - 1);  // blocks of the level below
     for (int d = 0; d <= 1; ++d)

@@ -24,7 +24,6 @@ uniform sampler2D t_in2;
 layout(location = 0) out vec4 o0;
 layout(location = 1) out vec4 o1;
 vec4 line_bounds_at(ivec2 t) { return vec4(0.0); }
-vec2 line_shell_at(ivec2 t) { return vec2(0.0); }
 vec4 line_result_at(ivec2 t) { return vec4(0.0); }
 vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
 #include "mock3d/core/glsl/line_grid.glsl"

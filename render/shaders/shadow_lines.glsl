@@ -24,7 +24,6 @@ uniform vec2 u_frame_n;           // (samples, lines)
 uniform vec4 u_frame_chain[4];    // LineFrame.chain's columns
 uniform sampler2D t_lines;        // the light's grid march: (L_own, L_cast, h0, valid)
 vec4 line_bounds_at(ivec2 t) { return vec4(0.0); }  // the grid stages' accessors: unused here
-vec2 line_shell_at(ivec2 t) { return vec2(0.0); }
 vec2 line_block_at(int level, int block, int line) { return vec2(0.0); }
 vec4 line_result_at(ivec2 t) { return texelFetch(t_lines, t, 0); }
 #include "mock3d/core/glsl/line_grid.glsl"

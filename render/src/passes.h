@@ -127,8 +127,7 @@ inline ProgramInterface lines_pyramid_program(int light_type = 0) {
 inline ProgramInterface lines_march_program(int light_type = 0) {
   std::vector<UniformDecl> u = {{"u_levels", GL_INT}, {"u_level_offset", GL_INT, 16}, {"u_frame_n", GL_FLOAT_VEC2},
                                 {"u_light_vec", GL_FLOAT_VEC3}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}};
-  std::vector<SamplerDecl> t = {{"t_in0", GL_SAMPLER_2D}, {"t_in1", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D},
-                                {"t_in3", GL_SAMPLER_2D}};
+  std::vector<SamplerDecl> t = {{"t_in0", GL_SAMPLER_2D}, {"t_in2", GL_SAMPLER_2D}, {"t_in3", GL_SAMPLER_2D}};
   if (light_type == 0) {
     u.push_back({"u_frame_b", GL_FLOAT_VEC4});
     t.push_back({"g_aux", GL_SAMPLER_2D});

@@ -27,6 +27,7 @@ thread_local Grid g_grid;
 struct LineArrays {
   int w = 0, h = 0;
   std::vector<vec4> bounds, result;
+  std::vector<vec2> intervals;  // level 0 of the march's pyramid: each sample's line_interval
 };
 thread_local const LineArrays* g_lines = nullptr;
 
@@ -44,10 +45,10 @@ vec4 texel_aux(ivec2 t) { return texel_of_image(*g_grid.aux, t); }
 #pragma GCC diagnostic ignored "-Wunused-function"
 #include "mock3d/core/glsl/effects.glsl"
 vec4 line_bounds_at(ivec2 t) { return g_lines->bounds[std::size_t(t.y) * std::size_t(g_lines->w) + std::size_t(t.x)]; }
-vec2 shell_pack(vec4 bounds);
-vec2 line_shell_at(ivec2 t) { return shell_pack(line_bounds_at(t)); }
 vec4 line_result_at(ivec2 t) { return g_lines->result[std::size_t(t.y) * std::size_t(g_lines->w) + std::size_t(t.x)]; }
-vec2 line_block_at(int, int, int) { return vec2(0.0); }  // the reference marches every sample
+vec2 line_block_at(int, int sample, int line) {  // the reference marches every sample: level 0 only
+  return g_lines->intervals[std::size_t(line) * std::size_t(g_lines->w) + std::size_t(sample)];
+}
 #include "mock3d/core/glsl/lines.glsl"
 #include "mock3d/core/glsl/optics.glsl"
 #pragma GCC diagnostic pop
@@ -159,6 +160,14 @@ glsl::LineArrays line_arrays(const LineGrid& G, const Light& light, const glsl::
       const vec4& x = info[std::size_t(i)];
       sum = i == 0 ? vec2(x.x, x.y) : glsl::scan_combine(sum, vec2(x.x, x.y));
       A.bounds[std::size_t(j) * std::size_t(A.w) + std::size_t(i)] = glsl::line_shell(sum.x, x, surf[std::size_t(i)], SP);
+    }
+  });
+  A.intervals.resize(A.bounds.size());
+  parallel_rows(A.h, threads, [&](int j) {
+    glsl::g_grid = {&P.geo, &P.aux};
+    for (int i = 0; i < A.w; ++i) {
+      const std::size_t x = std::size_t(j) * std::size_t(A.w) + std::size_t(i);
+      A.intervals[x] = glsl::line_interval(F, ivec2(i, j), A.bounds[x], type, v, SP);
     }
   });
   parallel_rows(A.h, threads, [&](int j) {

@@ -368,8 +368,8 @@ struct Renderer::Impl {
     const int type = light.type == LightType::Point ? 0 : 1;
     const glm::dvec3 v = light.type == LightType::Point ? light.position : light.direction;
     const int levels = line_pyramid_levels(G.samples);
-    std::vector<int> offsets(16, 0);
-    for (int l = 1; l <= levels; ++l) offsets[std::size_t(l)] = line_pyramid_offset(G.samples, l);
+    std::vector<int> offsets(16, 0);  // level 0 (the samples' intervals) at column 0, the blocks after it
+    for (int l = 1; l <= levels; ++l) offsets[std::size_t(l)] = G.samples + line_pyramid_offset(G.samples, l);
     auto frame_b = [&](Program& p) { p.set("u_frame_b", float(G.b[0]), float(G.b[1]), float(G.b[2]), float(G.b[3])); };
     auto frame = [&](Program& p, bool with_a) {
       if (with_a) {
@@ -437,8 +437,9 @@ struct Renderer::Impl {
       lines_shell.texture("t_in2", grid.surf.id());
       draw(lines_shell);
     });
-    // 4. block pyramid (odd levels in pyramid[1], even in pyramid[0]); the level being written is
-    // never bound for sampling
+    // 4. interval pyramid: level 0 the samples' intervals, then the blocks; odd levels in
+    // pyramid[1], even in pyramid[0] (the level being written is never bound for sampling), and
+    // the odd ones copied into pyramid[0] at the end, so that the march reads one texture
     stage("shadow: pyramid", [&] {
       frame(lines_pyramid, false);
       lines_pyramid.set("u_frame_n", float(G.samples), float(G.lines));
@@ -447,16 +448,24 @@ struct Renderer::Impl {
       } else {
         lines_pyramid.set("u_step", float(s.step));
       }
-      for (int l = 1; l <= levels; ++l) {
+      for (int l = 0; l <= levels; ++l) {
+        const int blocks = (G.samples + (1 << l) - 1) >> l;
         grid.fb_pyramid[l & 1].bind();
-        glViewport(offsets[std::size_t(l)], 0, (G.samples + (1 << l) - 1) >> l, G.lines);
+        glViewport(offsets[std::size_t(l)], 0, blocks, G.lines);
         lines_pyramid.set("u_level", l);
         if (type == 0) lines_pyramid.texture("g_aux", g.g_aux.id());
         lines_pyramid.texture("t_in0", grid.shell[k].id());
         lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
         lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
-        draw_rects(lines_pyramid, 1.0f / float(1 << l), (G.samples + (1 << l) - 1) >> l, G.lines);
+        draw_rects(lines_pyramid, 1.0f / float(1 << l), blocks, G.lines);
       }
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, grid.fb_pyramid[1].id());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, grid.fb_pyramid[0].id());
+      for (int l = 1; l <= levels; l += 2) {
+        const int x0 = offsets[std::size_t(l)], x1 = x0 + ((G.samples + (1 << l) - 1) >> l);
+        glBlitFramebuffer(x0, 0, x1, G.lines, x0, 0, x1, G.lines, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      }
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
     });
     // 5. the march
     stage("shadow: grid march", [&] {
@@ -471,7 +480,6 @@ struct Renderer::Impl {
       lines_march.set("u_levels", levels);
       lines_march.set("u_max_steps", s.max_steps);
       lines_march.texture("t_in0", grid.shell[k].id());
-      lines_march.texture("t_in1", grid.pyramid[1].id());
       lines_march.texture("t_in2", grid.pyramid[0].id());
       lines_march.texture("t_in3", grid.front[k].id());
       draw(lines_march);
@@ -535,7 +543,7 @@ struct Renderer::Impl {
         grids.push_back(light_line_grid(light, box, w, h, s.step, std::min(int(max_tex), kMaxLineGrid)));
         const LineGrid& G = grids.back();
         if (G.kind < 0) continue;
-        need_w = std::max({need_w, G.samples, line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1)});
+        need_w = std::max(need_w, G.samples + line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1));
         need_h = std::max(need_h, G.lines);
       }
       for (std::size_t k = 0; k < lights.size(); ++k) {

@@ -95,6 +95,7 @@ class Framebuffer {
 
   static Framebuffer with(const std::vector<const Texture*>& attachments, const Texture* depth = nullptr);
   void bind() const;  ///< binds it and sets the viewport to its size
+  GLuint id() const { return id_; }
 
  private:
   GLuint id_ = 0;

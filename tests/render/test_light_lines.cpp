@@ -25,15 +25,13 @@ namespace {
 struct Arrays {
   int w = 0, h = 0;
   std::vector<vec4> bounds;
-  std::vector<std::vector<vec2>> levels;  // levels[l][line * blocks + block], l >= 1
+  std::vector<std::vector<vec2>> levels;  // levels[l][line * blocks + block]; level 0 the samples
 };
 const Arrays* g_arrays = nullptr;
 ivec2 grid_size() { return ivec2(256, 256); }
 vec4 texel_geo(ivec2) { return vec4(0.0, 0.0, 1.0, 0.0); }
 vec4 texel_aux(ivec2) { return vec4(1.0, 0.0, 0.0, 0.0); }
 vec4 line_bounds_at(ivec2 t) { return g_arrays->bounds[std::size_t(t.y * g_arrays->w + t.x)]; }
-vec2 shell_pack(vec4 bounds);
-vec2 line_shell_at(ivec2 t) { return shell_pack(line_bounds_at(t)); }
 vec4 line_result_at(ivec2) { return vec4(0.0); }
 vec2 line_block_at(int level, int block, int line) {
   const int blocks = (g_arrays->w + (1 << level) - 1) >> level;
@@ -214,7 +212,7 @@ TEST(LightLines, SkippingMarchEqualsFullMarch) {
       }
     const int levels = render::line_pyramid_levels(A.w);
     A.levels.resize(std::size_t(levels + 1));
-    for (int lv = 1; lv <= levels; ++lv) {
+    for (int lv = 0; lv <= levels; ++lv) {
       const int blocks = (A.w + (1 << lv) - 1) >> lv;
       A.levels[std::size_t(lv)].assign(std::size_t(blocks * A.h), vec2(1e30, -1e30));
       for (int j = 0; j < A.h; ++j)

@@ -11,8 +11,8 @@
 //   2. scan_combine  a segmented prefix sum along each line gives every sample its own height at
 //                    once (log4 of the line length passes) instead of a backward march per pixel,
 //   3. line_shell    the shell (front + film, back) at each sample,
-//   4. line_march    each sample's ray toward the light, reading one texel per step and skipping
-//                    blocks a min/max pyramid (line_interval) shows it passes outside the shell,
+//   4. line_march    each sample's ray toward the light, reading one interval (line_interval) per
+//                    step and skipping blocks a min/max pyramid of them shows it passes outside,
 //   5. lines_shadow  each output pixel: h0, L_own and L_cast interpolated from the grid samples
 //                    around it that lie in the domain, and its own exact march (march_shadow,
 //                    march_from) where those samples disagree.
@@ -20,8 +20,8 @@
 // Requires effects.glsl and line_grid.glsl (the grid's geometry). The includer defines, for steps
 // 4 and 5,
 //   vec4 line_bounds_at(ivec2 t)  = (hi, lo, front, status) of grid texel t (step 3's output)
-//   vec2 line_shell_at(ivec2 t)   = shell_pack of it: what the march reads at every step
 //   vec4 line_result_at(ivec2 t)  = (L_own, L_cast, h0, valid) of grid texel t (step 4's output)
+// and for step 4 line_block_at (below).
 // where t is inside the grid (callers check).
 
 // Step 1, texel (i, j). Returns (increment, head, status, absolute height) and `surf` = (T, n_z, 0, 0):
@@ -84,11 +84,14 @@ vec4 line_shell(real summed, vec4 sample_info, vec4 surf, ShadowParams P) {
 // the shell at sample k exactly when its query value Q lies strictly inside the sample's interval
 // (A_k, B_k). Directional (rise r, s_k = k step): A = lo - s_k r, B = hi - s_k r, Q = h0 - s_j r.
 // Point (R_k the projected distance to the light, z_L its height; ray height z_L - R_k m with
-// m = (z_L - h0) / R_j): A = (z_L - hi) / R_k, B = (z_L - lo) / R_k, Q = m. Samples no ray can be
-// inside (outside the domain, past the light) get the empty interval (1e30, -1e30). Blocks of
-// samples keep (min A, max B): a ray whose Q lies outside it passes the whole block outside the
-// shell, which the march skips.
+// m = (z_L - h0) / R_j): A = (z_L - hi) / R_k, B = (z_L - lo) / R_k, Q = m. Either way the ray's
+// height margins in the shell are min(Q - A, B - Q), times R_k for a point light. Samples no ray
+// can be inside get an empty interval: (1e30, -1e30) outside the domain (and at the light's
+// foot), (3e30, -3e30) where rays stop (off the image or the domain's box, past the light).
+// Blocks of samples keep (min A, max B): a ray whose Q lies outside it passes the whole block
+// outside the shell, which the march skips.
 vec2 line_interval(LineFrame F, ivec2 t, vec4 bounds, int type, vec3 v, ShadowParams P) {
+  if (bounds.w < -0.5) return vec2(3.0e30, -3.0e30);
   if (bounds.w < 0.5) return vec2(1.0e30, -1.0e30);
   if (type == 0) {
     real S = real(max(grid_size().x, grid_size().y));
@@ -101,6 +104,8 @@ vec2 line_interval(LineFrame F, ivec2 t, vec4 bounds, int type, vec3 v, ShadowPa
   return vec2(bounds.y - sr, bounds.x - sr);
 }
 
+bool interval_stops(vec2 iv) { return iv.x > 2.0e30; }
+
 vec2 interval_union(vec2 a, vec2 b) { return vec2(min(a.x, b.x), max(a.y, b.y)); }
 
 // True when no ray with query value q can be inside any sample of a block with interval `iv`
@@ -111,11 +116,14 @@ bool block_outside(vec2 iv, real q) {
 }
 
 // Step 4: the ray of grid sample t toward the light: (L_own, L_cast, h0, valid) as march_from
-// measures them, one texel per step. With `levels` > 0 the includer also defines
-//   vec2 line_block_at(int level, int block, int line) = (min A, max B) over samples
-//   [block 2^level, (block + 1) 2^level) of the line,
-// and stretches where the ray runs outside the shell are skipped a block at a time (exact: no
-// skipped sample could have contributed). levels = 0 marches every sample (the reference).
+// measures them, one sample per step. The includer defines
+//   vec2 line_block_at(int level, int block, int line) = the interval (line_interval) of sample
+//   `block` of the line at level 0, the union over samples [block 2^level, (block + 1) 2^level)
+//   at level >= 1,
+// and with `levels` > 0 stretches where the ray runs outside the shell are skipped a block at a
+// time (exact: no skipped sample could have contributed). levels = 0 marches every sample (the
+// reference). Every iteration reads one interval, a block's or a sample's: a SIMD lane pays for
+// every branch of the loop, so the loop has no other fetch.
 vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int levels) {
   vec4 b0 = line_bounds_at(t);
   if (b0.w < 0.5) return vec4(0.0);
@@ -141,44 +149,38 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
   real margin_prev = min(b0.x - h0, h0 - b0.y);
   bool own = margin_prev > 0.0;
   int last = min(t.x + P.max_steps, F.n.x - 1);
-  int k = t.x;   // the last sample taken into account
-  int want = 1;  // the block level to try next while outside: one up after a skip, one down after a miss
-  // One fetch per iteration (a block, or a sample): the loop stays simple for SIMD lanes.
-  for (int it = 0; it < 2 * P.max_steps + 16 * levels + 64; ++it) {
+  int k = t.x;        // the last sample taken into account
+  int want = 1;       // the block level to try next while outside: one up after a skip, one down after a miss
+  int land_want = 0;  // > 0: the next step lands on a skipped block's last sample, then tries this level
+  for (int it = 0; it < P.max_steps * (levels + 3) + 64; ++it) {
     int next = k + 1;
     if (next > last) break;
-    if (levels > 0 && !own && margin_prev <= 0.0 && want > 0) {
-      // The block at `next` of level min(want, levels, next's alignment), within reach.
-      // A block may reach past `last` (the line's end, or max_steps): its interval covers the
-      // samples up to `last` too, so skipping it ends the march exactly as marching them would.
-      int l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));  // next's alignment
-      if (l > 0) {
-        if (block_outside(line_block_at(l, next >> l, t.y), q)) {
-          k = next + (1 << l) - 1;
-          if (k >= last) break;  // outside the shell up to the end
-          want = l + 1;
-          vec2 bk = line_shell_at(ivec2(k, t.y));
-          if (shell_stops(bk)) break;
-          real s_k = P.step * real(k - t.x);
-          if (s_k > dist) break;
-          real ray_k = h0 + s_k * rise;
-          margin_prev = min(shell_in_domain(bk) ? min(bk.x - ray_k, ray_k - bk.y) : -1.0, 0.0);  // skipped: outside
-          continue;
-        }
-        want = l - 1;
-        if (want > 0) continue;  // a smaller block at the same place
+    int l = 0;
+    if (levels > 0 && land_want == 0 && !own && margin_prev <= 0.0 && want > 0)
+      l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));  // next's alignment
+    vec2 iv = line_block_at(l, next >> l, t.y);
+    if (l > 0) {
+      if (block_outside(iv, q)) {
+        // The block's interval covers every sample up to `last` in it, so one reaching past
+        // `last` ends the march exactly as marching its samples would.
+        int end = next + (1 << l) - 1;
+        if (end >= last) break;
+        k = end - 1;  // its last sample next, as a step: where the ray re-enters, that margin places the crossing
+        land_want = l + 1;
+      } else {
+        want = l - 1;  // a smaller block at the same place, or (0) a step
       }
+      continue;
     }
-    want = 1;
     real s = P.step * real(next - t.x);
-    if (s > dist) break;
-    vec2 b = line_shell_at(ivec2(next, t.y));
-    if (shell_stops(b)) break;  // off the image or the domain's box: nothing further occludes
-    real ray_h = h0 + s * rise;
-    real margin = shell_in_domain(b) ? min(b.x - ray_h, ray_h - b.y) : -1.0;
+    if (s > dist || interval_stops(iv)) break;  // past the light, or off the image or the domain's box
+    real margin = -1.0;
+    if (iv.x <= iv.y) margin = (type == 0 ? line_radius_px(F, real(next)) / S : 1.0) * min(q - iv.x, iv.y - q);
     add_step(margin_prev, margin, seg, own, l_own, l_cast);
     margin_prev = margin;
     k = next;
+    want = land_want > 0 ? land_want : 1;
+    land_want = 0;
   }
   return vec4(l_own, l_cast, h0, 1.0);
 }
