@@ -5,7 +5,7 @@
 #include "effects_access.glsl"
 #include "mock3d/core/glsl/effects.glsl"
 // Step 3 of the lines shadow method: of each grid sample, from the summed increments t_in0, the
-// sample t_in1 and its surface t_in2, o0 = the shell as the march reads it (lines.glsl shell_pack)
+// sample t_in1 and its surface t_in2, o0 = the shell, packed (lines.glsl shell_pack)
 // and o1 = (front, status). Interface: lines_shell_program(mirror).
 uniform float u_s2;
 uniform float u_film;

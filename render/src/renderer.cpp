@@ -336,7 +336,7 @@ struct Renderer::Impl {
     if (!t.result[k]) {
       t.result[k] = Texture::target(t.w, t.h, GL_RGBA32F);
       t.fb_result[k] = Framebuffer::with({&t.result[k]});
-      t.shell[k] = Texture::target(t.w, t.h, GL_RG32F);  // lines.glsl shell_pack: what the march reads a step
+      t.shell[k] = Texture::target(t.w, t.h, GL_RG32F);  // lines.glsl shell_pack: (hi, lo) of each sample
       t.front[k] = Texture::target(t.w, t.h, GL_RG32F);  // (front, status)
       t.fb_shell[k] = Framebuffer::with({&t.shell[k], &t.front[k]});
       t.shell_key[k].clear();

@@ -63,7 +63,7 @@ vec2 scan_combine(vec2 left, vec2 right) {
 
 // Step 3: from the summed increments (x) and step 1's (status, absolute height) and surface,
 // the shell at the sample: (hi = front + film, lo = back, front, status).
-// The shell as the march reads it, one two-channel texel a step: (hi, lo) in the domain,
+// The shell packed in two channels (what the pyramid's level 0 and a march's start read): (hi, lo) in the domain,
 // (-1e30, 1e30) outside it (no ray is inside), (-3e30, 1e30) where rays stop (off the image or the
 // domain's box, past the light).
 vec2 shell_pack(vec4 bounds) { return bounds.w < -0.5 ? vec2(-3.0e30, 1.0e30) : vec2(bounds.x, bounds.y); }
