@@ -39,7 +39,9 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box_px
 
 /// Levels of the block pyramid the GPU march skips with: log2 of the samples, at most 15.
 int line_pyramid_levels(int samples);
-/// Column where pyramid level `level` (1-based) starts in the packed pyramid texture.
+/// Column where block level `level` (1-based) starts among the block levels. The renderer's
+/// pyramid texture puts level 0 (the samples' intervals) in the first `samples` columns and the
+/// block levels after it.
 int line_pyramid_offset(int samples, int level);
 
 }  // namespace mock3d::render
