@@ -46,6 +46,9 @@ mock3d_require(FFTW_FOUND "FFTW 3" "libfftw3-dev")
 find_package(assimp 5 QUIET CONFIG)
 mock3d_require(assimp_FOUND "assimp (mesh import for baking)" "libassimp-dev")
 
+find_package(pugixml QUIET CONFIG)
+mock3d_require(pugixml_FOUND "pugixml (SVG drawings for sketching)" "libpugixml-dev")
+
 find_program(MOCK3D_GLSLANG glslangValidator)
 mock3d_require(MOCK3D_GLSLANG "glslangValidator (build-time shader validation)" "glslang-tools")
 

@@ -11,7 +11,7 @@ PACKAGES=(
   # OpenGL / EGL (Mesa's llvmpipe stands in for a GPU) and a virtual display for window tests
   libglm-dev glslang-tools libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri mesa-utils xvfb xauth x11-utils
   # support libraries
-  nlohmann-json3-dev libcli11-dev libassimp-dev libfftw3-dev libzip-dev
+  nlohmann-json3-dev libcli11-dev libassimp-dev libfftw3-dev libzip-dev libpugixml-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
 )
