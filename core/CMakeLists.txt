@@ -8,6 +8,7 @@ add_library(mock3d_core
   src/image_io.cpp
   src/shape_map.cpp
   src/text_file.cpp
+  src/output_set.cpp
   src/json_reader.cpp
   src/scene.cpp
   src/scene_file.cpp

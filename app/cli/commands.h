@@ -12,6 +12,7 @@ void register_make_examples(CLI::App& app);
 void register_bake(CLI::App& app);
 void register_make_mesh(CLI::App& app);
 void register_diagnose(CLI::App& app);
+void register_sketch(CLI::App& app);
 
 /// Parses "x,y,z" (three numbers); Error naming `option` otherwise.
 void parse_vec3(const std::string& text, const std::string& option, double out[3]);

@@ -1,4 +1,4 @@
-#include "json_reader.h"
+#include "mock3d/core/json_reader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -132,6 +132,38 @@ void ObjectReader::finish() const {
     }
     fail(file_, where(it.key()) + ": unknown key" + (best.empty() ? std::string() : " (did you mean \"" + best + "\"?)"));
   }
+}
+
+glm::dvec4 parse_hex_colour(const std::string& s, const ObjectReader& r, const std::string& key) {
+  auto bad = [&]() { r.error(key, "\"" + s + "\" is not a colour like \"#rrggbb\" or \"#rrggbbaa\""); };
+  auto hex = [&](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    bad();
+    return 0;
+  };
+  if ((s.size() != 7 && s.size() != 9) || s[0] != '#') bad();
+  glm::dvec4 c(0, 0, 0, 1);
+  for (int i = 0; i < int(s.size() - 1) / 2; ++i) c[i] = (hex(s[std::size_t(1 + 2 * i)]) * 16 + hex(s[std::size_t(2 + 2 * i)])) / 255.0;
+  return c;
+}
+
+glm::dvec4 ObjectReader::colour(const std::string& key, const glm::dvec4& fallback) {
+  const json* j = raw(key);
+  if (!j) return fallback;
+  if (j->is_string()) return parse_hex_colour(j->get<std::string>(), *this, key);
+  if (j->is_array() && (j->size() == 3 || j->size() == 4)) {
+    glm::dvec4 c(0, 0, 0, 1);
+    for (std::size_t i = 0; i < j->size(); ++i) {
+      if (!(*j)[i].is_number()) error(key, "colour components must be numbers");
+      const double x = (*j)[i].get<double>();
+      if (!(x >= 0.0 && x <= 1.0)) error(key, "colour component " + std::to_string(i) + " must be in [0, 1]");
+      c[int(i)] = x;
+    }
+    return c;
+  }
+  error(key, "must be a \"#rrggbb\" or \"#rrggbbaa\" colour or an array of 3 or 4 numbers in [0, 1]");
 }
 
 }  // namespace mock3d::detail

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_reader.h"
+#include "mock3d/core/json_reader.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/text_file.h"
 
@@ -15,19 +15,6 @@ namespace {
 using detail::ObjectReader;
 using nlohmann::json;
 
-glm::dvec4 parse_hex(const std::string& s, const ObjectReader& r, const std::string& key) {
-  auto hex = [&](char c) -> int {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    r.error(key, "\"" + s + "\" is not a colour like \"#rrggbb\" or \"#rrggbbaa\"");
-  };
-  if (s.size() != 7 && s.size() != 9) r.error(key, "\"" + s + "\" is not a colour like \"#rrggbb\" or \"#rrggbbaa\"");
-  glm::dvec4 c(0, 0, 0, 1);
-  for (int i = 0; i < int(s.size() - 1) / 2; ++i) c[i] = (hex(s[std::size_t(1 + 2 * i)]) * 16 + hex(s[std::size_t(2 + 2 * i)])) / 255.0;
-  return c;
-}
-
 // A colour source: "file.png", "#rrggbb", [r, g, b] or [r, g, b, a] (sRGB-encoded, in [0, 1]).
 // Errors name `key` inside r's object (a key or an array element such as "images[2]").
 ColourSource colour_value(const json* j, const ObjectReader& r, const std::string& key) {
@@ -35,7 +22,7 @@ ColourSource colour_value(const json* j, const ObjectReader& r, const std::strin
   if (j->is_string()) {
     const std::string s = j->get<std::string>();
     if (s.empty()) r.error(key, "empty path");
-    if (s[0] == '#') c.constant = parse_hex(s, r, key);
+    if (s[0] == '#') c.constant = detail::parse_hex_colour(s, r, key);
     else c.path = s;
     return c;
   }

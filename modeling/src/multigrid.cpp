@@ -19,7 +19,7 @@ double dot(const Vec& a, const Vec& b) {
 
 }  // namespace
 
-Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth)
+Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth, const Vec* diag)
     : pre_(pre_smooth), post_(post_smooth) {
   Level fine;
   fine.w = w;
@@ -27,6 +27,7 @@ Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
   fine.stride = w + 2;
   fine.wx = wx.data();
   fine.wy = wy.data();
+  fine.dd = diag ? diag->data() : nullptr;
   levels_.push_back(std::move(fine));
   while (levels_.back().w * levels_.back().h > kCoarsestCells) {
     const Level& f = levels_.back();
@@ -45,6 +46,12 @@ Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
       }
     c.wx = c.own_wx.data();
     c.wy = c.own_wy.data();
+    if (f.dd) {
+      c.own_dd.assign(c.size(), 0.0);
+      for (int v = 0; v < f.h; ++v)
+        for (int u = 0; u < f.w; ++u) c.own_dd[c.index(u / 2, v / 2)] += f.dd[f.index(u, v)];
+      c.dd = c.own_dd.data();
+    }
     c.own_b.assign(c.size(), 0.0);
     c.own_x.assign(c.size(), 0.0);
     c.b = c.own_b.data();
@@ -58,7 +65,7 @@ Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
     for (int v = 0; v < l.h; ++v)
       for (int u = 0; u < l.w; ++u) {
         const std::size_t i = l.index(u, v);
-        const double d = l.wx[i] + l.wx[i - 1] + l.wy[i] + l.wy[i - s];
+        const double d = l.wx[i] + l.wx[i - 1] + l.wy[i] + l.wy[i - s] + (l.dd ? l.dd[i] : 0.0);
         l.inv_diag[i] = d > 0 ? 1.0 / d : 0.0;
       }
   }
@@ -121,12 +128,13 @@ void Multigrid::sweep(Level& l, int first) {
 
 void Multigrid::residual(Level& l) {
   const std::size_t s = std::size_t(l.stride);
-  const double *x = l.x, *b = l.b, *wx = l.wx, *wy = l.wy;
+  const double *x = l.x, *b = l.b, *wx = l.wx, *wy = l.wy, *dd = l.dd;
   for (int v = 0; v < l.h; ++v) {
     std::size_t i = l.index(0, v);
     for (int u = 0; u < l.w; ++u, ++i) {
       const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
-      l.r[i] = b[i] - ((e + w + so + n) * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s]);
+      const double diag = e + w + so + n + (dd ? dd[i] : 0.0);
+      l.r[i] = b[i] - (diag * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s]);
     }
   }
 }
@@ -171,9 +179,28 @@ void Multigrid::vcycle(const Vec& b, Vec& x) {
   cycle(0);
 }
 
+void apply_operator(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag, const Vec& x, Vec& y) {
+  const std::size_t s = std::size_t(w + 2);
+  y.assign(s * std::size_t(h + 2), 0.0);
+  const double* dd = diag ? diag->data() : nullptr;
+  for (int v = 0; v < h; ++v) {
+    std::size_t i = std::size_t(v + 1) * s + 1;
+    for (int u = 0; u < w; ++u, ++i) {
+      const double e = wx[i], we = wx[i - 1], so = wy[i], n = wy[i - s];
+      y[i] = (e + we + so + n + (dd ? dd[i] : 0.0)) * x[i] - e * x[i + 1] - we * x[i - 1] - so * x[i + s] - n * x[i - s];
+    }
+  }
+}
+
 IterativeResult solve_multigrid(const GridProblem& p, const Vec& wx, const Vec& wy,
                                 const Vec& b, Vec& x, double tolerance,
                                 int max_iterations, bool krylov, int pre_smooth, int post_smooth) {
+  return solve_multigrid_system(p.w, p.h, wx, wy, nullptr, b, x, tolerance, max_iterations, krylov, pre_smooth,
+                                post_smooth);
+}
+
+IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag, const Vec& b, Vec& x,
+                                       double tolerance, int max_iterations, bool krylov, int pre_smooth, int post_smooth) {
   IterativeResult res;
   const double bnorm = std::sqrt(dot(b, b));
   if (bnorm == 0.0) {
@@ -181,9 +208,10 @@ IterativeResult solve_multigrid(const GridProblem& p, const Vec& wx, const Vec& 
     res.converged = true;
     return res;
   }
-  Multigrid mg(p.w, p.h, wx, wy, pre_smooth, post_smooth);
+  Multigrid mg(w, h, wx, wy, pre_smooth, post_smooth, diag);
   Vec r, ax, z, d;
-  apply_laplacian(p, wx, wy, x, ax);
+  auto apply = [&](const Vec& in, Vec& out) { apply_operator(w, h, wx, wy, diag, in, out); };
+  apply(x, ax);
   r.resize(b.size());
   for (std::size_t i = 0; i < b.size(); ++i) r[i] = b[i] - ax[i];
   res.relative_residual = std::sqrt(dot(r, r)) / bnorm;
@@ -195,7 +223,7 @@ IterativeResult solve_multigrid(const GridProblem& p, const Vec& wx, const Vec& 
     while (res.iterations < max_iterations) {
       mg.vcycle(r, z);
       for (std::size_t i = 0; i < x.size(); ++i) x[i] += z[i];
-      apply_laplacian(p, wx, wy, x, ax);
+      apply(x, ax);
       for (std::size_t i = 0; i < b.size(); ++i) r[i] = b[i] - ax[i];
       ++res.iterations;
       res.relative_residual = std::sqrt(dot(r, r)) / bnorm;
@@ -210,7 +238,7 @@ IterativeResult solve_multigrid(const GridProblem& p, const Vec& wx, const Vec& 
   d = z;
   double rz = dot(r, z);
   while (res.iterations < max_iterations) {
-    apply_laplacian(p, wx, wy, d, ax);
+    apply(d, ax);
     const double dad = dot(d, ax);
     if (!(dad > 0.0)) break;  // breakdown: the residual is numerically in the null space
     const double alpha = rz / dad;

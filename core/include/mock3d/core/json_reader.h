@@ -1,12 +1,14 @@
 #pragma once
-// Strict reading of JSON objects for scene files: every key that the reader asks for is "known";
-// finish() rejects any other key, naming it with its path and a "did you mean" suggestion.
-// Internal to mock3d_core.
+// Strict reading of JSON objects for mock3d's file formats (scenes, sketches): every key that the
+// reader asks for is "known"; finish() rejects any other key, naming it with its path and a "did
+// you mean" suggestion. For the modules' own readers: a target that includes this links
+// nlohmann_json itself (mock3d_core keeps it PRIVATE).
 #include <functional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include <glm/vec4.hpp>
 #include <nlohmann/json.hpp>
 
 namespace mock3d::detail {
@@ -36,6 +38,8 @@ class ObjectReader {
   std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices);
   /// An array of exactly n numbers (each in [lo, hi]) into out; untouched when absent.
   void numbers(const std::string& key, double* out, int n, double lo, double hi);
+  /// A constant colour: "#rrggbb", "#rrggbbaa", [r, g, b] or [r, g, b, a] in [0, 1] (sRGB-encoded).
+  glm::dvec4 colour(const std::string& key, const glm::dvec4& fallback);
 
   /// The full path of `key` for messages: "layers[0].remap.width".
   std::string where(const std::string& key) const;
@@ -51,6 +55,9 @@ class ObjectReader {
   std::string file_, path_;
   std::set<std::string> known_;
 };
+
+/// "#rrggbb" or "#rrggbbaa" -> RGBA in [0, 1]; an error naming r's `key` otherwise.
+glm::dvec4 parse_hex_colour(const std::string& text, const ObjectReader& r, const std::string& key);
 
 /// Checks that `j` is an object (else an error naming file and path).
 void require_object(const json& j, const std::string& file, const std::string& path);

@@ -1,0 +1,181 @@
+// `mock3d sketch`: a sketch (mock3d-sketch/1 JSON, an SVG drawing or a raster line drawing) ->
+// a shape map, its displacement, colour and gloss maps, and a scene that renders them
+// (SPEC §6, docs/sketch-format.md).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "commands.h"
+#include "mock3d/core/error.h"
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/output_set.h"
+#include "mock3d/core/scene_assets.h"
+#include "mock3d/core/scene_file.h"
+#include "mock3d/core/text_file.h"
+#include "mock3d/modeling/sketch.h"
+#include "mock3d/modeling/sketch_file.h"
+#include "mock3d/modeling/sketch_scene.h"
+#include "mock3d/render/renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace mock3d::app {
+namespace {
+
+struct SketchArgs {
+  std::string input, output, render, scene, save_sketch;
+  double tolerance = 0;
+  int max_iterations = 0, threads = 0;
+  bool stats = false;
+  modeling::LineDrawingOptions drawing;
+};
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+void write_data_map(const std::string& path, const Image& image) {
+  WriteOptions w;
+  w.format = lower_ext(path) == ".exr" ? SampleFormat::Float : SampleFormat::U16;
+  write_image(path, image, w);
+}
+
+void print_stats(const modeling::SketchMaps& m, double command_ms) {
+  std::fprintf(stderr, "sketch %dx%d: %zu solve(s)\n", m.width, m.height, m.solves.size());
+  for (const modeling::SolveReport& r : m.solves)
+    std::fprintf(stderr, "  %-40s %9d px x %d  %4d it  residual %.2e%s  %8.2f ms\n", r.what.c_str(), r.pixels, r.channels,
+                 r.iterations, r.relative_residual, r.converged ? "" : " (not converged)", r.ms);
+  std::fprintf(stderr, "solve total %.2f ms, whole command %.2f ms\n", m.total_ms, command_ms);
+}
+
+// A copy of `scene` whose map paths point at the staged (not yet renamed) files, to render them.
+Scene staged_scene(Scene scene, const std::map<std::string, std::string>& staged) {
+  auto swap = [&](std::string& path) {
+    if (path.empty()) return;
+    const auto it = staged.find(fs::absolute(scene.resolve(path)).lexically_normal().string());
+    if (it != staged.end()) path = fs::absolute(it->second).string();
+  };
+  for (Layer& l : scene.layers) {
+    swap(l.shape);
+    swap(l.displacement);
+    swap(l.reflection.gloss_image);
+    for (ColourSource& c : l.controls.images) swap(c.path);
+  }
+  return scene;
+}
+
+void run_sketch(const SketchArgs& a, const CLI::App& cmd) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const std::string ext = lower_ext(a.output);
+  if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")
+    fail(a.output, "the shape map is data: write it as 16-bit .png or .tif, or float .exr");
+  if (!a.render.empty()) {
+    const std::string re = lower_ext(a.render);
+    if (re != ".png" && re != ".tif" && re != ".tiff" && re != ".exr" && re != ".jpg" && re != ".jpeg")
+      fail(a.render, "render to .png, .tif, .exr or .jpg");
+  }
+  if (cmd.count("--tolerance") && !(a.tolerance > 0 && a.tolerance < 1)) fail("--tolerance", "must be in (0, 1)");
+  if (cmd.count("--max-iterations") && a.max_iterations < 1) fail("--max-iterations", "must be at least 1");
+  if (a.threads < 0) fail("--threads", "must be >= 0 (0: one per core)");
+  if (!(a.drawing.ink_threshold > 0 && a.drawing.ink_threshold < 1)) fail("--ink-threshold", "must be in (0, 1)");
+  if (a.drawing.close_gaps < 0 || a.drawing.close_gaps > 64) fail("--close-gaps", "must be 0 to 64 pixels");
+  if (a.drawing.min_area < 1) fail("--min-area", "must be at least 1 pixel");
+  if (!(a.drawing.smoothing >= 0 && a.drawing.smoothing <= 32)) fail("--smoothing", "must be 0 to 32 pixels");
+  // Output folders are checked before the work.
+  for (const std::string* p : {&a.output, &a.render, &a.scene, &a.save_sketch}) {
+    if (p->empty()) continue;
+    const fs::path dir = fs::path(*p).has_parent_path() ? fs::path(*p).parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) fail(*p, "directory " + dir.string() + " does not exist");
+  }
+
+  modeling::SketchInputOptions in;
+  in.drawing = a.drawing;
+  const modeling::Sketch sketch = modeling::read_sketch_input(a.input, in);
+  modeling::SketchOptions opt;
+  opt.tolerance = cmd.count("--tolerance") ? a.tolerance : sketch.solver.tolerance;
+  opt.max_iterations = cmd.count("--max-iterations") ? a.max_iterations : sketch.solver.max_iterations;
+  opt.threads = a.threads;
+  const modeling::SketchMaps maps = modeling::solve_sketch(sketch, opt);
+  for (const std::string& n : maps.notes) std::fprintf(stderr, "mock3d: note: %s: %s\n", a.input.c_str(), n.c_str());
+  for (const modeling::SolveReport& r : maps.solves)
+    if (!r.converged)
+      std::fprintf(stderr, "mock3d: warning: %s: %s stopped at relative residual %.3g after %d iterations (not converged; "
+                           "raise solver.max_iterations)\n",
+                   a.input.c_str(), r.what.c_str(), r.relative_residual, r.iterations);
+
+  modeling::SketchOutputs out = modeling::sketch_outputs(a.output, maps);
+  if (!a.scene.empty()) out.scene = a.scene;
+  const Scene scene = modeling::sketch_scene(sketch, maps, out);
+
+  // Every output of the run is written all or nothing.
+  OutputSet files;
+  std::map<std::string, std::string> staged;
+  auto stage = [&](const std::string& target) {
+    const std::string tmp = files.stage(target);
+    staged[fs::absolute(target).lexically_normal().string()] = tmp;
+    return tmp;
+  };
+  write_data_map(stage(out.shape), maps.shape);
+  if (!out.displacement.empty()) write_data_map(stage(out.displacement), maps.displacement);
+  if (!out.colour.empty()) write_image(stage(out.colour), maps.colour);
+  if (!out.gloss.empty()) write_data_map(stage(out.gloss), maps.gloss);
+  write_text_file(stage(out.scene), scene_to_json(scene));
+  if (!a.save_sketch.empty()) modeling::save_sketch(sketch, stage(a.save_sketch));
+  if (!a.render.empty()) {
+    const Scene rs = staged_scene(scene, staged);
+    const SceneAssets assets = load_scene_assets(rs);
+    auto context = render::create_headless_context();
+    render::Renderer renderer(*context);
+    renderer.set_scene(rs, assets);
+    write_image(stage(a.render), renderer.render());
+  }
+  files.commit();
+  for (const std::string& t : files.targets()) std::printf("%s\n", t.c_str());
+  if (a.stats) print_stats(maps, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+}
+
+}  // namespace
+
+void register_sketch(CLI::App& app) {
+  auto a = std::make_shared<SketchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sketch", "Sketch a shape map: silhouettes, creases and diffusion curves (a sketch file, an SVG or a line drawing)");
+  cmd->add_option("input", a->input,
+                  "A sketch (.json, mock3d-sketch/1), an SVG drawing (.svg) or a raster line drawing (.png, .jpg, ...: "
+                  "dark lines on light paper)")
+      ->required();
+  cmd->add_option("-o,--output", a->output,
+                  "Shape map to write (16-bit .png/.tif or float .exr); its displacement, colour and gloss maps and a "
+                  "scene are written beside it, named after it")
+      ->required();
+  cmd->add_option("--render", a->render, "Also render the scene to this image");
+  cmd->add_option("--scene", a->scene, "Scene file to write (default: <output>-scene.json)");
+  cmd->add_option("--save-sketch", a->save_sketch,
+                  "Also write the sketch as a mock3d-sketch/1 file (an SVG or a line drawing converted, to edit its keys)");
+  cmd->add_option("--tolerance", a->tolerance, "Relative residual every solve reaches (default: the file's, 1e-4)");
+  cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget of each solve (default: the file's, 200)");
+  cmd->add_option("--threads", a->threads, "Solves run on this many threads (0: one per core)")->capture_default_str();
+  cmd->add_option("--ink-threshold", a->drawing.ink_threshold, "Line drawings: luminance below which a pixel is ink")
+      ->capture_default_str();
+  cmd->add_option("--close-gaps", a->drawing.close_gaps, "Line drawings: close gaps in the ink up to this many pixels")
+      ->capture_default_str();
+  cmd->add_option("--min-area", a->drawing.min_area, "Line drawings: ignore regions of fewer pixels")->capture_default_str();
+  cmd->add_option("--smoothing", a->drawing.smoothing, "Line drawings: smooth traced outlines (Gaussian sigma, pixels)")
+      ->capture_default_str();
+  cmd->add_flag("--stats", a->stats, "Print every solve: unknowns, iterations, the residual reached, time");
+  cmd->footer(
+      "\nOutputs (-o out/leaf.png): out/leaf.png (R, G normal, B thickness, A coverage), out/leaf-displacement.png\n"
+      "(with displacement curves or overlapping silhouettes), out/leaf-colour.png (colour curves), out/leaf-gloss.png\n"
+      "(gloss curves), out/leaf-scene.json (a scene that renders them), all written or none.\n"
+      "The sketch format and what each curve does: docs/sketch-format.md.");
+  CLI::App* self = cmd;
+  cmd->callback([a, self] { run_sketch(*a, *self); });
+}
+
+}  // namespace mock3d::app
