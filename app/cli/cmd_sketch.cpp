@@ -68,6 +68,45 @@ Scene staged_scene(Scene scene, const std::map<std::string, std::string>& staged
   return scene;
 }
 
+}  // namespace
+
+std::vector<std::string> write_sketch(const modeling::Sketch& sketch, const modeling::SketchMaps& maps,
+                                      const std::string& shape_path, const std::string& scene_path,
+                                      const std::string& render_path, const std::string& save_sketch_path) {
+  modeling::SketchOutputs out = modeling::sketch_outputs(shape_path, maps);
+  if (!scene_path.empty()) out.scene = scene_path;
+  const Scene scene = modeling::sketch_scene(sketch, maps, out);
+  // Every output of the run is written all or nothing.
+  OutputSet files;
+  std::map<std::string, std::string> staged;
+  auto stage = [&](const std::string& target) {
+    const std::string tmp = files.stage(target);
+    staged[fs::absolute(target).lexically_normal().string()] = tmp;
+    return tmp;
+  };
+  write_data_map(stage(out.shape), maps.shape);
+  if (!out.displacement.empty()) write_data_map(stage(out.displacement), maps.displacement);
+  if (!out.colour.empty()) {
+    write_image(stage(out.colour), maps.colour);
+    write_image(stage(out.dark), modeling::shadow_colours(maps.colour));
+  }
+  if (!out.gloss.empty()) write_data_map(stage(out.gloss), maps.gloss);
+  write_text_file(stage(out.scene), scene_to_json(scene));
+  if (!save_sketch_path.empty()) modeling::save_sketch(sketch, stage(save_sketch_path));
+  if (!render_path.empty()) {
+    const Scene rs = staged_scene(scene, staged);
+    const SceneAssets assets = load_scene_assets(rs);
+    auto context = render::create_headless_context();
+    render::Renderer renderer(*context);
+    renderer.set_scene(rs, assets);
+    write_image(stage(render_path), renderer.render());
+  }
+  files.commit();
+  return files.targets();
+}
+
+namespace {
+
 void run_sketch(const SketchArgs& a, const CLI::App& cmd) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -109,34 +148,7 @@ void run_sketch(const SketchArgs& a, const CLI::App& cmd) {
                            "raise solver.max_iterations)\n",
                    a.input.c_str(), r.what.c_str(), r.relative_residual, r.iterations);
 
-  modeling::SketchOutputs out = modeling::sketch_outputs(a.output, maps);
-  if (!a.scene.empty()) out.scene = a.scene;
-  const Scene scene = modeling::sketch_scene(sketch, maps, out);
-
-  // Every output of the run is written all or nothing.
-  OutputSet files;
-  std::map<std::string, std::string> staged;
-  auto stage = [&](const std::string& target) {
-    const std::string tmp = files.stage(target);
-    staged[fs::absolute(target).lexically_normal().string()] = tmp;
-    return tmp;
-  };
-  write_data_map(stage(out.shape), maps.shape);
-  if (!out.displacement.empty()) write_data_map(stage(out.displacement), maps.displacement);
-  if (!out.colour.empty()) write_image(stage(out.colour), maps.colour);
-  if (!out.gloss.empty()) write_data_map(stage(out.gloss), maps.gloss);
-  write_text_file(stage(out.scene), scene_to_json(scene));
-  if (!a.save_sketch.empty()) modeling::save_sketch(sketch, stage(a.save_sketch));
-  if (!a.render.empty()) {
-    const Scene rs = staged_scene(scene, staged);
-    const SceneAssets assets = load_scene_assets(rs);
-    auto context = render::create_headless_context();
-    render::Renderer renderer(*context);
-    renderer.set_scene(rs, assets);
-    write_image(stage(a.render), renderer.render());
-  }
-  files.commit();
-  for (const std::string& t : files.targets()) std::printf("%s\n", t.c_str());
+  for (const std::string& t : write_sketch(sketch, maps, a.output, a.scene, a.render, a.save_sketch)) std::printf("%s\n", t.c_str());
   if (a.stats) print_stats(maps, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
 }
 

@@ -34,12 +34,27 @@ void overlay(json& base, const json& top) {
 
 }  // namespace
 
+Image shadow_colours(const Image& colour) {
+  Image dark = colour;
+  // A painter's shadow: darker and cooler (toward the dark default's blue-violet).
+  const float scale[3] = {0.20f, 0.19f, 0.26f}, lift[3] = {0.035f, 0.030f, 0.060f};
+  for (std::size_t i = 0; i < dark.pixel_count(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      float& x = dark.pixels[i * std::size_t(dark.channels) + std::size_t(c)];
+      x = lift[c] + scale[c] * x;
+    }
+  return dark;
+}
+
 SketchOutputs sketch_outputs(const std::string& shape_path, const SketchMaps& maps) {
   SketchOutputs o;
   const std::string ext = fs::path(shape_path).extension().string();
   o.shape = shape_path;
   if (!maps.displacement.empty()) o.displacement = sibling(shape_path, "displacement", ext);
-  if (!maps.colour.empty()) o.colour = sibling(shape_path, "colour", ext == ".exr" ? ".exr" : ".png");
+  if (!maps.colour.empty()) {
+    o.colour = sibling(shape_path, "colour", ext == ".exr" ? ".exr" : ".png");
+    o.dark = sibling(shape_path, "dark", ext == ".exr" ? ".exr" : ".png");
+  }
   if (!maps.gloss.empty()) o.gloss = sibling(shape_path, "gloss", ext);
   o.scene = sibling(shape_path, "scene", ".json");
   return o;
@@ -47,8 +62,6 @@ SketchOutputs sketch_outputs(const std::string& shape_path, const SketchMaps& ma
 
 Scene sketch_scene(const Sketch& sketch, const SketchMaps& maps, const SketchOutputs& out) {
   const std::string dir = fs::path(out.scene).parent_path().string();
-  const double S = double(std::max(maps.width, maps.height));
-  const double xw = maps.width / S, yh = maps.height / S;
   bool transparent = false;
   if (!maps.colour.empty())
     for (std::size_t i = 0; i < maps.colour.pixel_count() && !transparent; ++i) transparent = maps.colour.pixels[4 * i + 3] < 0.999f;
@@ -58,7 +71,7 @@ Scene sketch_scene(const Sketch& sketch, const SketchMaps& maps, const SketchOut
     layer["displacement"] = relative_to(out.displacement, dir);
     layer["displacement_mode"] = "relative";
   }
-  layer["dark"] = "#241f33";
+  layer["dark"] = out.dark.empty() ? json("#241f33") : json(relative_to(out.dark, dir));
   layer["light"] = out.colour.empty() ? json("#f1d8b4") : json(relative_to(out.colour, dir));
   // Heights from the normals (s0 = 1: scene units), displacement steps of s1 Z, and a back
   // surface s2 T below the front with s2 the widest silhouette's inflated height.
@@ -79,7 +92,7 @@ Scene sketch_scene(const Sketch& sketch, const SketchMaps& maps, const SketchOut
   }
   json scene = {{"format", kSceneFormat},
                 {"background", "#e8e2d6"},
-                {"light", {{"type", "point"}, {"position", {0.15 * xw, 0.9 * yh, 0.5}}}}};
+                {"light", {{"type", "directional"}, {"direction", {-0.45, 0.55, 0.70}}}}};
   const std::string source = (sketch.source.empty() ? std::string("sketch") : sketch.source);
   if (!sketch.scene_keys.empty()) {
     json top = json::parse(sketch.scene_keys);
