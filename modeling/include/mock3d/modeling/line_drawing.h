@@ -1,6 +1,7 @@
 #pragma once
 // Raster line drawings (dark ink on light paper, scanned or painted) to closed regions: the
 // outlines a sketch's silhouettes are made of (docs/sketch-format.md, "Raster drawings").
+#include <string>
 #include <vector>
 
 #include "mock3d/core/image.h"
@@ -13,7 +14,8 @@ struct LineDrawingOptions {
   /// pixels with alpha < 0.5 are paper) is below this.
   double ink_threshold = 0.5;
   /// Ink gaps up to this many pixels wide are closed before regions are found (a morphological
-  /// closing of the ink), so a hand-drawn outline that does not quite meet still encloses.
+  /// closing of the ink with a disc of diameter close_gaps + 1), so a hand-drawn outline that does
+  /// not quite meet still encloses.
   int close_gaps = 2;
   /// Regions with fewer pixels than this are specks, not shapes, and are ignored.
   int min_area = 16;
@@ -26,7 +28,8 @@ struct LineDrawingOptions {
 struct DrawingRegion {
   /// The region's outer outline, closed, in canvas pixel coordinates (SVG orientation), lying at
   /// the middle of the ink line that encloses it (so neighbouring regions share their line and
-  /// no gap is left between them), smoothed, with tangents.
+  /// no gap is left between them), smoothed, with tangents; counter-clockwise as seen on screen
+  /// (the region on the left of the direction of travel).
   Polyline outline;
   int depth = 0;         ///< 0 for a region on the outer paper, 1 for one inside a depth-0 region, ...
   int parent = -1;       ///< index of the region it lies inside, -1 at depth 0
