@@ -298,12 +298,6 @@ struct ChannelResult {
   bool converged = true;
 };
 
-ChannelResult solve_harmonic_channel(const DiffusionProblem& p, const Reduced& r, int k, Vec& x, double tol, int maxit) {
-  const IterativeResult res =
-      solve_multigrid_system(p.w, p.h, r.ax, r.ay, &r.diag, r.rhs[std::size_t(k)], x, tol, maxit, true, 2, 2);
-  return {res.iterations, res.relative_residual, res.converged};
-}
-
 // Bi-harmonic: minimise |L u - d|^2 over the domain's pixels with the pinned values fixed, L the
 // graph Laplacian of the domain's uncut edges and d the divergence of the jumps. Normal
 // equations (L^T L)_ff x = (L^T (d - L u_c))_f, by conjugate gradients preconditioned with two
@@ -414,9 +408,13 @@ DiffusionSolution solve_diffusion(const DiffusionProblem& p, const DiffusionSolu
         results[std::size_t(k)] = solve_biharmonic_channel(p, r, mg, k, out.x[std::size_t(k)], tolerance, max_iterations);
       });
     } else {
-      run_parallel(p.channels, threads, [&](int k) {
-        results[std::size_t(k)] = solve_harmonic_channel(p, r, k, out.x[std::size_t(k)], tolerance, max_iterations);
-      });
+      // All channels at once: one float hierarchy, the weights read once per pass for all of them.
+      (void)threads;
+      std::vector<IterativeResult> per;
+      solve_multigrid_channels(p.w, p.h, r.ax, r.ay, &r.diag, r.rhs, out.x, tolerance, max_iterations, &per);
+      for (int k = 0; k < p.channels; ++k)
+        results[std::size_t(k)] = {per[std::size_t(k)].iterations, per[std::size_t(k)].relative_residual,
+                                   per[std::size_t(k)].converged};
     }
     apply_fallback(p, r, out.x);
   }

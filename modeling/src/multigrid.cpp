@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Eigenvalues>
 
@@ -19,15 +20,28 @@ double dot(const Vec& a, const Vec& b) {
 
 }  // namespace
 
-Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth, const Vec* diag)
+template <class Real, int K>
+BasicMultigrid<Real, K>::BasicMultigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth,
+                                        const Vec* diag)
     : pre_(pre_smooth), post_(post_smooth) {
   Level fine;
   fine.w = w;
   fine.h = h;
   fine.stride = w + 2;
-  fine.wx = wx.data();
-  fine.wy = wy.data();
-  fine.dd = diag ? diag->data() : nullptr;
+  if constexpr (std::is_same_v<Real, double>) {
+    fine.wx = wx.data();
+    fine.wy = wy.data();
+    fine.dd = diag ? diag->data() : nullptr;
+  } else {
+    fine.own_wx.assign(wx.begin(), wx.end());
+    fine.own_wy.assign(wy.begin(), wy.end());
+    fine.wx = fine.own_wx.data();
+    fine.wy = fine.own_wy.data();
+    if (diag) {
+      fine.own_dd.assign(diag->begin(), diag->end());
+      fine.dd = fine.own_dd.data();
+    }
+  }
   levels_.push_back(std::move(fine));
   while (levels_.back().w * levels_.back().h > kCoarsestCells) {
     const Level& f = levels_.back();
@@ -35,44 +49,46 @@ Multigrid::Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth,
     c.w = (f.w + 1) / 2;
     c.h = (f.h + 1) / 2;
     c.stride = c.w + 2;
-    c.own_wx.assign(c.size(), 0.0);
-    c.own_wy.assign(c.size(), 0.0);
+    c.own_wx.assign(c.size(), Real(0));
+    c.own_wy.assign(c.size(), Real(0));
     for (int V = 0; V < c.h; ++V)
       for (int U = 0; U < c.w; ++U) {
         const std::size_t I = c.index(U, V);
         // A child beyond the fine grid (odd or 1-pixel sides) is the zero-weight pad.
-        c.own_wx[I] = 0.5 * (f.wx[f.index(2 * U + 1, 2 * V)] + f.wx[f.index(2 * U + 1, 2 * V + 1)]);
-        c.own_wy[I] = 0.5 * (f.wy[f.index(2 * U, 2 * V + 1)] + f.wy[f.index(2 * U + 1, 2 * V + 1)]);
+        c.own_wx[I] = Real(0.5) * (f.wx[f.index(2 * U + 1, 2 * V)] + f.wx[f.index(2 * U + 1, 2 * V + 1)]);
+        c.own_wy[I] = Real(0.5) * (f.wy[f.index(2 * U, 2 * V + 1)] + f.wy[f.index(2 * U + 1, 2 * V + 1)]);
       }
     c.wx = c.own_wx.data();
     c.wy = c.own_wy.data();
     if (f.dd) {
-      c.own_dd.assign(c.size(), 0.0);
+      c.own_dd.assign(c.size(), Real(0));
       for (int v = 0; v < f.h; ++v)
         for (int u = 0; u < f.w; ++u) c.own_dd[c.index(u / 2, v / 2)] += f.dd[f.index(u, v)];
       c.dd = c.own_dd.data();
     }
-    c.own_b.assign(c.size(), 0.0);
-    c.own_x.assign(c.size(), 0.0);
+    c.own_b.assign(c.size() * K, Real(0));
+    c.own_x.assign(c.size() * K, Real(0));
     c.b = c.own_b.data();
     c.x = c.own_x.data();
     levels_.push_back(std::move(c));
   }
   for (Level& l : levels_) {
     const std::size_t s = std::size_t(l.stride);
-    l.inv_diag.assign(l.size(), 0.0);
-    l.r.assign(l.size(), 0.0);
+    l.inv_diag.assign(l.size(), Real(0));
+    l.r.assign(l.size() * K, Real(0));
     for (int v = 0; v < l.h; ++v)
       for (int u = 0; u < l.w; ++u) {
         const std::size_t i = l.index(u, v);
-        const double d = l.wx[i] + l.wx[i - 1] + l.wy[i] + l.wy[i - s] + (l.dd ? l.dd[i] : 0.0);
-        l.inv_diag[i] = d > 0 ? 1.0 / d : 0.0;
+        const double d = double(l.wx[i]) + double(l.wx[i - 1]) + double(l.wy[i]) + double(l.wy[i - s]) +
+                         (l.dd ? double(l.dd[i]) : 0.0);
+        l.inv_diag[i] = d > 0 ? Real(1.0 / d) : Real(0);
       }
   }
   build_coarsest();
 }
 
-void Multigrid::build_coarsest() {
+template <class Real, int K>
+void BasicMultigrid<Real, K>::build_coarsest() {
   const Level& l = levels_.back();
   const std::size_t s = std::size_t(l.stride);
   std::vector<int> id(l.inv_diag.size(), -1);
@@ -89,8 +105,9 @@ void Multigrid::build_coarsest() {
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
   for (Eigen::Index k = 0; k < n; ++k) {
     const std::size_t i = coarse_cells_[std::size_t(k)];
-    a(k, k) = 1.0 / l.inv_diag[i];
-    const std::pair<std::size_t, double> nb[4] = {{i + 1, l.wx[i]}, {i - 1, l.wx[i - 1]}, {i + s, l.wy[i]}, {i - s, l.wy[i - s]}};
+    a(k, k) = double(l.wx[i]) + double(l.wx[i - 1]) + double(l.wy[i]) + double(l.wy[i - s]) + (l.dd ? double(l.dd[i]) : 0.0);
+    const std::pair<std::size_t, double> nb[4] = {
+        {i + 1, double(l.wx[i])}, {i - 1, double(l.wx[i - 1])}, {i + s, double(l.wy[i])}, {i - s, double(l.wy[i - s])}};
     for (const auto& [j, w] : nb)
       if (w > 0 && id[j] >= 0) a(k, id[j]) -= w;
   }
@@ -105,19 +122,24 @@ void Multigrid::build_coarsest() {
   coarse_pinv_ = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-void Multigrid::sweep(Level& l, int first) {
+template <class Real, int K>
+void BasicMultigrid<Real, K>::sweep(Level& l, int first) {
   // One red-black Gauss-Seidel sweep (colour `first` of every row, then the other), fused in a
   // single pass over memory: row v's first colour, then row v - 1's second colour, whose
   // neighbours of the first colour (rows v - 2 .. v) are all updated by then. Same result as two
   // separate passes, half the memory traffic.
   const std::size_t s = std::size_t(l.stride);
-  double* x = l.x;
-  const double *b = l.b, *wx = l.wx, *wy = l.wy, *inv = l.inv_diag.data();
+  Real* x = l.x;
+  const Real *b = l.b, *wx = l.wx, *wy = l.wy, *inv = l.inv_diag.data();
   auto relax_row = [&](int v, int colour) {
     for (int u = (v + colour) & 1; u < l.w; u += 2) {
       const std::size_t i = l.index(u, v);
-      if (inv[i] == 0.0) continue;
-      x[i] = (b[i] + wx[i] * x[i + 1] + wx[i - 1] * x[i - 1] + wy[i] * x[i + s] + wy[i - s] * x[i - s]) * inv[i];
+      if (inv[i] == Real(0)) continue;
+      const Real e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
+      for (int k = 0; k < K; ++k)
+        x[i * K + k] = (b[i * K + k] + e * x[(i + 1) * K + k] + w * x[(i - 1) * K + k] + so * x[(i + s) * K + k] +
+                        n * x[(i - s) * K + k]) *
+                       inv[i];
     }
   };
   for (int v = 0; v <= l.h; ++v) {
@@ -126,28 +148,34 @@ void Multigrid::sweep(Level& l, int first) {
   }
 }
 
-void Multigrid::residual(Level& l) {
+template <class Real, int K>
+void BasicMultigrid<Real, K>::residual(Level& l) {
   const std::size_t s = std::size_t(l.stride);
-  const double *x = l.x, *b = l.b, *wx = l.wx, *wy = l.wy, *dd = l.dd;
+  const Real *x = l.x, *b = l.b, *wx = l.wx, *wy = l.wy, *dd = l.dd;
   for (int v = 0; v < l.h; ++v) {
     std::size_t i = l.index(0, v);
     for (int u = 0; u < l.w; ++u, ++i) {
-      const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
-      const double diag = e + w + so + n + (dd ? dd[i] : 0.0);
-      l.r[i] = b[i] - (diag * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s]);
+      const Real e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
+      const Real diag = e + w + so + n + (dd ? dd[i] : Real(0));
+      for (int k = 0; k < K; ++k)
+        l.r[i * K + k] = b[i * K + k] - (diag * x[i * K + k] - e * x[(i + 1) * K + k] - w * x[(i - 1) * K + k] -
+                                         so * x[(i + s) * K + k] - n * x[(i - s) * K + k]);
     }
   }
 }
 
-void Multigrid::cycle(std::size_t li) {
+template <class Real, int K>
+void BasicMultigrid<Real, K>::cycle(std::size_t li) {
   Level& l = levels_[li];
-  std::fill(l.x, l.x + l.size(), 0.0);
+  std::fill(l.x, l.x + l.size() * K, Real(0));
   if (li + 1 == levels_.size()) {
     const Eigen::Index n = Eigen::Index(coarse_cells_.size());
     Eigen::VectorXd b(n);
-    for (Eigen::Index k = 0; k < n; ++k) b(k) = l.b[coarse_cells_[std::size_t(k)]];
-    const Eigen::VectorXd x = coarse_pinv_ * b;
-    for (Eigen::Index k = 0; k < n; ++k) l.x[coarse_cells_[std::size_t(k)]] = x(k);
+    for (int k = 0; k < K; ++k) {
+      for (Eigen::Index c = 0; c < n; ++c) b(c) = double(l.b[coarse_cells_[std::size_t(c)] * K + std::size_t(k)]);
+      const Eigen::VectorXd x = coarse_pinv_ * b;
+      for (Eigen::Index c = 0; c < n; ++c) l.x[coarse_cells_[std::size_t(c)] * K + std::size_t(k)] = Real(x(c));
+    }
     return;
   }
   for (int k = 0; k < pre_; ++k) sweep(l, 0);
@@ -155,29 +183,36 @@ void Multigrid::cycle(std::size_t li) {
   Level& c = levels_[li + 1];
   for (int V = 0; V < c.h; ++V)
     for (int U = 0; U < c.w; ++U) {
-      double sum = 0;
+      Real sum[K] = {};
       for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a) {
           const int u = 2 * U + a, v = 2 * V + b;
-          if (u < l.w && v < l.h) sum += l.r[l.index(u, v)];
+          if (u < l.w && v < l.h)
+            for (int k = 0; k < K; ++k) sum[k] += l.r[l.index(u, v) * K + k];
         }
-      c.own_b[c.index(U, V)] = sum;
+      for (int k = 0; k < K; ++k) c.own_b[c.index(U, V) * K + k] = sum[k];
     }
   cycle(li + 1);
   for (int v = 0; v < l.h; ++v)
     for (int u = 0; u < l.w; ++u) {
       const std::size_t i = l.index(u, v);
-      if (l.inv_diag[i] > 0) l.x[i] += c.x[c.index(u / 2, v / 2)];
+      if (l.inv_diag[i] > Real(0))
+        for (int k = 0; k < K; ++k) l.x[i * K + k] += c.x[c.index(u / 2, v / 2) * K + k];
     }
   for (int k = 0; k < post_; ++k) sweep(l, 1);  // the adjoint order: symmetric preconditioner
 }
 
-void Multigrid::vcycle(const Vec& b, Vec& x) {
-  x.resize(b.size());
-  levels_[0].b = b.data();
-  levels_[0].x = x.data();
+template <class Real, int K>
+void BasicMultigrid<Real, K>::vcycle(const Real* b, Real* x) {
+  levels_[0].b = b;
+  levels_[0].x = x;
   cycle(0);
 }
+
+template class BasicMultigrid<double, 1>;
+template class BasicMultigrid<float, 1>;
+template class BasicMultigrid<float, 2>;
+template class BasicMultigrid<float, 4>;
 
 void apply_operator(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag, const Vec& x, Vec& y) {
   const std::size_t s = std::size_t(w + 2);
@@ -259,6 +294,152 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
     for (std::size_t i = 0; i < d.size(); ++i) d[i] = z[i] + beta * d[i];
   }
   return res;
+}
+
+namespace {
+
+// K channels interleaved: see solve_multigrid_channels.
+template <int K>
+IterativeResult solve_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag, const std::vector<Vec>& b,
+                               std::vector<Vec>& xs, double tolerance, int max_iterations,
+                               std::vector<IterativeResult>* per_channel) {
+  const std::size_t s = std::size_t(w + 2), n = s * std::size_t(h + 2);
+  std::vector<IterativeResult> res(K);
+  double bnorm[K] = {}, rz[K] = {};
+  bool active[K] = {};
+  for (int k = 0; k < K; ++k) {
+    bnorm[k] = std::sqrt(dot(b[std::size_t(k)], b[std::size_t(k)]));
+    if (bnorm[k] == 0.0) {
+      std::fill(xs[std::size_t(k)].begin(), xs[std::size_t(k)].end(), 0.0);
+      res[std::size_t(k)].converged = true;
+    }
+  }
+  const double* dd = diag ? diag->data() : nullptr;
+  Buffer<double> X(n * K), R(n * K), D(n * K), AD(n * K);
+  Buffer<float> RF(n * K), Z(n * K);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < K; ++k) X[i * K + k] = xs[std::size_t(k)][i];
+  // AD = A D for every channel, reading the weights once.
+  auto apply = [&](const Buffer<double>& in, Buffer<double>& out) {
+    for (int v = 0; v < h; ++v) {
+      std::size_t i = std::size_t(v + 1) * s + 1;
+      for (int u = 0; u < w; ++u, ++i) {
+        const double e = wx[i], we = wx[i - 1], so = wy[i], no = wy[i - s];
+        const double c = e + we + so + no + (dd ? dd[i] : 0.0);
+        for (int k = 0; k < K; ++k)
+          out[i * K + k] = c * in[i * K + k] - e * in[(i + 1) * K + k] - we * in[(i - 1) * K + k] -
+                           so * in[(i + s) * K + k] - no * in[(i - s) * K + k];
+      }
+    }
+  };
+  auto channel_dot = [&](const auto& a, const auto& c, double out[K]) {
+    for (int k = 0; k < K; ++k) out[k] = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < K; ++k) out[k] += double(a[i * K + k]) * double(c[i * K + k]);
+  };
+  apply(X, AD);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < K; ++k) R[i * K + k] = b[std::size_t(k)][i] - AD[i * K + k];
+  double rr[K];
+  channel_dot(R, R, rr);
+  bool any = false;
+  for (int k = 0; k < K; ++k) {
+    if (res[std::size_t(k)].converged) continue;
+    res[std::size_t(k)].relative_residual = std::sqrt(rr[k]) / bnorm[k];
+    active[k] = res[std::size_t(k)].relative_residual > tolerance;
+    res[std::size_t(k)].converged = !active[k];
+    any = any || active[k];
+  }
+  if (any) {
+    BasicMultigrid<float, K> mg(w, h, wx, wy, 2, 2, diag);
+    auto precondition = [&] {
+      for (std::size_t i = 0; i < n * K; ++i) RF[i] = float(R[i]);
+      mg.vcycle(RF.data(), Z.data());
+    };
+    precondition();
+    for (std::size_t i = 0; i < n * K; ++i) D[i] = double(Z[i]);
+    channel_dot(R, Z, rz);
+    for (int it = 0; it < max_iterations && any; ++it) {
+      apply(D, AD);
+      double dad[K], alpha[K] = {};
+      channel_dot(D, AD, dad);
+      for (int k = 0; k < K; ++k)
+        if (active[k]) {
+          if (!(dad[k] > 0.0)) {  // breakdown: the residual is numerically in the null space
+            active[k] = false;
+            continue;
+          }
+          alpha[k] = rz[k] / dad[k];
+          ++res[std::size_t(k)].iterations;
+        }
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < K; ++k) {
+          X[i * K + k] += alpha[k] * D[i * K + k];
+          R[i * K + k] -= alpha[k] * AD[i * K + k];
+        }
+      channel_dot(R, R, rr);
+      double r_zold[K];
+      channel_dot(R, Z, r_zold);  // for the flexible (Polak-Ribiere) beta
+      any = false;
+      for (int k = 0; k < K; ++k) {
+        if (!active[k]) continue;
+        res[std::size_t(k)].relative_residual = std::sqrt(rr[k]) / bnorm[k];
+        if (res[std::size_t(k)].relative_residual <= tolerance) {
+          res[std::size_t(k)].converged = true;
+          active[k] = false;
+        }
+        any = any || active[k];
+      }
+      if (!any) break;
+      precondition();
+      double rz_new[K], beta[K] = {};
+      channel_dot(R, Z, rz_new);
+      for (int k = 0; k < K; ++k)
+        if (active[k]) {
+          beta[k] = std::max(0.0, (rz_new[k] - r_zold[k]) / rz[k]);
+          rz[k] = rz_new[k];
+        }
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < K; ++k)
+          if (active[k]) D[i * K + k] = double(Z[i * K + k]) + beta[k] * D[i * K + k];
+    }
+  }
+  IterativeResult all;
+  all.converged = true;
+  for (int k = 0; k < K; ++k) {
+    if (bnorm[k] != 0.0)
+      for (std::size_t i = 0; i < n; ++i) xs[std::size_t(k)][i] = X[i * K + k];
+    all.iterations = std::max(all.iterations, res[std::size_t(k)].iterations);
+    all.relative_residual = std::max(all.relative_residual, res[std::size_t(k)].relative_residual);
+    all.converged = all.converged && res[std::size_t(k)].converged;
+  }
+  if (per_channel) *per_channel = res;
+  return all;
+}
+
+}  // namespace
+
+IterativeResult solve_multigrid_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag,
+                                         const std::vector<Vec>& b, std::vector<Vec>& x, double tolerance,
+                                         int max_iterations, std::vector<IterativeResult>* per_channel) {
+  switch (b.size()) {
+    case 1: return solve_channels<1>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel);
+    case 2: return solve_channels<2>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel);
+    case 3: {  // the fourth channel idle
+      std::vector<Vec> b4 = b, x4 = x;
+      b4.push_back(Vec(b[0].size(), 0.0));
+      x4.push_back(Vec(b[0].size(), 0.0));
+      const IterativeResult r = solve_channels<4>(w, h, wx, wy, diag, b4, x4, tolerance, max_iterations, per_channel);
+      x4.pop_back();
+      x = std::move(x4);
+      if (per_channel) per_channel->pop_back();
+      return r;
+    }
+    case 4: return solve_channels<4>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel);
+    default: break;
+  }
+  IterativeResult r;
+  return r;
 }
 
 }  // namespace mock3d::modeling::detail

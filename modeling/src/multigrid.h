@@ -18,6 +18,11 @@
 // coarsest level (at most 64 cells) is solved exactly by a dense pseudo-inverse. A coarse cell's
 // diagonal d is the sum of its children's (Galerkin for piecewise-constant transfer: a link's
 // strength does not depend on the spacing the way an edge's does).
+//
+// One hierarchy serves K right-hand sides at once (K channels interleaved per pixel: x[i K + k]),
+// so the weights are read once for all of them, and may store its levels in float: a V-cycle is
+// memory-bound, and as a preconditioner it needs no more precision than that (the conjugate
+// gradients around it run in double).
 #include <cstddef>
 #include <vector>
 
@@ -27,28 +32,29 @@
 
 namespace mock3d::modeling::detail {
 
-class Multigrid {
+template <class Real, int K>
+class BasicMultigrid {
  public:
   /// Builds the hierarchy for a w x h grid with padded (stride w + 2) east/south edge weights and
-  /// an optional padded diagonal (null: none), which must outlive it.
-  Multigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth, const Vec* diag = nullptr);
+  /// an optional padded diagonal (null: none). In double they are read in place and must
+  /// outlive it; in float they are copied.
+  BasicMultigrid(int w, int h, const Vec& wx, const Vec& wy, int pre_smooth, int post_smooth, const Vec* diag = nullptr);
 
-  /// x = M^-1 b: one V-cycle from x = 0 (padded vectors of the fine grid, x sized like b).
-  void vcycle(const Vec& b, Vec& x);
+  /// x = M^-1 b: one V-cycle from x = 0, K channels interleaved per padded pixel (size() K values).
+  void vcycle(const Real* b, Real* x);
 
   int levels() const { return int(levels_.size()); }
+  std::size_t size() const { return levels_.front().size(); }
 
  private:
-  // The finest level reads the caller's weights, right-hand side and solution in place; the
-  // coarser ones own theirs.
   struct Level {
     int w = 0, h = 0, stride = 0;
-    const double* wx = nullptr;
-    const double* wy = nullptr;
-    const double* dd = nullptr;  ///< diagonal, null when none
-    const double* b = nullptr;
-    double* x = nullptr;
-    Vec own_wx, own_wy, own_dd, own_b, own_x, inv_diag, r;
+    const Real* wx = nullptr;
+    const Real* wy = nullptr;
+    const Real* dd = nullptr;  ///< diagonal, null when none
+    const Real* b = nullptr;
+    Real* x = nullptr;
+    std::vector<Real> own_wx, own_wy, own_dd, own_b, own_x, inv_diag, r;
     std::size_t size() const { return std::size_t(stride) * std::size_t(h + 2); }
     std::size_t index(int u, int v) const { return std::size_t(v + 1) * std::size_t(stride) + std::size_t(u + 1); }
   };
@@ -61,6 +67,18 @@ class Multigrid {
   int pre_ = 2, post_ = 2;
   std::vector<std::size_t> coarse_cells_;
   Eigen::MatrixXd coarse_pinv_;
+};
+
+/// The Poisson solvers' multigrid: double, one channel, on Vec.
+class Multigrid : public BasicMultigrid<double, 1> {
+ public:
+  using BasicMultigrid<double, 1>::BasicMultigrid;
+  using BasicMultigrid<double, 1>::vcycle;
+  /// x = M^-1 b (padded vectors of the fine grid, x sized like b).
+  void vcycle(const Vec& b, Vec& x) {
+    x.resize(b.size());
+    vcycle(b.data(), x.data());
+  }
 };
 
 /// What an iterative solve reached.
@@ -77,6 +95,15 @@ void apply_operator(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag,
 /// x (padded): as solve_multigrid below.
 IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag, const Vec& b, Vec& x,
                                        double tolerance, int max_iterations, bool krylov, int pre_smooth, int post_smooth);
+
+/// Solves A X = B for `channels` (1 to 4) right-hand sides at once (b[k], x[k] padded vectors),
+/// by conjugate gradients in double, one per channel, preconditioned by one float V-cycle of a
+/// shared K-channel hierarchy per iteration (flexible: Polak-Ribiere beta, since a float
+/// V-cycle is symmetric only to rounding). A channel stops at ||b - A x|| / ||b|| <= tolerance;
+/// the result reports the largest iteration count and residual over the channels.
+IterativeResult solve_multigrid_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag,
+                                         const std::vector<Vec>& b, std::vector<Vec>& x, double tolerance,
+                                         int max_iterations, std::vector<IterativeResult>* per_channel = nullptr);
 
 /// Solves L x = b (weights wx, wy of problem p's grid) by multigrid, starting from x (padded):
 /// preconditioned conjugate gradients with one V-cycle per iteration when `krylov`, else plain

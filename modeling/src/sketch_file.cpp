@@ -411,6 +411,22 @@ json attribute_value(const std::string& text) {
 
 }  // namespace
 
+Sketch scaled_sketch(const Sketch& sketch, double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) fail("scaled_sketch", "the factor must be a positive number");
+  Sketch s = sketch;
+  s.width = std::max(1, int(std::lround(sketch.width * factor)));
+  s.height = std::max(1, int(std::lround(sketch.height * factor)));
+  Affine2 m;
+  m.a = double(s.width) / sketch.width;
+  m.d = double(s.height) / sketch.height;
+  for (SketchCurve& c : s.curves) {
+    c.path = transform_path(c.path, m);
+    c.path_data = to_svg_path_data(c.path);
+    c.blur *= factor;
+  }
+  return s;
+}
+
 Sketch sketch_from_svg(const SvgDocument& svg, const std::string& source) {
   Sketch s;
   s.source = source;

@@ -198,7 +198,7 @@ std::vector<float> distance_to_curve(const std::vector<Polyline>& polylines, con
         const glm::dvec2 c = centre(u, v);
         const double s = l2 > 0 ? std::clamp(((c.x - p0.x) * d.x + (c.y - p0.y) * d.y) / l2, 0.0, 1.0) : 0.0;
         const glm::dvec2 q = p0 + s * d;
-        const double e = std::hypot(c.x - q.x, c.y - q.y);
+        const double e = std::sqrt((c.x - q.x) * (c.x - q.x) + (c.y - q.y) * (c.y - q.y));
         const std::size_t i = std::size_t(v) * std::size_t(w) + std::size_t(u);
         if (e < dist[i]) {
           dist[i] = e;
@@ -206,13 +206,15 @@ std::vector<float> distance_to_curve(const std::vector<Polyline>& polylines, con
         }
       }
   });
+  // Squared distances while propagating; the root once at the end.
+  for (double& d : dist) d = d * d;
   auto relax = [&](int u, int v, int du, int dv) {
     const int uu = u + du, vv = v + dv;
     if (uu < 0 || vv < 0 || uu >= w || vv >= h) return;
     const glm::dvec2 q = nearest[std::size_t(vv) * std::size_t(w) + std::size_t(uu)];
     if (!std::isfinite(q.x)) return;
     const glm::dvec2 c = centre(u, v);
-    const double e = std::hypot(c.x - q.x, c.y - q.y);
+    const double e = (c.x - q.x) * (c.x - q.x) + (c.y - q.y) * (c.y - q.y);
     const std::size_t i = std::size_t(v) * std::size_t(w) + std::size_t(u);
     if (e < dist[i]) {
       dist[i] = e;
@@ -238,7 +240,7 @@ std::vector<float> distance_to_curve(const std::vector<Polyline>& polylines, con
     for (int u = 0; u < w; ++u) relax(u, v, -1, 0);
   }
   std::vector<float> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = float(dist[i]);
+  for (std::size_t i = 0; i < n; ++i) out[i] = float(std::sqrt(dist[i]));
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -78,12 +79,29 @@ struct SilhouetteRegion {
   std::vector<int> members;           ///< creases and normal / thickness curves assigned to it
 };
 
-/// One solve: a problem and (after solving) its solution, kept between calls.
+/// One solve: a problem and (after solving) its solution, kept between calls; and what the solve
+/// made of it (its planes after any blur), under a fingerprint of the curves and settings it was
+/// made from, so an unchanged one costs nothing at all, not even building its problem.
 struct Unit {
   std::uint64_t key = 0;
   DiffusionSolution solution;
   bool solved = false;
+  std::size_t input_key = 0;
+  std::vector<std::vector<float>> result;
+  bool has_result = false;
 };
+
+/// Everything about a curve that its constraints depend on, as text.
+std::string fingerprint(const SketchCurve& c) {
+  std::ostringstream k;
+  k.precision(17);
+  k << int(c.type) << '|' << c.path_data << '|' << c.rim_tilt_degrees << '|' << c.order << '|' << int(c.thickness) << '|'
+    << c.thickness_value << '|' << int(c.interpolation) << '|' << c.lift << '|' << c.silhouette << '|' << int(c.crease)
+    << '|' << c.angle_degrees << '|' << int(c.front) << '|' << int(c.target) << '|' << c.blur << '|' << c.name;
+  for (double v : c.left) k << '|' << v;
+  for (double v : c.right) k << '|' << v;
+  return k.str();
+}
 
 /// Values on the box grid, row-major (the solution without padding).
 std::vector<float> unpad(const DiffusionProblem& p, const detail::Vec& x) {
@@ -105,6 +123,7 @@ std::string curve_label(const Sketch& s, int i) {
 struct SketchSolver::Impl {
   SketchOptions options;
   std::map<std::string, std::shared_ptr<const CurveGeometry>> geometry_cache;
+  std::map<std::string, SilhouetteRegion> region_cache;  ///< by outline: fill, coverage, distance
   std::map<std::string, Unit> units;
   std::set<std::string> used_units;
   SketchMaps maps;
@@ -118,8 +137,16 @@ struct SketchSolver::Impl {
   void prepare_geometry();
   void prepare_silhouettes();
   void assign_members();
+  /// The result unit `name` made from inputs with fingerprint `input_key`, reported as reused;
+  /// null when it has none or its inputs changed.
+  const std::vector<std::vector<float>>* reuse(const std::string& name, const std::string& what, std::size_t input_key);
+  void keep(const std::string& name, std::size_t input_key, const std::vector<std::vector<float>>& result);
+  /// The fingerprint of a region's inputs: the sketch's canvas and tolerances, the silhouette's
+  /// curve (or, for the canvas, every curve) and its members, and `extra`.
+  std::size_t region_key(int region, const std::string& extra) const;
   /// Solves the problem under `name` unless it is unchanged; returns its solution.
-  const DiffusionSolution& solve_unit(const std::string& name, const std::string& what, const DiffusionProblem& p);
+  const DiffusionSolution& solve_unit(const std::string& name, const std::string& what, const DiffusionProblem& p,
+                                      double tolerance = 0);
   /// The builder of a silhouette's (or, index -1, the canvas's) region.
   DiffusionBuilder region_builder(int region, int channels) const;
   void add_rim(DiffusionBuilder& b, int region, const std::function<void(const EdgeCrossing&, glm::dvec2 outward, bool a_inside)>& f) const;
@@ -157,24 +184,34 @@ void SketchSolver::Impl::prepare_silhouettes() {
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return s.curves[std::size_t(a)].order < s.curves[std::size_t(b)].order; });
   largest_radius = 0;
+  std::map<std::string, SilhouetteRegion> next;
   for (int i : order) {
-    const CurveGeometry& g = *geometry[std::size_t(i)];
+    // The fill, the coverage and the distance to the outline depend on the outline alone.
+    const std::string key = geometry_key(s.curves[std::size_t(i)], s);
+    auto cached = region_cache.find(key);
     SilhouetteRegion r;
-    r.curve = i;
-    r.box = g.box;
-    r.inside = detail::fill_centres(g.polylines, r.box);
-    r.coverage = detail::fill_coverage(g.polylines, r.box);
-    for (std::uint8_t in : r.inside) r.pixels += in;
-    if (r.pixels == 0 && std::none_of(r.coverage.begin(), r.coverage.end(), [](float c) { return c > 0; })) continue;
-    if (r.pixels > 0) {
-      r.distance = detail::distance_to_curve(g.polylines, r.box);
-      for (std::size_t j = 0; j < r.inside.size(); ++j)
-        if (r.inside[j]) r.radius = std::max(r.radius, double(r.distance[j]));
-      r.radius = std::max(r.radius, 0.5);
-      largest_radius = std::max(largest_radius, r.radius);
+    if (cached != region_cache.end()) {
+      r = cached->second;
+    } else {
+      const CurveGeometry& g = *geometry[std::size_t(i)];
+      r.box = g.box;
+      r.inside = detail::fill_centres(g.polylines, r.box);
+      r.coverage = detail::fill_coverage(g.polylines, r.box);
+      for (std::uint8_t in : r.inside) r.pixels += in;
+      if (r.pixels > 0) {
+        r.distance = detail::distance_to_curve(g.polylines, r.box);
+        for (std::size_t j = 0; j < r.inside.size(); ++j)
+          if (r.inside[j]) r.radius = std::max(r.radius, double(r.distance[j]));
+        r.radius = std::max(r.radius, 0.5);
+      }
     }
+    next[key] = r;
+    r.curve = i;
+    if (r.pixels == 0 && std::none_of(r.coverage.begin(), r.coverage.end(), [](float c) { return c > 0; })) continue;
+    largest_radius = std::max(largest_radius, r.radius);
     silhouettes.push_back(std::move(r));
   }
+  region_cache = std::move(next);
   // Each silhouette lies on the front-most one behind it that it overlaps; its plateau is that
   // one's plus its own lift.
   for (std::size_t k = 0; k < silhouettes.size(); ++k) {
@@ -235,7 +272,7 @@ void SketchSolver::Impl::assign_members() {
 }
 
 const DiffusionSolution& SketchSolver::Impl::solve_unit(const std::string& name, const std::string& what,
-                                                        const DiffusionProblem& p) {
+                                                        const DiffusionProblem& p, double tolerance) {
   Unit& u = units[name];
   used_units.insert(name);
   SolveReport rep;
@@ -247,8 +284,8 @@ const DiffusionSolution& SketchSolver::Impl::solve_unit(const std::string& name,
     rep.reused = true;
   } else {
     const bool warm = options.warm_start && u.solved && int(u.solution.x.size()) == p.channels;
-    u.solution = detail::solve_diffusion(p, warm ? &u.solution : nullptr, options.tolerance, options.max_iterations,
-                                         options.threads);
+    u.solution = detail::solve_diffusion(p, warm ? &u.solution : nullptr, tolerance > 0 ? tolerance : options.tolerance,
+                                         options.max_iterations, options.threads);
     u.key = p.key;
     u.solved = true;
     rep.warm = warm;
@@ -259,6 +296,44 @@ const DiffusionSolution& SketchSolver::Impl::solve_unit(const std::string& name,
   rep.ms = ms_since(t0);
   maps.solves.push_back(rep);
   return u.solution;
+}
+
+const std::vector<std::vector<float>>* SketchSolver::Impl::reuse(const std::string& name, const std::string& what,
+                                                                 std::size_t input_key) {
+  auto it = units.find(name);
+  if (it == units.end() || !it->second.has_result || it->second.input_key != input_key) return nullptr;
+  used_units.insert(name);
+  SolveReport rep;
+  rep.what = what;
+  rep.reused = true;
+  rep.relative_residual = it->second.solution.relative_residual;
+  rep.converged = it->second.solution.converged;
+  rep.channels = int(it->second.solution.x.size());
+  maps.solves.push_back(rep);
+  return &it->second.result;
+}
+
+void SketchSolver::Impl::keep(const std::string& name, std::size_t input_key, const std::vector<std::vector<float>>& result) {
+  Unit& u = units[name];
+  u.input_key = input_key;
+  u.result = result;
+  u.has_result = true;
+}
+
+std::size_t SketchSolver::Impl::region_key(int region, const std::string& extra) const {
+  const Sketch& s = *sketch;
+  std::ostringstream k;
+  k.precision(17);
+  k << s.width << 'x' << s.height << '|' << s.flatten_tolerance << '|' << s.default_thickness << '|' << options.tolerance
+    << '|' << options.max_iterations << '|' << extra << '|';
+  if (region < 0) {
+    for (const SketchCurve& c : s.curves) k << fingerprint(c) << '#';
+  } else {
+    const SilhouetteRegion& r = silhouettes[std::size_t(region)];
+    k << fingerprint(s.curves[std::size_t(r.curve)]) << '#';
+    for (int i : r.members) k << fingerprint(s.curves[std::size_t(i)]) << '#';
+  }
+  return std::hash<std::string>{}(k.str());
 }
 
 DiffusionBuilder SketchSolver::Impl::region_builder(int region, int channels) const {
@@ -289,6 +364,13 @@ void SketchSolver::Impl::add_rim(
 
 std::vector<float> SketchSolver::Impl::solve_normals(int region, std::vector<float>& nx, std::vector<float>& ny) {
   const Sketch& s = *sketch;
+  const std::string tag = region < 0 ? std::string("canvas") : "silhouette " + curve_label(s, silhouettes[std::size_t(region)].curve);
+  const std::size_t input = region_key(region, "normals");
+  if (const auto* r = reuse("normal:" + tag, "normals of " + tag, input)) {
+    nx = (*r)[0];
+    ny = (*r)[1];
+    return (*r)[2];
+  }
   DiffusionBuilder b = region_builder(region, 2);
   const SketchCurve* sil = region >= 0 ? &s.curves[std::size_t(silhouettes[std::size_t(region)].curve)] : nullptr;
   const double rim_scale = sil ? std::cos(sil->rim_tilt_degrees * kPi / 180.0) : 1.0;
@@ -347,7 +429,6 @@ std::vector<float> SketchSolver::Impl::solve_normals(int region, std::vector<flo
   nx.assign(n, 0.0f);
   ny.assign(n, 0.0f);
   if (any) {
-    const std::string tag = region < 0 ? std::string("canvas") : "silhouette " + curve_label(s, silhouettes[std::size_t(region)].curve);
     const bool bi = sil && sil->interpolation == Interpolation::Biharmonic;
     const DiffusionProblem p = b.build(bi);
     const DiffusionSolution& x = solve_unit("normal:" + tag, "normals of " + tag, p);
@@ -369,12 +450,13 @@ std::vector<float> SketchSolver::Impl::solve_normals(int region, std::vector<flo
       ny[k] = fringe_y[k] / fringe_n[k];
     }
     // Normals stay unit: |n_xy| <= 1 (the bi-harmonic fit may overshoot, a sum of jumps may too).
-    const double l = std::hypot(nx[k], ny[k]);
+    const double l = std::sqrt(double(nx[k]) * double(nx[k]) + double(ny[k]) * double(ny[k]));
     if (l > 1.0) {
       nx[k] = float(double(nx[k]) / l);
       ny[k] = float(double(ny[k]) / l);
     }
   }
+  if (any) keep("normal:" + tag, input, {nx, ny, fringe_n});
   return fringe_n;
 }
 
@@ -427,6 +509,14 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
       if (s.curves[i].type == CurveType::Diffusion && s.curves[i].target == DiffusionTarget::Thickness) curves.push_back(int(i));
   }
   if (curves.empty()) return profile;
+  const std::string tag = region < 0 ? std::string("canvas") : "silhouette " + curve_label(s, silhouettes[std::size_t(region)].curve);
+  std::ostringstream extra;
+  extra.precision(17);
+  extra << "thickness|" << largest_radius;
+  if (region >= 0 && s.curves[std::size_t(silhouettes[std::size_t(region)].curve)].thickness == ThicknessProfile::Height)
+    extra << '|' << region_key(region, "normals");
+  const std::size_t input = region_key(region, extra.str());
+  if (const auto* r = reuse("thickness:" + tag, "thickness of " + tag, input)) return (*r)[0];
   auto profile_at = [&](int u, int v) { return double(profile[std::size_t(v - box.v0) * std::size_t(w) + std::size_t(u - box.u0)]); };
   add_rim(b, region, [&](const EdgeCrossing& c, glm::dvec2, bool a_inside) {
     const double zero = 0.0;
@@ -444,7 +534,6 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
       b.cut(x, &va, &vbv);
     }
   }
-  const std::string tag = region < 0 ? std::string("canvas") : "silhouette " + curve_label(s, silhouettes[std::size_t(region)].curve);
   const DiffusionProblem p = b.build(false);
   const DiffusionSolution& x = solve_unit("thickness:" + tag, "thickness of " + tag, p);
   std::vector<float> d = unpad(p, x.x[0]);
@@ -456,6 +545,7 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
     d = planes[0];
   }
   for (std::size_t k = 0; k < n; ++k) profile[k] = std::clamp(profile[k] + d[k], 0.0f, 1.0f);
+  keep("thickness:" + tag, input, {profile});
   return profile;
 }
 
@@ -476,7 +566,8 @@ std::vector<float> SketchSolver::Impl::blur_widths(const std::vector<int>& curve
   }
   b.set_fallback(&hi);
   const DiffusionProblem p = b.build(false);
-  const DiffusionSolution& x = solve_unit(name, "blur widths (" + name.substr(0, name.find(':')) + ")", p);
+  // Widths are a smooth field seen only through the blur: a loose solve is enough.
+  const DiffusionSolution& x = solve_unit(name, "blur widths (" + name.substr(0, name.find(':')) + ")", p, 1e-2);
   return unpad(p, x.x[0]);
 }
 
@@ -486,6 +577,15 @@ std::vector<std::vector<float>> SketchSolver::Impl::solve_target(DiffusionTarget
   for (std::size_t i = 0; i < s.curves.size(); ++i)
     if (s.curves[i].type == CurveType::Diffusion && s.curves[i].target == target) curves.push_back(int(i));
   if (curves.empty()) return {};
+  const char* names[] = {"displacement", "thickness", "colour", "gloss", "normal"};
+  const std::string name = names[int(target)];
+  std::ostringstream inputs;
+  inputs.precision(17);
+  inputs << s.width << 'x' << s.height << '|' << s.flatten_tolerance << '|' << options.tolerance << '|'
+         << options.max_iterations << '|' << name;
+  for (int i : curves) inputs << '#' << fingerprint(s.curves[std::size_t(i)]);
+  const std::size_t input = std::hash<std::string>{}(inputs.str());
+  if (const auto* r = reuse(name, name, input)) return *r;
   const int k = target_channels(target);
   DiffusionBuilder b = region_builder(-1, k);
   double fallback[4] = {0, 0, 0, 0};
@@ -498,8 +598,6 @@ std::vector<std::vector<float>> SketchSolver::Impl::solve_target(DiffusionTarget
       b.cut(x, x.a_left ? c.left.data() : c.right.data(), x.a_left ? c.right.data() : c.left.data());
   }
   b.set_fallback(fallback);
-  const char* names[] = {"displacement", "thickness", "colour", "gloss", "normal"};
-  const std::string name = names[int(target)];
   const DiffusionProblem p = b.build(false);
   const DiffusionSolution& x = solve_unit(name, name, p);
   std::vector<std::vector<float>> planes;
@@ -508,6 +606,7 @@ std::vector<std::vector<float>> SketchSolver::Impl::solve_target(DiffusionTarget
     const std::vector<float> mask(std::size_t(p.w) * std::size_t(p.h), 1.0f);
     detail::variable_blur(planes, p.w, p.h, mask, blur_widths(blurred, -1, name + "-blur:canvas"));
   }
+  keep(name, input, planes);
   return planes;
 }
 
@@ -596,7 +695,7 @@ void SketchSolver::Impl::run(const Sketch& s) {
       my = acc_y[i] / a;
       t = acc_t[i] / a;
     }
-    const double l = std::hypot(mx, my);
+    const double l = std::sqrt(mx * mx + my * my);
     if (l > 1.0) {
       mx /= l;
       my /= l;
@@ -636,7 +735,16 @@ void SketchSolver::Impl::run(const Sketch& s) {
     for (std::size_t i = 0; i < N; ++i) maps.gloss.pixels[i] = std::clamp(gloss[0][i], 0.0f, 1.0f);
   }
   // Drop the solutions of solves this sketch no longer has.
-  for (auto it = units.begin(); it != units.end();) it = used_units.count(it->first) ? std::next(it) : units.erase(it);
+  // (A blur-width solve belongs to its map's unit: "colour-blur:canvas" to "colour", "normal-blur:x" to "normal:x".)
+  auto parent_of = [](const std::string& n) {
+    const auto b = n.find("-blur:");
+    if (b == std::string::npos) return n;
+    const std::string rest = n.substr(b + 6);
+    return rest == "canvas" && n.compare(0, b, "normal") != 0 && n.compare(0, b, "thickness") != 0 ? n.substr(0, b)
+                                                                                                     : n.substr(0, b) + ":" + rest;
+  };
+  for (auto it = units.begin(); it != units.end();)
+    it = used_units.count(it->first) || used_units.count(parent_of(it->first)) ? std::next(it) : units.erase(it);
   maps.thickness_unit = largest_radius / double(std::max(W, H));
   maps.total_ms = ms_since(t0);
 }
@@ -652,6 +760,7 @@ const SketchMaps& SketchSolver::solve(const Sketch& sketch) {
 void SketchSolver::reset() {
   impl_->units.clear();
   impl_->geometry_cache.clear();
+  impl_->region_cache.clear();
 }
 
 SketchMaps solve_sketch(const Sketch& sketch, const SketchOptions& options) {

@@ -45,6 +45,11 @@ Sketch sketch_from_svg(const SvgDocument& svg, const std::string& source);
 /// region they lie in.
 Sketch sketch_from_line_drawing(const LineDrawing& drawing, const std::string& source);
 
+/// The sketch on a canvas `factor` times as large (rounded to whole pixels, at least 1): every
+/// path scaled about the canvas's top-left corner, blur widths scaled with it. For a coarse
+/// preview while a curve is dragged, or the same drawing at another resolution.
+Sketch scaled_sketch(const Sketch& sketch, double factor);
+
 struct SketchInputOptions {
   LineDrawingOptions drawing;  ///< for raster line drawings
 };
