@@ -13,13 +13,15 @@ namespace mock3d::modeling {
 /// One drawable element: <path>, <circle>, <ellipse>, <rect> (rx/ry rounded corners included),
 /// <line>, <polygon> or <polyline>. Elements inside <defs>, <clipPath>, <mask>, <symbol>,
 /// <pattern>, <marker>, and elements or groups with display="none" (attribute or style) are
-/// skipped; <use> is not followed.
+/// skipped; <use>, nested <svg> viewports, <text>, <image> and CSS <style> sheets are not read.
+/// Elements that draw nothing (an empty d, a zero radius or size, fewer than 2 points) are left out.
 struct SvgElement {
   std::string element;  ///< "path", "circle", ...
   std::string id;       ///< its id attribute ("" when none)
   std::string label;    ///< inkscape:label ("" when none)
   /// The labels, ids and class lists of its ancestor groups (<g>, Inkscape layers), nearest
-  /// first: "what layer is it in", for the type rule of the sketch reader.
+  /// first: "what layer is it in", for the type rule of the sketch reader. The three lists run in
+  /// parallel, one entry per group ("" where a group has none); the root <svg> is not counted.
   std::vector<std::string> ancestor_labels, ancestor_ids, ancestor_classes;
   std::string classes;      ///< its class attribute as written
   /// data-mock3d-* attributes, nearest definition wins (the element's own, then its groups'),
@@ -41,7 +43,7 @@ struct SvgDocument {
   /// a percentage or a missing size is an Error). Rounded to the nearest integer, at least 1.
   int width = 0, height = 0;
   /// viewBox -> canvas: translate by -(min-x, min-y) and, when width/height are also given,
-  /// nothing else (the canvas is the viewBox, 1 user unit = 1 pixel).
+  /// nothing else (the canvas is the viewBox, 1 user unit = 1 pixel: width="10cm" is then ignored).
   Affine2 view_transform;
   std::vector<SvgElement> elements;  ///< in document order (painting order: later in front)
 };
