@@ -4,6 +4,10 @@
 #include <cmath>
 #include <type_traits>
 
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
 #include <Eigen/Eigenvalues>
 
 namespace mock3d::modeling::detail {
@@ -11,6 +15,9 @@ namespace mock3d::modeling::detail {
 namespace {
 
 constexpr int kCoarsestCells = 64;
+// Sweeps before and after each coarse correction in the sketch solves' V-cycles (1 and 3 both
+// cost more at 1 MP: 9 cycles of 1 sweep, 5 of 3, against 6 of 2).
+constexpr int kSmooth = 2;
 
 double dot(const Vec& a, const Vec& b) {
   double s = 0;
@@ -298,92 +305,130 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
 
 namespace {
 
-// K channels interleaved: see solve_multigrid_channels.
-template <int K>
+// Flush denormals to zero while a solve runs: far from every constraint a correction decays
+// through the float range's denormals, where x86 arithmetic is ~100 times slower.
+struct FlushDenormals {
+#if defined(__SSE__)
+  unsigned saved = _mm_getcsr();
+  FlushDenormals() { _mm_setcsr(saved | 0x8040u); }  // FTZ | DAZ
+  ~FlushDenormals() { _mm_setcsr(saved); }
+#endif
+};
+
+// K channels interleaved: see solve_multigrid_channels. S is the scalar of the Krylov vectors
+// (double: float ones measured slower here, their products widened to double for the sums).
+template <int K, class S = double>
 IterativeResult solve_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag, const std::vector<Vec>& b,
                                std::vector<Vec>& xs, double tolerance, int max_iterations,
                                std::vector<IterativeResult>* per_channel) {
+  const FlushDenormals flush;
   const std::size_t s = std::size_t(w + 2), n = s * std::size_t(h + 2);
   std::vector<IterativeResult> res(K);
+  const double* dd = diag ? diag->data() : nullptr;
+  // Residuals are measured in the norm of the symmetrically Jacobi-scaled equations,
+  // ||r||^2 = sum r_i^2 / A_ii: every unknown's equation counts alike, however strongly a curve
+  // ties it (a link's weight 1/t reaches 1000 next to a curve and would otherwise dominate).
+  Buffer<float> inv_a(n, 0.0f);
+  for (int v = 0; v < h; ++v) {
+    std::size_t i = std::size_t(v + 1) * s + 1;
+    for (int u = 0; u < w; ++u, ++i) {
+      const double a = wx[i] + wx[i - 1] + wy[i] + wy[i - s] + (dd ? dd[i] : 0.0);
+      inv_a[i] = a > 0 ? float(1.0 / a) : 0.0f;
+    }
+  }
   double bnorm[K] = {}, rz[K] = {};
   bool active[K] = {};
   for (int k = 0; k < K; ++k) {
-    bnorm[k] = std::sqrt(dot(b[std::size_t(k)], b[std::size_t(k)]));
+    const Vec& bk = b[std::size_t(k)];
+    double sum = 0;
+    for (std::size_t i = 0; i < n; ++i) sum += bk[i] * bk[i] * double(inv_a[i]);
+    bnorm[k] = std::sqrt(sum);
     if (bnorm[k] == 0.0) {
       std::fill(xs[std::size_t(k)].begin(), xs[std::size_t(k)].end(), 0.0);
       res[std::size_t(k)].converged = true;
     }
   }
-  const double* dd = diag ? diag->data() : nullptr;
-  Buffer<double> X(n * K), R(n * K), D(n * K), AD(n * K);
+  Buffer<S> X(n * K), R(n * K), D(n * K), AD(n * K);
   Buffer<float> RF(n * K), Z(n * K);
   for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < K; ++k) X[i * K + k] = xs[std::size_t(k)][i];
-  // AD = A D for every channel, reading the weights once.
-  auto apply = [&](const Buffer<double>& in, Buffer<double>& out) {
+    for (int k = 0; k < K; ++k) X[i * K + k] = S(xs[std::size_t(k)][i]);
+  BasicMultigrid<float, K> mg(w, h, wx, wy, kSmooth, kSmooth, diag);
+  const float *fx = mg.fine_wx(), *fy = mg.fine_wy(), *fd = mg.fine_diag();
+  // out = A in for every channel, the weights read once; returns in . out per channel in dots.
+  auto apply = [&](const Buffer<S>& in, Buffer<S>& out, double dots[K]) {
+    for (int k = 0; k < K; ++k) dots[k] = 0;
     for (int v = 0; v < h; ++v) {
       std::size_t i = std::size_t(v + 1) * s + 1;
       for (int u = 0; u < w; ++u, ++i) {
-        const double e = wx[i], we = wx[i - 1], so = wy[i], no = wy[i - s];
-        const double c = e + we + so + no + (dd ? dd[i] : 0.0);
-        for (int k = 0; k < K; ++k)
-          out[i * K + k] = c * in[i * K + k] - e * in[(i + 1) * K + k] - we * in[(i - 1) * K + k] -
-                           so * in[(i + s) * K + k] - no * in[(i - s) * K + k];
+        const S e = S(fx[i]), we = S(fx[i - 1]), so = S(fy[i]), no = S(fy[i - s]);
+        const S c = e + we + so + no + (fd ? S(fd[i]) : S(0));
+        for (int k = 0; k < K; ++k) {
+          const S y = c * in[i * K + k] - e * in[(i + 1) * K + k] - we * in[(i - 1) * K + k] - so * in[(i + s) * K + k] -
+                      no * in[(i - s) * K + k];
+          out[i * K + k] = y;
+          dots[k] += double(y) * double(in[i * K + k]);
+        }
       }
     }
   };
-  auto channel_dot = [&](const auto& a, const auto& c, double out[K]) {
-    for (int k = 0; k < K; ++k) out[k] = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < K; ++k) out[k] += double(a[i * K + k]) * double(c[i * K + k]);
-  };
-  apply(X, AD);
+  double rn[K], unused[K];
+  apply(X, AD, unused);
+  for (int k = 0; k < K; ++k) rn[k] = 0;
   for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < K; ++k) R[i * K + k] = b[std::size_t(k)][i] - AD[i * K + k];
-  double rr[K];
-  channel_dot(R, R, rr);
+    for (int k = 0; k < K; ++k) {
+      const S r = S(b[std::size_t(k)][i]) - AD[i * K + k];
+      R[i * K + k] = r;
+      RF[i * K + k] = float(r);
+      rn[k] += double(r) * double(r) * double(inv_a[i]);
+    }
   bool any = false;
   for (int k = 0; k < K; ++k) {
     if (res[std::size_t(k)].converged) continue;
-    res[std::size_t(k)].relative_residual = std::sqrt(rr[k]) / bnorm[k];
+    res[std::size_t(k)].relative_residual = std::sqrt(rn[k]) / bnorm[k];
     active[k] = res[std::size_t(k)].relative_residual > tolerance;
     res[std::size_t(k)].converged = !active[k];
     any = any || active[k];
   }
   if (any) {
-    BasicMultigrid<float, K> mg(w, h, wx, wy, 2, 2, diag);
-    auto precondition = [&] {
-      for (std::size_t i = 0; i < n * K; ++i) RF[i] = float(R[i]);
-      mg.vcycle(RF.data(), Z.data());
-    };
-    precondition();
-    for (std::size_t i = 0; i < n * K; ++i) D[i] = double(Z[i]);
-    channel_dot(R, Z, rz);
+    mg.vcycle(RF.data(), Z.data());
+    for (int k = 0; k < K; ++k) rz[k] = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < K; ++k) {
+        D[i * K + k] = S(Z[i * K + k]);
+        rz[k] += double(R[i * K + k]) * double(Z[i * K + k]);
+      }
     for (int it = 0; it < max_iterations && any; ++it) {
-      apply(D, AD);
-      double dad[K], alpha[K] = {};
-      channel_dot(D, AD, dad);
+      double dad[K];
+      apply(D, AD, dad);
+      S alpha[K] = {};
       for (int k = 0; k < K; ++k)
         if (active[k]) {
           if (!(dad[k] > 0.0)) {  // breakdown: the residual is numerically in the null space
             active[k] = false;
             continue;
           }
-          alpha[k] = rz[k] / dad[k];
+          alpha[k] = S(rz[k] / dad[k]);
           ++res[std::size_t(k)].iterations;
         }
-      for (std::size_t i = 0; i < n; ++i)
+      // One pass: the step, the new residual (and its float copy for the V-cycle), its scaled
+      // norm and its product with the old preconditioned residual (the flexible beta's).
+      double r_zold[K];
+      for (int k = 0; k < K; ++k) rn[k] = r_zold[k] = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ia = double(inv_a[i]);
         for (int k = 0; k < K; ++k) {
           X[i * K + k] += alpha[k] * D[i * K + k];
-          R[i * K + k] -= alpha[k] * AD[i * K + k];
+          const S r = R[i * K + k] - alpha[k] * AD[i * K + k];
+          R[i * K + k] = r;
+          RF[i * K + k] = float(r);
+          rn[k] += double(r) * double(r) * ia;
+          r_zold[k] += double(r) * double(Z[i * K + k]);
         }
-      channel_dot(R, R, rr);
-      double r_zold[K];
-      channel_dot(R, Z, r_zold);  // for the flexible (Polak-Ribiere) beta
+      }
       any = false;
       for (int k = 0; k < K; ++k) {
         if (!active[k]) continue;
-        res[std::size_t(k)].relative_residual = std::sqrt(rr[k]) / bnorm[k];
+        res[std::size_t(k)].relative_residual = std::sqrt(rn[k]) / bnorm[k];
         if (res[std::size_t(k)].relative_residual <= tolerance) {
           res[std::size_t(k)].converged = true;
           active[k] = false;
@@ -391,24 +436,27 @@ IterativeResult solve_channels(int w, int h, const Vec& wx, const Vec& wy, const
         any = any || active[k];
       }
       if (!any) break;
-      precondition();
-      double rz_new[K], beta[K] = {};
-      channel_dot(R, Z, rz_new);
+      mg.vcycle(RF.data(), Z.data());
+      double rz_new[K];
+      for (int k = 0; k < K; ++k) rz_new[k] = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < K; ++k) rz_new[k] += double(R[i * K + k]) * double(Z[i * K + k]);
+      S beta[K] = {};
       for (int k = 0; k < K; ++k)
         if (active[k]) {
-          beta[k] = std::max(0.0, (rz_new[k] - r_zold[k]) / rz[k]);
+          beta[k] = S(std::max(0.0, (rz_new[k] - r_zold[k]) / rz[k]));
           rz[k] = rz_new[k];
         }
       for (std::size_t i = 0; i < n; ++i)
         for (int k = 0; k < K; ++k)
-          if (active[k]) D[i * K + k] = double(Z[i * K + k]) + beta[k] * D[i * K + k];
+          if (active[k]) D[i * K + k] = S(Z[i * K + k]) + beta[k] * D[i * K + k];
     }
   }
   IterativeResult all;
   all.converged = true;
   for (int k = 0; k < K; ++k) {
     if (bnorm[k] != 0.0)
-      for (std::size_t i = 0; i < n; ++i) xs[std::size_t(k)][i] = X[i * K + k];
+      for (std::size_t i = 0; i < n; ++i) xs[std::size_t(k)][i] = double(X[i * K + k]);
     all.iterations = std::max(all.iterations, res[std::size_t(k)].iterations);
     all.relative_residual = std::max(all.relative_residual, res[std::size_t(k)].relative_residual);
     all.converged = all.converged && res[std::size_t(k)].converged;

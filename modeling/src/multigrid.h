@@ -45,6 +45,10 @@ class BasicMultigrid {
 
   int levels() const { return int(levels_.size()); }
   std::size_t size() const { return levels_.front().size(); }
+  /// The finest level's weights and diagonal as this hierarchy stores them (null: no diagonal).
+  const Real* fine_wx() const { return levels_.front().wx; }
+  const Real* fine_wy() const { return levels_.front().wy; }
+  const Real* fine_diag() const { return levels_.front().dd; }
 
  private:
   struct Level {
@@ -97,10 +101,11 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
                                        double tolerance, int max_iterations, bool krylov, int pre_smooth, int post_smooth);
 
 /// Solves A X = B for `channels` (1 to 4) right-hand sides at once (b[k], x[k] padded vectors),
-/// by conjugate gradients in double, one per channel, preconditioned by one float V-cycle of a
-/// shared K-channel hierarchy per iteration (flexible: Polak-Ribiere beta, since a float
-/// V-cycle is symmetric only to rounding). A channel stops at ||b - A x|| / ||b|| <= tolerance;
-/// the result reports the largest iteration count and residual over the channels.
+/// by conjugate gradients, one per channel, preconditioned by one float V-cycle of a shared
+/// K-channel hierarchy per iteration (flexible: Polak-Ribiere beta, since a float V-cycle is
+/// symmetric only to rounding), with the Krylov vectors in double. A channel stops when the relative residual of the symmetrically Jacobi-scaled
+/// equations, sqrt(sum r_i^2 / A_ii) / sqrt(sum b_i^2 / A_ii), is <= tolerance; the result reports
+/// the largest iteration count and residual over the channels.
 IterativeResult solve_multigrid_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag,
                                          const std::vector<Vec>& b, std::vector<Vec>& x, double tolerance,
                                          int max_iterations, std::vector<IterativeResult>* per_channel = nullptr);

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -25,6 +27,10 @@ int target_channels(DiffusionTarget t) {
 }
 
 namespace {
+
+/// The reports of the task this thread runs (solves of one call run side by side; their reports
+/// are gathered in task order, so they come out in the same order whatever the timing).
+thread_local std::vector<SolveReport>* task_reports = nullptr;
 
 using detail::DiffusionBuilder;
 using detail::DiffusionProblem;
@@ -127,6 +133,8 @@ struct SketchSolver::Impl {
   std::map<std::string, Unit> units;
   std::set<std::string> used_units;
   SketchMaps maps;
+  std::mutex lock;  ///< guards units, used_units and maps while the solves of one call run side by side
+  int inner_threads = 1;  ///< threads each solve may use (the cores when only one solve runs)
 
   // Per call.
   const Sketch* sketch = nullptr;
@@ -273,8 +281,10 @@ void SketchSolver::Impl::assign_members() {
 
 const DiffusionSolution& SketchSolver::Impl::solve_unit(const std::string& name, const std::string& what,
                                                         const DiffusionProblem& p, double tolerance) {
-  Unit& u = units[name];
+  std::unique_lock<std::mutex> guard(lock);
+  Unit& u = units[name];  // std::map: other threads' insertions leave this reference valid
   used_units.insert(name);
+  guard.unlock();
   SolveReport rep;
   rep.what = what;
   rep.pixels = int(p.unknowns);
@@ -285,7 +295,7 @@ const DiffusionSolution& SketchSolver::Impl::solve_unit(const std::string& name,
   } else {
     const bool warm = options.warm_start && u.solved && int(u.solution.x.size()) == p.channels;
     u.solution = detail::solve_diffusion(p, warm ? &u.solution : nullptr, tolerance > 0 ? tolerance : options.tolerance,
-                                         options.max_iterations, options.threads);
+                                         options.max_iterations, inner_threads);
     u.key = p.key;
     u.solved = true;
     rep.warm = warm;
@@ -294,12 +304,14 @@ const DiffusionSolution& SketchSolver::Impl::solve_unit(const std::string& name,
   rep.relative_residual = u.solution.relative_residual;
   rep.converged = u.solution.converged;
   rep.ms = ms_since(t0);
-  maps.solves.push_back(rep);
+  guard.lock();
+  (task_reports ? *task_reports : maps.solves).push_back(rep);
   return u.solution;
 }
 
 const std::vector<std::vector<float>>* SketchSolver::Impl::reuse(const std::string& name, const std::string& what,
                                                                  std::size_t input_key) {
+  std::lock_guard<std::mutex> guard(lock);
   auto it = units.find(name);
   if (it == units.end() || !it->second.has_result || it->second.input_key != input_key) return nullptr;
   used_units.insert(name);
@@ -309,12 +321,14 @@ const std::vector<std::vector<float>>* SketchSolver::Impl::reuse(const std::stri
   rep.relative_residual = it->second.solution.relative_residual;
   rep.converged = it->second.solution.converged;
   rep.channels = int(it->second.solution.x.size());
-  maps.solves.push_back(rep);
+  (task_reports ? *task_reports : maps.solves).push_back(rep);
   return &it->second.result;
 }
 
 void SketchSolver::Impl::keep(const std::string& name, std::size_t input_key, const std::vector<std::vector<float>>& result) {
+  std::unique_lock<std::mutex> guard(lock);
   Unit& u = units[name];
+  guard.unlock();
   u.input_key = input_key;
   u.result = result;
   u.has_result = true;
@@ -634,17 +648,53 @@ void SketchSolver::Impl::run(const Sketch& s) {
     acc_z[i] = a * z + keep * acc_z[i];
     acc_a[i] = a + keep * acc_a[i];
   };
+  // The solves: each silhouette's normals and thickness (or the canvas's), and each target map,
+  // side by side on the threads; their results are composited afterwards, in a fixed order.
+  struct RegionResult {
+    std::vector<float> nx, ny, fringe, t;
+  };
+  const int regions = silhouettes.empty() ? 1 : int(silhouettes.size());
+  std::vector<RegionResult> region_results(static_cast<std::size_t>(regions));
+  const DiffusionTarget targets[3] = {DiffusionTarget::Displacement, DiffusionTarget::Colour, DiffusionTarget::Gloss};
+  std::vector<std::vector<float>> target_results[3];
+  const int tasks = regions + 3;
+  std::vector<std::vector<SolveReport>> reports(static_cast<std::size_t>(tasks));
+  const int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  // Work worth a thread: a task that would solve (its unit is not reusable) is counted by size.
+  inner_threads = 1;
+  if (tasks > 0) {
+    int heavy = 0;
+    for (int k = 0; k < regions; ++k) heavy += silhouettes.empty() || silhouettes[std::size_t(k)].pixels > 4096;
+    for (const DiffusionTarget t : targets)
+      for (const SketchCurve& c : s.curves) {
+        if (c.type == CurveType::Diffusion && c.target == t) {
+          ++heavy;
+          break;
+        }
+      }
+    inner_threads = heavy <= 1 ? threads : 1;
+  }
+  detail::run_parallel(tasks, inner_threads > 1 ? 1 : threads, [&](int task) {
+    task_reports = &reports[std::size_t(task)];
+    if (task < regions) {
+      const int region = silhouettes.empty() ? -1 : task;
+      RegionResult& rr = region_results[std::size_t(task)];
+      rr.fringe = solve_normals(region, rr.nx, rr.ny);
+      rr.t = solve_thickness(region, rr.nx, rr.ny);
+    } else {
+      target_results[task - regions] = solve_target(targets[task - regions]);
+    }
+    task_reports = nullptr;
+  });
+  for (auto& r : reports) maps.solves.insert(maps.solves.end(), r.begin(), r.end());
   if (silhouettes.empty()) {
-    std::vector<float> nx, ny;
-    solve_normals(-1, nx, ny);
-    const std::vector<float> t = solve_thickness(-1, nx, ny);
-    for (std::size_t i = 0; i < N; ++i) blend(i, 1.0f, nx[i], ny[i], t[i], 0.0f);
+    const RegionResult& rr = region_results[0];
+    for (std::size_t i = 0; i < N; ++i) blend(i, 1.0f, rr.nx[i], rr.ny[i], rr.t[i], 0.0f);
   }
   for (std::size_t k = 0; k < silhouettes.size(); ++k) {
     const SilhouetteRegion& r = silhouettes[k];
-    std::vector<float> nx, ny;
-    const std::vector<float> fringe = solve_normals(int(k), nx, ny);
-    const std::vector<float> t = solve_thickness(int(k), nx, ny);
+    const std::vector<float>&nx = region_results[k].nx, &ny = region_results[k].ny, &fringe = region_results[k].fringe,
+                        &t = region_results[k].t;
     const int w = r.box.width();
     for (int v = r.box.v0; v < r.box.v1; ++v)
       for (int u = r.box.u0; u < r.box.u1; ++u) {
@@ -713,7 +763,7 @@ void SketchSolver::Impl::run(const Sketch& s) {
   }
 
   // Target maps over the canvas.
-  const auto disp = solve_target(DiffusionTarget::Displacement);
+  const auto& disp = target_results[0];
   bool lifted = false;
   for (const SilhouetteRegion& r : silhouettes) lifted = lifted || r.level != 0.0;
   if (!disp.empty() || lifted) {
@@ -723,13 +773,13 @@ void SketchSolver::Impl::run(const Sketch& s) {
       maps.displacement.pixels[i] = float(0.5 * (std::clamp(z, -1.0, 1.0) + 1.0));
     }
   }
-  const auto colour = solve_target(DiffusionTarget::Colour);
+  const auto& colour = target_results[1];
   if (!colour.empty()) {
     maps.colour = Image(W, H, 4, 0.0f, Encoding::SRGB);
     for (std::size_t i = 0; i < N; ++i)
       for (int c = 0; c < 4; ++c) maps.colour.pixels[4 * i + std::size_t(c)] = std::clamp(colour[std::size_t(c)][i], 0.0f, 1.0f);
   }
-  const auto gloss = solve_target(DiffusionTarget::Gloss);
+  const auto& gloss = target_results[2];
   if (!gloss.empty()) {
     maps.gloss = Image(W, H, 1);
     for (std::size_t i = 0; i < N; ++i) maps.gloss.pixels[i] = std::clamp(gloss[0][i], 0.0f, 1.0f);

@@ -186,10 +186,10 @@ double rise_width(const Image& z, int v) {
 }
 
 TEST(SketchSolver, ABlurOfWidthWWidensAStepByW) {
-  for (const double w : {0.0, 6.0, 16.0}) {
-    const Sketch s = sketch_of(256, 40,
+  for (const double w : {0.0, 6.0, 16.0, 40.0}) {  // 40: the box-filter path of wide blurs
+    const Sketch s = sketch_of(512, 40,
                                "{\"type\": \"diffusion\", \"target\": \"displacement\", \"left\": -0.5, \"right\": 0.5, "
-                               "\"blur\": " + num(w) + ", \"path\": \"M 128.5 50 L 128.5 -10\"}");
+                               "\"blur\": " + num(w) + ", \"path\": \"M 256.5 50 L 256.5 -10\"}");
     const SketchMaps m = modeling::solve_sketch(s, tight());
     const double width = rise_width(m.displacement, 20);
     if (w == 0) EXPECT_LE(width, 1.0) << "a sharp step rises within a pixel";
