@@ -408,13 +408,21 @@ DiffusionSolution solve_diffusion(const DiffusionProblem& p, const DiffusionSolu
         results[std::size_t(k)] = solve_biharmonic_channel(p, r, mg, k, out.x[std::size_t(k)], tolerance, max_iterations);
       });
     } else {
-      // All channels at once: one float hierarchy, the weights read once per pass for all of them.
-      (void)threads;
-      std::vector<IterativeResult> per;
-      solve_multigrid_channels(p.w, p.h, r.ax, r.ay, &r.diag, r.rhs, out.x, tolerance, max_iterations, &per);
-      for (int k = 0; k < p.channels; ++k)
-        results[std::size_t(k)] = {per[std::size_t(k)].iterations, per[std::size_t(k)].relative_residual,
-                                   per[std::size_t(k)].converged};
+      // The channels through one float hierarchy, reading the weights once for all of them; with
+      // two threads, half the channels on each (a channel's result is the same either way).
+      const int groups = threads != 1 && p.channels >= 2 ? 2 : 1;
+      run_parallel(groups, groups, [&](int g) {
+        const int first = g * p.channels / groups, last = (g + 1) * p.channels / groups;
+        std::vector<Vec> b(r.rhs.begin() + first, r.rhs.begin() + last), x;
+        for (int k = first; k < last; ++k) x.push_back(std::move(out.x[std::size_t(k)]));
+        std::vector<IterativeResult> per;
+        solve_multigrid_channels(p.w, p.h, r.ax, r.ay, &r.diag, b, x, tolerance, max_iterations, &per);
+        for (int k = first; k < last; ++k) {
+          out.x[std::size_t(k)] = std::move(x[std::size_t(k - first)]);
+          const IterativeResult& q = per[std::size_t(k - first)];
+          results[std::size_t(k)] = {q.iterations, q.relative_residual, q.converged};
+        }
+      });
     }
     apply_fallback(p, r, out.x);
   }
