@@ -136,6 +136,26 @@ TEST(SketchCli, TheDocumentedCompleteExampleSketches) {
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
 }
 
+// Every sketch the documentation shows (README.md, docs/sketch-format.md) sketches as written.
+TEST(SketchCli, EverySketchInTheDocsSketches) {
+  const std::string dir = test::temp_dir();
+  write_image(dir + "/paper.png", Image(8, 8, 4, 0.9f, Encoding::SRGB));
+  int found = 0;
+  for (const char* doc : {"/README.md", "/docs/sketch-format.md"}) {
+    const std::string text = read_text_file(std::string(MOCK3D_SOURCE_DIR) + doc);
+    for (std::size_t at = text.find("```json\n"); at != std::string::npos; at = text.find("```json\n", at + 1)) {
+      const std::size_t begin = at + 8, end = text.find("```", begin);
+      const std::string json = text.substr(begin, end - begin);
+      if (json.find("mock3d-sketch/1") == std::string::npos) continue;
+      const std::string file = dir + "/doc" + std::to_string(found++) + ".json";
+      write_text_file(file, json);
+      const auto r = run_cli("sketch '" + file + "' -o '" + dir + "/doc" + std::to_string(found) + ".png'");
+      EXPECT_EQ(r.status, 0) << doc << " block at " << at << ": " << r.err;
+    }
+  }
+  EXPECT_GE(found, 3);
+}
+
 // An SVG drawn as a user would: a circle (a silhouette by the default rule), a crease in a layer
 // named "Creases", a displacement curve with data attributes, under a group transform.
 TEST(SketchCli, SvgDrawingsSketchLikeTheirSketchFile) {
