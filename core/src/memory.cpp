@@ -13,7 +13,10 @@ bool keep_freed_memory() {
   // unmaps), and never trim the heap's top back to the kernel (-1 turns trimming off).
   const bool mmap_ok = mallopt(M_MMAP_THRESHOLD, 1 << 30) == 1;
   const bool trim_ok = mallopt(M_TRIM_THRESHOLD, -1) == 1;
-  return mmap_ok && trim_ok;
+  // One arena for every thread: the sketch solver's worker threads would otherwise allocate from
+  // arenas of their own, whose heaps are mapped afresh (and trimmed) outside these rules.
+  const bool arena_ok = mallopt(M_ARENA_MAX, 1) == 1;
+  return mmap_ok && trim_ok && arena_ok;
 #else
   return false;
 #endif

@@ -416,7 +416,7 @@ DiffusionSolution solve_diffusion(const DiffusionProblem& p, const DiffusionSolu
         std::vector<Vec> b(r.rhs.begin() + first, r.rhs.begin() + last), x;
         for (int k = first; k < last; ++k) x.push_back(std::move(out.x[std::size_t(k)]));
         std::vector<IterativeResult> per;
-        solve_multigrid_channels(p.w, p.h, r.ax, r.ay, &r.diag, b, x, tolerance, max_iterations, &per);
+        solve_multigrid_channels(p.w, p.h, r.ax, r.ay, &r.diag, b, x, tolerance, max_iterations, &per, !use_warm);
         for (int k = first; k < last; ++k) {
           out.x[std::size_t(k)] = std::move(x[std::size_t(k - first)]);
           const IterativeResult& q = per[std::size_t(k - first)];

@@ -172,9 +172,9 @@ void BasicMultigrid<Real, K>::residual(Level& l) {
 }
 
 template <class Real, int K>
-void BasicMultigrid<Real, K>::cycle(std::size_t li) {
+void BasicMultigrid<Real, K>::cycle(std::size_t li, bool from_zero) {
   Level& l = levels_[li];
-  std::fill(l.x, l.x + l.size() * K, Real(0));
+  if (from_zero) std::fill(l.x, l.x + l.size() * K, Real(0));
   if (li + 1 == levels_.size()) {
     const Eigen::Index n = Eigen::Index(coarse_cells_.size());
     Eigen::VectorXd b(n);
@@ -214,6 +214,33 @@ void BasicMultigrid<Real, K>::vcycle(const Real* b, Real* x) {
   levels_[0].b = b;
   levels_[0].x = x;
   cycle(0);
+}
+
+template <class Real, int K>
+void BasicMultigrid<Real, K>::fmg(const Real* b, Real* x) {
+  levels_[0].b = b;
+  levels_[0].x = x;
+  // The right-hand side on every level (sums of children, as the V-cycle restricts residuals).
+  for (std::size_t li = 0; li + 1 < levels_.size(); ++li) {
+    const Level& f = levels_[li];
+    Level& c = levels_[li + 1];
+    std::fill(c.own_b.begin(), c.own_b.end(), Real(0));
+    for (int v = 0; v < f.h; ++v)
+      for (int u = 0; u < f.w; ++u)
+        for (int k = 0; k < K; ++k) c.own_b[c.index(u / 2, v / 2) * K + k] += f.b[f.index(u, v) * K + k];
+  }
+  cycle(levels_.size() - 1);
+  for (std::size_t li = levels_.size() - 1; li-- > 0;) {
+    Level& f = levels_[li];
+    const Level& c = levels_[li + 1];
+    for (int v = 0; v < f.h; ++v)
+      for (int u = 0; u < f.w; ++u) {
+        const std::size_t i = f.index(u, v);
+        for (int k = 0; k < K; ++k) f.x[i * K + k] = f.inv_diag[i] > Real(0) ? c.x[c.index(u / 2, v / 2) * K + k] : Real(0);
+      }
+    // The coarse level's b is overwritten by the correction's cycle below, once it is used.
+    cycle(li, false);
+  }
 }
 
 template class BasicMultigrid<double, 1>;
@@ -320,7 +347,7 @@ struct FlushDenormals {
 template <int K, class S = double>
 IterativeResult solve_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag, const std::vector<Vec>& b,
                                std::vector<Vec>& xs, double tolerance, int max_iterations,
-                               std::vector<IterativeResult>* per_channel) {
+                               std::vector<IterativeResult>* per_channel, bool fmg_start) {
   const FlushDenormals flush;
   const std::size_t s = std::size_t(w + 2), n = s * std::size_t(h + 2);
   std::vector<IterativeResult> res(K);
@@ -373,6 +400,13 @@ IterativeResult solve_channels(int w, int h, const Vec& wx, const Vec& wy, const
   };
   double rn[K], unused[K];
   apply(X, AD, unused);
+  if (fmg_start) {  // x += FMG(b - A x): the smooth part of the error gone before the first iteration
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < K; ++k) RF[i * K + k] = float(S(b[std::size_t(k)][i]) - AD[i * K + k]);
+    mg.fmg(RF.data(), Z.data());
+    for (std::size_t i = 0; i < n * K; ++i) X[i] += S(Z[i]);
+    apply(X, AD, unused);
+  }
   for (int k = 0; k < K; ++k) rn[k] = 0;
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < K; ++k) {
@@ -469,21 +503,21 @@ IterativeResult solve_channels(int w, int h, const Vec& wx, const Vec& wy, const
 
 IterativeResult solve_multigrid_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag,
                                          const std::vector<Vec>& b, std::vector<Vec>& x, double tolerance,
-                                         int max_iterations, std::vector<IterativeResult>* per_channel) {
+                                         int max_iterations, std::vector<IterativeResult>* per_channel, bool fmg_start) {
   switch (b.size()) {
-    case 1: return solve_channels<1>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel);
-    case 2: return solve_channels<2>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel);
+    case 1: return solve_channels<1>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel, fmg_start);
+    case 2: return solve_channels<2>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel, fmg_start);
     case 3: {  // the fourth channel idle
       std::vector<Vec> b4 = b, x4 = x;
       b4.push_back(Vec(b[0].size(), 0.0));
       x4.push_back(Vec(b[0].size(), 0.0));
-      const IterativeResult r = solve_channels<4>(w, h, wx, wy, diag, b4, x4, tolerance, max_iterations, per_channel);
+      const IterativeResult r = solve_channels<4>(w, h, wx, wy, diag, b4, x4, tolerance, max_iterations, per_channel, fmg_start);
       x4.pop_back();
       x = std::move(x4);
       if (per_channel) per_channel->pop_back();
       return r;
     }
-    case 4: return solve_channels<4>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel);
+    case 4: return solve_channels<4>(w, h, wx, wy, diag, b, x, tolerance, max_iterations, per_channel, fmg_start);
     default: break;
   }
   IterativeResult r;

@@ -42,6 +42,11 @@ class BasicMultigrid {
 
   /// x = M^-1 b: one V-cycle from x = 0, K channels interleaved per padded pixel (size() K values).
   void vcycle(const Real* b, Real* x);
+  /// x ~ A^-1 b by full multigrid: b restricted to every level, solved on the coarsest, and
+  /// each finer level started from the coarser solution (copied to its children) and corrected
+  /// by one V-cycle. About 1.3 V-cycles of work; it leaves the error of the smooth components as
+  /// small as the discretisation's, which a V-cycle from x = 0 does not.
+  void fmg(const Real* b, Real* x);
 
   int levels() const { return int(levels_.size()); }
   std::size_t size() const { return levels_.front().size(); }
@@ -64,7 +69,7 @@ class BasicMultigrid {
   };
   void sweep(Level& level, int first_colour);
   void residual(Level& level);
-  void cycle(std::size_t l);
+  void cycle(std::size_t l, bool from_zero = true);
   void build_coarsest();
 
   std::vector<Level> levels_;
@@ -105,10 +110,12 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
 /// K-channel hierarchy per iteration (flexible: Polak-Ribiere beta, since a float V-cycle is
 /// symmetric only to rounding), with the Krylov vectors in double. A channel stops when the relative residual of the symmetrically Jacobi-scaled
 /// equations, sqrt(sum r_i^2 / A_ii) / sqrt(sum b_i^2 / A_ii), is <= tolerance; the result reports
-/// the largest iteration count and residual over the channels.
+/// the largest iteration count and residual over the channels. `fmg_start`: first correct x by a
+/// full-multigrid cycle (for a cold start; a warm one's error is local, where a V-cycle does it).
 IterativeResult solve_multigrid_channels(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag,
                                          const std::vector<Vec>& b, std::vector<Vec>& x, double tolerance,
-                                         int max_iterations, std::vector<IterativeResult>* per_channel = nullptr);
+                                         int max_iterations, std::vector<IterativeResult>* per_channel = nullptr,
+                                         bool fmg_start = false);
 
 /// Solves L x = b (weights wx, wy of problem p's grid) by multigrid, starting from x (padded):
 /// preconditioned conjugate gradients with one V-cycle per iteration when `krylov`, else plain

@@ -195,6 +195,34 @@ TEST(SketchSolver, AMirroredSketchGivesAMirroredMap) {
   EXPECT_LT(m.normal.at(159, 150, 0), -0.05f);
 }
 
+// The bi-harmonic option passes smoothly through an interior curve: a vertical normal curve pinned
+// to (0, 0) across a disc gives the harmonic field a kink (its slope jumps across the curve), the
+// bi-harmonic one none to speak of; both keep the pinned value and reach their tolerance.
+TEST(SketchSolver, BiharmonicPassesSmoothlyThroughInteriorCurves) {
+  auto kink = [](const char* interpolation, double* pinned) {
+    const Sketch s = sketch_of(256, 256,
+                               std::string("{\"type\": \"silhouette\", \"interpolation\": \"") + interpolation +
+                                   "\", \"path\": \"" + circle(128, 128, 100) +
+                                   "\"}, {\"type\": \"diffusion\", \"target\": \"normal\", \"value\": [0, 0], "
+                                   "\"path\": \"M 128 40 L 128 216\"}");
+    const SketchMaps m = modeling::solve_sketch(s, tight(1e-8));
+    for (const auto& r : m.solves) EXPECT_TRUE(r.converged) << r.what;
+    // Above the centre n_y would be y / r everywhere; the curve pins it to 0 along x = 128, which
+    // lies between pixels 127 and 128. Its slope along row 80, three pixels out on each side:
+    auto ny = [&](int u) { return double(m.normal.at(u, 80, 1)); };
+    *pinned = std::max(std::fabs(ny(127)), std::fabs(ny(128)));
+    const double left = (ny(126) - ny(123)) / 3, right = (ny(132) - ny(129)) / 3;
+    return std::fabs(right - left);
+  };
+  double pin_h = 0, pin_b = 0;
+  const double harmonic = kink("harmonic", &pin_h), biharmonic = kink("biharmonic", &pin_b);
+  EXPECT_GT(harmonic, 0.01) << "the harmonic field has a kink on the curve";
+  EXPECT_LT(biharmonic, 0.35 * harmonic) << "the bi-harmonic one passes through smoothly (what is left is its curvature)";
+  EXPECT_LT(pin_h, 0.05);
+  EXPECT_LT(pin_b, 0.05);
+  std::printf("kink across a pinned curve: harmonic %.4f, biharmonic %.4f per pixel\n", harmonic, biharmonic);
+}
+
 // Width of the 10-90 % rise of a step along row v, by linear interpolation of the crossings.
 double rise_width(const Image& z, int v) {
   std::vector<double> row;
