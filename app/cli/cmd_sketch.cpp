@@ -183,8 +183,9 @@ void register_sketch(CLI::App& app) {
   cmd->add_flag("--stats", a->stats, "Print every solve: unknowns, iterations, the residual reached, time");
   cmd->footer(
       "\nOutputs (-o out/leaf.png): out/leaf.png (R, G normal, B thickness, A coverage), out/leaf-displacement.png\n"
-      "(with displacement curves or overlapping silhouettes), out/leaf-colour.png (colour curves), out/leaf-gloss.png\n"
-      "(gloss curves), out/leaf-scene.json (a scene that renders them), all written or none.\n"
+      "(with displacement curves or overlapping silhouettes), out/leaf-colour.png and out/leaf-dark.png (colour curves:\n"
+      "the light and dark control images), out/leaf-gloss.png (gloss curves), out/leaf-scene.json (a scene that renders\n"
+      "them), all written or none.\n"
       "The sketch format and what each curve does: docs/sketch-format.md.");
   CLI::App* self = cmd;
   cmd->callback([a, self] { run_sketch(*a, *self); });
