@@ -199,13 +199,13 @@ bool plot(const std::vector<Row>& rows, const std::vector<int>& sizes, const std
 // the median update and its solves.
 struct Incremental {
   double ms = 0;
-  std::string solves;
+  std::string solves, phases;
 };
 Incremental incremental(modeling::Sketch s, int curve, int repeats) {
   modeling::SketchSolver solver;
   solver.solve(s);
   std::vector<double> t;
-  std::string what;
+  std::string what, phases;
   for (int i = 0; i < repeats; ++i) {
     modeling::SketchCurve& c = s.curves[std::size_t(curve)];
     c.path.subpaths[0].start += glm::dvec2(0.8, 0.6) * (i % 2 ? -1.0 : 1.0);
@@ -223,9 +223,10 @@ Incremental incremental(modeling::Sketch s, int curve, int repeats) {
         }
       }
       what = fmt("%d re-solved warm (%d it), %d reused", solved, it, reused);
+      for (const auto& [name, ms] : m.phases) phases += (phases.empty() ? "" : ", ") + fmt("%s %.0f", name.c_str(), ms);
     }
   }
-  return {bench::median(t), what};
+  return {bench::median(t), what, phases};
 }
 
 }  // namespace
@@ -290,7 +291,7 @@ int main(int argc, char** argv) {
         const Incremental inc = incremental(s, curve, 7);
         incr.push_back({e.name, fmt("%d^2", n), s.curves[std::size_t(curve)].name.empty() ? "the label's displacement step"
                                                                                             : "outline of " + s.curves[std::size_t(curve)].name,
-                        fmt("%.1f", inc.ms), inc.solves});
+                        fmt("%.1f", inc.ms), inc.solves, inc.phases});
         std::fprintf(stderr, "%-8s %5d incremental %7.1f ms (%s)\n", e.name.c_str(), n, inc.ms, inc.solves.c_str());
       }
     }
@@ -322,8 +323,11 @@ int main(int argc, char** argv) {
        << "\n### Incremental updates\n\n"
        << "A `SketchSolver` that solved the sketch once, then one point of one curve moved by a pixel and back, seven "
           "times: the median time of `solve()` (re-flattening the moved curve, rebuilding its solves, the warm re-solve "
-          "and compositing every map), and what it re-solved.\n\n"
-       << bench::markdown_table({"sketch", "size", "moved", "update ms", "solves"}, incr);
+          "and compositing every map), what it re-solved, and where the last update's time went (ms: checking the "
+          "sketch, the moved curve's geometry — its fill, coverage and distance to the outline —, the solves, "
+          "compositing, writing the maps). A studio that drags at half resolution (`scaled_sketch(s, 0.5)`) pays "
+          "the 512^2 rows for a 1 MP sketch while the mouse moves.\n\n"
+       << bench::markdown_table({"sketch", "size", "moved", "update ms", "solves", "where the time goes (ms)"}, incr);
     bench::write_section((fs::path(out) / "performance.md").string(), "sketch", md.str());
     std::printf("%s\n", (fs::path(out) / "performance.md").string().c_str());
   } catch (const mock3d::Error& e) {

@@ -379,6 +379,108 @@ ChannelResult solve_biharmonic_channel(const DiffusionProblem& p, const Reduced&
   return res;
 }
 
+// A warm start's error lies where the constraints changed (a curve moved): it is solved there
+// first, in a window around the pixels whose residual stands out, grown by a margin, with every
+// unknown outside it held at its value; the global solve after it then usually has nothing or
+// little left to do, and never a whole-box iteration wasted on a local change. Returns the
+// window's iterations (0 when the residual is not local enough to bother).
+int local_presolve(const DiffusionProblem& p, const Reduced& r, std::vector<Vec>& x, double tolerance, int max_iterations) {
+  constexpr int kMargin = 24;
+  const std::size_t n = p.size(), s = std::size_t(p.stride);
+  const int K = p.channels;
+  std::vector<double> bnorm(std::size_t(K), 0.0);
+  Buffer<float> e(n, 0.0f);
+  float emax = 0;
+  for (int v = 0; v < p.h; ++v) {
+    std::size_t i = std::size_t(v + 1) * s + 1;
+    for (int u = 0; u < p.w; ++u, ++i) {
+      if (!r.unknown[i]) continue;
+      const double a = r.ax[i] + r.ax[i - 1] + r.ay[i] + r.ay[i - s] + r.diag[i];
+      if (!(a > 0)) continue;
+      double sum = 0;
+      for (int k = 0; k < K; ++k) {
+        const Vec& xk = x[std::size_t(k)];
+        const double res = r.rhs[std::size_t(k)][i] - (a * xk[i] - r.ax[i] * xk[i + 1] - r.ax[i - 1] * xk[i - 1] -
+                                                       r.ay[i] * xk[i + s] - r.ay[i - s] * xk[i - s]);
+        sum += res * res / a;
+        bnorm[std::size_t(k)] += r.rhs[std::size_t(k)][i] * r.rhs[std::size_t(k)][i] / a;
+      }
+      e[i] = float(sum);
+      emax = std::max(emax, e[i]);
+    }
+  }
+  double bmin = INFINITY;
+  for (double b : bnorm) bmin = std::min(bmin, std::sqrt(b));
+  if (!(emax > 0) || !(bmin > 0)) return 0;
+  // The window: where the residual is within 1e-4 (squared: 1e-8) of its largest, grown.
+  int u0 = p.w, v0 = p.h, u1 = -1, v1 = -1;
+  for (int v = 0; v < p.h; ++v)
+    for (int u = 0; u < p.w; ++u)
+      if (e[std::size_t(v + 1) * s + std::size_t(u + 1)] > 1e-8f * emax) {
+        u0 = std::min(u0, u);
+        v0 = std::min(v0, v);
+        u1 = std::max(u1, u);
+        v1 = std::max(v1, v);
+      }
+  u0 = std::max(0, u0 - kMargin);
+  v0 = std::max(0, v0 - kMargin);
+  u1 = std::min(p.w - 1, u1 + kMargin);
+  v1 = std::min(p.h - 1, v1 + kMargin);
+  const int lw = u1 - u0 + 1, lh = v1 - v0 + 1;
+  if (lw <= 0 || lh <= 0 || double(lw) * lh > 0.5 * double(p.w) * p.h) return 0;
+  // The window's system: edges to unknowns outside it become known values.
+  const std::size_t ls = std::size_t(lw + 2), ln = ls * std::size_t(lh + 2);
+  Vec ax(ln, 0.0), ay(ln, 0.0), diag(ln, 0.0);
+  std::vector<Vec> b(std::size_t(K), Vec(ln, 0.0)), lx(std::size_t(K), Vec(ln, 0.0));
+  auto local = [&](int u, int v) { return std::size_t(v - v0 + 1) * ls + std::size_t(u - u0 + 1); };
+  auto inside = [&](int u, int v) { return u >= u0 && u <= u1 && v >= v0 && v <= v1; };
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      const std::size_t i = std::size_t(v + 1) * s + std::size_t(u + 1), li = local(u, v);
+      if (!r.unknown[i]) continue;
+      diag[li] = r.diag[i];
+      for (int k = 0; k < K; ++k) {
+        b[std::size_t(k)][li] = r.rhs[std::size_t(k)][i];
+        lx[std::size_t(k)][li] = x[std::size_t(k)][i];
+      }
+      const struct {
+        int du, dv;
+        double w;
+      } nb[4] = {{1, 0, r.ax[i]}, {-1, 0, r.ax[i - 1]}, {0, 1, r.ay[i]}, {0, -1, r.ay[i - s]}};
+      for (const auto& q : nb) {
+        if (q.w == 0) continue;
+        const int uu = u + q.du, vv = v + q.dv;
+        if (inside(uu, vv)) {
+          if (q.du == 1) ax[li] = q.w;
+          if (q.dv == 1) ay[li] = q.w;
+          continue;
+        }
+        const std::size_t j = std::size_t(vv + 1) * s + std::size_t(uu + 1);
+        diag[li] += q.w;
+        for (int k = 0; k < K; ++k) b[std::size_t(k)][li] += q.w * x[std::size_t(k)][j];
+      }
+    }
+  double blocal = INFINITY;
+  for (int k = 0; k < K; ++k) {
+    double sum = 0;
+    for (std::size_t li = 0; li < ln; ++li) {
+      const double a = li >= ls && li + ls < ln ? ax[li] + ax[li - 1] + ay[li] + ay[li - ls] + diag[li] : 0.0;
+      if (a > 0) sum += b[std::size_t(k)][li] * b[std::size_t(k)][li] / a;
+    }
+    blocal = std::min(blocal, std::sqrt(sum));
+  }
+  if (!(blocal > 0)) return 0;
+  const double local_tolerance = std::min(0.5, 0.3 * tolerance * bmin / blocal);
+  const IterativeResult res = solve_multigrid_channels(lw, lh, ax, ay, &diag, b, lx, local_tolerance, max_iterations);
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      const std::size_t i = std::size_t(v + 1) * s + std::size_t(u + 1);
+      if (!r.unknown[i]) continue;
+      for (int k = 0; k < K; ++k) x[std::size_t(k)][i] = lx[std::size_t(k)][local(u, v)];
+    }
+  return res.iterations;
+}
+
 }  // namespace
 
 DiffusionSolution solve_diffusion(const DiffusionProblem& p, const DiffusionSolution* warm, double tolerance,
@@ -408,6 +510,7 @@ DiffusionSolution solve_diffusion(const DiffusionProblem& p, const DiffusionSolu
         results[std::size_t(k)] = solve_biharmonic_channel(p, r, mg, k, out.x[std::size_t(k)], tolerance, max_iterations);
       });
     } else {
+      const int local_iterations = use_warm ? local_presolve(p, r, out.x, tolerance, max_iterations) : 0;
       // The channels through one float hierarchy, reading the weights once for all of them; with
       // two threads, half the channels on each (a channel's result is the same either way).
       const int groups = threads != 1 && p.channels >= 2 ? 2 : 1;
@@ -420,7 +523,7 @@ DiffusionSolution solve_diffusion(const DiffusionProblem& p, const DiffusionSolu
         for (int k = first; k < last; ++k) {
           out.x[std::size_t(k)] = std::move(x[std::size_t(k - first)]);
           const IterativeResult& q = per[std::size_t(k - first)];
-          results[std::size_t(k)] = {q.iterations, q.relative_residual, q.converged};
+          results[std::size_t(k)] = {q.iterations + local_iterations, q.relative_residual, q.converged};
         }
       });
     }

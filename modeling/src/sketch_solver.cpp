@@ -72,14 +72,19 @@ std::shared_ptr<const CurveGeometry> make_geometry(const SketchCurve& c, const S
 }
 
 /// A silhouette on the canvas: which pixel centres it encloses, its anti-aliased coverage.
-struct SilhouetteRegion {
-  int curve = -1;
+/// What a silhouette's outline covers: a function of the outline alone, cached by it.
+struct RegionGeometry {
   PixelBox box;                       ///< the outline's box grown by 2 pixels, clipped
   std::vector<std::uint8_t> inside;   ///< box-sized: pixel centre enclosed
   std::vector<float> coverage;        ///< box-sized
   std::vector<float> distance;        ///< box-sized: from each centre to the outline, pixels
   std::size_t pixels = 0;
   double radius = 0;                  ///< largest distance from an inside centre to the outline, pixels
+};
+
+struct SilhouetteRegion {
+  int curve = -1;
+  std::shared_ptr<const RegionGeometry> g;
   int parent = -1;                    ///< index (in the sorted list) of the silhouette it lies on
   double level = 0;                   ///< displacement Z of its plateau (lifts summed)
   std::vector<int> members;           ///< creases and normal / thickness curves assigned to it
@@ -129,7 +134,7 @@ std::string curve_label(const Sketch& s, int i) {
 struct SketchSolver::Impl {
   SketchOptions options;
   std::map<std::string, std::shared_ptr<const CurveGeometry>> geometry_cache;
-  std::map<std::string, SilhouetteRegion> region_cache;  ///< by outline: fill, coverage, distance
+  std::map<std::string, std::shared_ptr<const RegionGeometry>> region_cache;  ///< by outline: fill, coverage, distance
   std::map<std::string, Unit> units;
   std::set<std::string> used_units;
   SketchMaps maps;
@@ -192,31 +197,33 @@ void SketchSolver::Impl::prepare_silhouettes() {
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return s.curves[std::size_t(a)].order < s.curves[std::size_t(b)].order; });
   largest_radius = 0;
-  std::map<std::string, SilhouetteRegion> next;
+  std::map<std::string, std::shared_ptr<const RegionGeometry>> next;
   for (int i : order) {
     // The fill, the coverage and the distance to the outline depend on the outline alone.
     const std::string key = geometry_key(s.curves[std::size_t(i)], s);
     auto cached = region_cache.find(key);
     SilhouetteRegion r;
     if (cached != region_cache.end()) {
-      r = cached->second;
+      r.g = cached->second;
     } else {
-      const CurveGeometry& g = *geometry[std::size_t(i)];
-      r.box = g.box;
-      r.inside = detail::fill_centres(g.polylines, r.box);
-      r.coverage = detail::fill_coverage(g.polylines, r.box);
-      for (std::uint8_t in : r.inside) r.pixels += in;
-      if (r.pixels > 0) {
-        r.distance = detail::distance_to_curve(g.polylines, r.box);
-        for (std::size_t j = 0; j < r.inside.size(); ++j)
-          if (r.inside[j]) r.radius = std::max(r.radius, double(r.distance[j]));
-        r.radius = std::max(r.radius, 0.5);
+      const CurveGeometry& cg = *geometry[std::size_t(i)];
+      auto g = std::make_shared<RegionGeometry>();
+      g->box = cg.box;
+      g->inside = detail::fill_centres(cg.polylines, g->box);
+      g->coverage = detail::fill_coverage(cg.polylines, g->box);
+      for (std::uint8_t in : g->inside) g->pixels += in;
+      if (g->pixels > 0) {
+        g->distance = detail::distance_to_curve(cg.polylines, g->box);
+        for (std::size_t j = 0; j < g->inside.size(); ++j)
+          if (g->inside[j]) g->radius = std::max(g->radius, double(g->distance[j]));
+        g->radius = std::max(g->radius, 0.5);
       }
+      r.g = g;
     }
-    next[key] = r;
+    next[key] = r.g;
     r.curve = i;
-    if (r.pixels == 0 && std::none_of(r.coverage.begin(), r.coverage.end(), [](float c) { return c > 0; })) continue;
-    largest_radius = std::max(largest_radius, r.radius);
+    if (r.g->pixels == 0 && std::none_of(r.g->coverage.begin(), r.g->coverage.end(), [](float c) { return c > 0; })) continue;
+    largest_radius = std::max(largest_radius, r.g->radius);
     silhouettes.push_back(std::move(r));
   }
   region_cache = std::move(next);
@@ -227,10 +234,10 @@ void SketchSolver::Impl::prepare_silhouettes() {
     for (std::size_t j = k; j-- > 0;) {
       const SilhouetteRegion& q = silhouettes[j];
       bool overlap = false;
-      for (int v = std::max(r.box.v0, q.box.v0); v < std::min(r.box.v1, q.box.v1) && !overlap; ++v)
-        for (int u = std::max(r.box.u0, q.box.u0); u < std::min(r.box.u1, q.box.u1) && !overlap; ++u)
-          overlap = r.inside[std::size_t(v - r.box.v0) * std::size_t(r.box.width()) + std::size_t(u - r.box.u0)] &&
-                    q.inside[std::size_t(v - q.box.v0) * std::size_t(q.box.width()) + std::size_t(u - q.box.u0)];
+      for (int v = std::max(r.g->box.v0, q.g->box.v0); v < std::min(r.g->box.v1, q.g->box.v1) && !overlap; ++v)
+        for (int u = std::max(r.g->box.u0, q.g->box.u0); u < std::min(r.g->box.u1, q.g->box.u1) && !overlap; ++u)
+          overlap = r.g->inside[std::size_t(v - r.g->box.v0) * std::size_t(r.g->box.width()) + std::size_t(u - r.g->box.u0)] &&
+                    q.g->inside[std::size_t(v - q.g->box.v0) * std::size_t(q.g->box.width()) + std::size_t(u - q.g->box.u0)];
       if (overlap) {
         r.parent = int(j);
         break;
@@ -243,7 +250,7 @@ void SketchSolver::Impl::prepare_silhouettes() {
 void SketchSolver::Impl::assign_members() {
   const Sketch& s = *sketch;
   auto inside = [&](const SilhouetteRegion& r, int u, int v) {
-    return r.box.contains(u, v) && r.inside[std::size_t(v - r.box.v0) * std::size_t(r.box.width()) + std::size_t(u - r.box.u0)];
+    return r.g->box.contains(u, v) && r.g->inside[std::size_t(v - r.g->box.v0) * std::size_t(r.g->box.width()) + std::size_t(u - r.g->box.u0)];
   };
   for (std::size_t i = 0; i < s.curves.size(); ++i) {
     const SketchCurve& c = s.curves[i];
@@ -356,7 +363,7 @@ DiffusionBuilder SketchSolver::Impl::region_builder(int region, int channels) co
     return DiffusionBuilder(box, std::vector<std::uint8_t>(std::size_t(box.width()) * std::size_t(box.height()), 1), channels);
   }
   const SilhouetteRegion& r = silhouettes[std::size_t(region)];
-  return DiffusionBuilder(r.box, r.inside, channels);
+  return DiffusionBuilder(r.g->box, r.g->inside, channels);
 }
 
 void SketchSolver::Impl::add_rim(
@@ -487,15 +494,15 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
     if (c.thickness == ThicknessProfile::Constant) {
       std::fill(profile.begin(), profile.end(), float(c.thickness_value));
     } else if (c.thickness == ThicknessProfile::Inflate) {
-      const double R = r.radius, H = std::max(largest_radius, 1e-9);
+      const double R = r.g->radius, H = std::max(largest_radius, 1e-9);
       for (std::size_t k = 0; k < n; ++k) {
-        const double d = std::min(double(r.distance[k]), R);
-        profile[k] = r.inside[k] ? float(c.thickness_value * std::sqrt(d * (2 * R - d)) / H) : 0.0f;
+        const double d = std::min(double(r.g->distance[k]), R);
+        profile[k] = r.g->inside[k] ? float(c.thickness_value * std::sqrt(d * (2 * R - d)) / H) : 0.0f;
       }
     } else {  // Height: the silhouette's own normals integrated, lowest point 0
       Image field(w, h, 2), cov(w, h, 1);
       for (std::size_t k = 0; k < n; ++k) {
-        if (!r.inside[k]) continue;
+        if (!r.g->inside[k]) continue;
         const double mx = nx[k], my = ny[k], nz = std::sqrt(std::max(1.0 - mx * mx - my * my, 0.05 * 0.05));
         field.pixels[2 * k] = float(-mx / nz);
         field.pixels[2 * k + 1] = float(-my / nz);
@@ -505,10 +512,10 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
       const Integration F = integrate_multigrid(field, cov, {1e-6, 100, true, 2, 2});
       float lo = INFINITY;
       for (std::size_t k = 0; k < n; ++k)
-        if (r.inside[k]) lo = std::min(lo, F.height.pixels[k]);
+        if (r.g->inside[k]) lo = std::min(lo, F.height.pixels[k]);
       const double to_px = double(std::max(w, h)), H = std::max(largest_radius, 1e-9);
       for (std::size_t k = 0; k < n; ++k)
-        profile[k] = r.inside[k] ? float(c.thickness_value * double(F.height.pixels[k] - lo) * to_px / H) : 0.0f;
+        profile[k] = r.g->inside[k] ? float(c.thickness_value * double(F.height.pixels[k] - lo) * to_px / H) : 0.0f;
     }
   }
   for (float& t : profile) t = std::clamp(t, 0.0f, 1.0f);
@@ -626,15 +633,23 @@ std::vector<std::vector<float>> SketchSolver::Impl::solve_target(DiffusionTarget
 
 void SketchSolver::Impl::run(const Sketch& s) {
   const auto t0 = Clock::now();
+  auto t_phase = t0;
+  std::vector<std::pair<std::string, double>> phases;
+  auto phase = [&](const char* name) {
+    phases.emplace_back(name, ms_since(t_phase));
+    t_phase = Clock::now();
+  };
   validate_sketch(s);
   sketch = &s;
   used_units.clear();
   maps = SketchMaps{};
   maps.width = s.width;
   maps.height = s.height;
+  phase("check");
   prepare_geometry();
   prepare_silhouettes();
   assign_members();
+  phase("geometry");
   const int W = s.width, H = s.height;
   const std::size_t N = std::size_t(W) * std::size_t(H);
 
@@ -664,7 +679,7 @@ void SketchSolver::Impl::run(const Sketch& s) {
   inner_threads = 1;
   if (tasks > 0) {
     int heavy = 0;
-    for (int k = 0; k < regions; ++k) heavy += silhouettes.empty() || silhouettes[std::size_t(k)].pixels > 4096;
+    for (int k = 0; k < regions; ++k) heavy += silhouettes.empty() || silhouettes[std::size_t(k)].g->pixels > 4096;
     for (const DiffusionTarget t : targets)
       for (const SketchCurve& c : s.curves) {
         if (c.type == CurveType::Diffusion && c.target == t) {
@@ -687,6 +702,7 @@ void SketchSolver::Impl::run(const Sketch& s) {
     task_reports = nullptr;
   });
   for (auto& r : reports) maps.solves.insert(maps.solves.end(), r.begin(), r.end());
+  phase("solves");
   if (silhouettes.empty()) {
     const RegionResult& rr = region_results[0];
     for (std::size_t i = 0; i < N; ++i) blend(i, 1.0f, rr.nx[i], rr.ny[i], rr.t[i], 0.0f);
@@ -695,14 +711,14 @@ void SketchSolver::Impl::run(const Sketch& s) {
     const SilhouetteRegion& r = silhouettes[k];
     const std::vector<float>&nx = region_results[k].nx, &ny = region_results[k].ny, &fringe = region_results[k].fringe,
                         &t = region_results[k].t;
-    const int w = r.box.width();
-    for (int v = r.box.v0; v < r.box.v1; ++v)
-      for (int u = r.box.u0; u < r.box.u1; ++u) {
-        const std::size_t j = std::size_t(v - r.box.v0) * std::size_t(w) + std::size_t(u - r.box.u0);
-        float a = r.coverage[j];
+    const int w = r.g->box.width();
+    for (int v = r.g->box.v0; v < r.g->box.v1; ++v)
+      for (int u = r.g->box.u0; u < r.g->box.u1; ++u) {
+        const std::size_t j = std::size_t(v - r.g->box.v0) * std::size_t(w) + std::size_t(u - r.g->box.u0);
+        float a = r.g->coverage[j];
         if (!(a > 0)) continue;
         float x = nx[j], y = ny[j], th = t[j];
-        if (!r.inside[j]) {
+        if (!r.g->inside[j]) {
           // The anti-aliased fringe (centre outside): the outline's normal where an outline crossing
           // lies on one of its edges (solve_normals put it there), else its neighbours' mean; the
           // thickness of its inside neighbours.
@@ -710,13 +726,13 @@ void SketchSolver::Impl::run(const Sketch& s) {
           for (int dv = -1; dv <= 1; ++dv)
             for (int du = -1; du <= 1; ++du) {
               const int uu = u + du, vv = v + dv;
-              if ((du == 0 && dv == 0) || !r.box.contains(uu, vv)) continue;
-              const std::size_t q = std::size_t(vv - r.box.v0) * std::size_t(w) + std::size_t(uu - r.box.u0);
-              if (r.inside[q]) {
+              if ((du == 0 && dv == 0) || !r.g->box.contains(uu, vv)) continue;
+              const std::size_t q = std::size_t(vv - r.g->box.v0) * std::size_t(w) + std::size_t(uu - r.g->box.u0);
+              if (r.g->inside[q]) {
                 st += t[q];
                 ct += 1;
               }
-              if (r.inside[q] || fringe[q] > 0) {
+              if (r.g->inside[q] || fringe[q] > 0) {
                 sx += nx[q];
                 sy += ny[q];
                 cn += 1;
@@ -733,6 +749,7 @@ void SketchSolver::Impl::run(const Sketch& s) {
       }
   }
 
+  phase("composite");
   maps.shape = Image(W, H, 4);
   maps.normal = Image(W, H, 3);
   maps.thickness = Image(W, H, 1);
@@ -796,6 +813,8 @@ void SketchSolver::Impl::run(const Sketch& s) {
   for (auto it = units.begin(); it != units.end();)
     it = used_units.count(it->first) || used_units.count(parent_of(it->first)) ? std::next(it) : units.erase(it);
   maps.thickness_unit = largest_radius / double(std::max(W, H));
+  phase("maps");
+  maps.phases = std::move(phases);
   maps.total_ms = ms_since(t0);
 }
 

@@ -23,6 +23,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -152,6 +153,9 @@ struct SketchMaps {
   Image normal, thickness, coverage;
   std::vector<SolveReport> solves;
   double total_ms = 0;
+  /// Where the time of the call went: ("check", ms), ("geometry", ms), ("solves", ms),
+  /// ("composite", ms), ("maps", ms) in that order.
+  std::vector<std::pair<std::string, double>> phases;
   /// Scene units of T = 1: the inflated height of the widest silhouette (its largest distance to
   /// the outline), so that a scene's shadow.thickness_scale = thickness_unit makes a circle's
   /// thickness a true hemisphere's. 0 without silhouettes.
