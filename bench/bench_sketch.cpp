@@ -318,7 +318,9 @@ int main(int argc, char** argv) {
        << "\n" << (plotted ? "![error against time](sketch-accuracy-time.png)\n\n" : "")
        << "### The bundled sketches, whole\n\n"
        << "Every solve of the sketch, cold, to the default tolerance 1e-4 (`solve_sketch`), scaled with "
-          "`scaled_sketch` from their 512 x 512 canvases. Times of each solve in ms.\n\n"
+          "`scaled_sketch` from their 512 x 512 canvases. Times of each solve in ms (solves run side by side, so they add "
+          "up to more than the whole). The blur-width fields stop at 1e-2 (a smooth field seen only through the "
+          "blur), hence a max residual above 1e-4 where a sketch blurs.\n\n"
        << bench::markdown_table({"sketch", "size", "ms", "runs", "solves", "max iterations", "max residual", "solves (ms)"}, whole)
        << "\n### Incremental updates\n\n"
        << "A `SketchSolver` that solved the sketch once, then one point of one curve moved by a pixel and back, seven "
