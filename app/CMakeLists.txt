@@ -2,5 +2,5 @@
 file(GLOB MOCK3D_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(mock3d ${MOCK3D_CLI_SOURCES})
 target_link_libraries(mock3d PRIVATE mock3d::core mock3d::modeling mock3d::capture mock3d::render mock3d::data
-                                     CLI11::CLI11 mock3d::warnings mock3d::sanitizers)
+                                     CLI11::CLI11 nlohmann_json::nlohmann_json mock3d::warnings mock3d::sanitizers)
 set_target_properties(mock3d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

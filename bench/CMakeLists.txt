@@ -9,7 +9,7 @@ foreach(src IN LISTS MOCK3D_BENCH_SOURCES)
   get_filename_component(stem ${src} NAME_WE)
   string(REPLACE "bench_" "" area ${stem})
   add_executable(mock3d-bench-${area} ${src})
-  target_link_libraries(mock3d-bench-${area} PRIVATE mock3d_bench_support mock3d::core mock3d::modeling mock3d::render
+  target_link_libraries(mock3d-bench-${area} PRIVATE mock3d_bench_support mock3d::core mock3d::modeling mock3d::capture mock3d::render
                                                       mock3d::data mock3d::warnings)
   set_target_properties(mock3d-bench-${area} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()

@@ -171,6 +171,7 @@ std::vector<std::string> write_all_examples(const std::string& dir) {
     for (const std::string& f : write_sketch(sketch, maps, shape, "", "", ""))
       if (f.size() > 5 && f.compare(f.size() - 5, 5, ".json") == 0) scenes.push_back(f);
   }
+  for (const data::CaptureExample& e : data::write_capture_examples(dir)) scenes.push_back(capture_example(e));
   return scenes;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "staged_outputs.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/image_io.h"
 #include "mock3d/core/output_set.h"
@@ -38,11 +39,6 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-void write_data_map(const std::string& path, const Image& image) {
-  WriteOptions w;
-  w.format = lower_ext(path) == ".exr" ? SampleFormat::Float : SampleFormat::U16;
-  write_image(path, image, w);
-}
 
 void print_stats(const modeling::SketchMaps& m, double command_ms) {
   std::fprintf(stderr, "sketch %dx%d: %zu solve(s)\n", m.width, m.height, m.solves.size());
@@ -50,22 +46,6 @@ void print_stats(const modeling::SketchMaps& m, double command_ms) {
     std::fprintf(stderr, "  %-40s %9d px x %d  %4d it  residual %.2e%s  %8.2f ms\n", r.what.c_str(), r.pixels, r.channels,
                  r.iterations, r.relative_residual, r.converged ? "" : " (not converged)", r.ms);
   std::fprintf(stderr, "solve total %.2f ms, whole command %.2f ms\n", m.total_ms, command_ms);
-}
-
-// A copy of `scene` whose map paths point at the staged (not yet renamed) files, to render them.
-Scene staged_scene(Scene scene, const std::map<std::string, std::string>& staged) {
-  auto swap = [&](std::string& path) {
-    if (path.empty()) return;
-    const auto it = staged.find(fs::absolute(scene.resolve(path)).lexically_normal().string());
-    if (it != staged.end()) path = fs::absolute(it->second).string();
-  };
-  for (Layer& l : scene.layers) {
-    swap(l.shape);
-    swap(l.displacement);
-    swap(l.reflection.gloss_image);
-    for (ColourSource& c : l.controls.images) swap(c.path);
-  }
-  return scene;
 }
 
 }  // namespace
@@ -77,32 +57,18 @@ std::vector<std::string> write_sketch(const modeling::Sketch& sketch, const mode
   if (!scene_path.empty()) out.scene = scene_path;
   const Scene scene = modeling::sketch_scene(sketch, maps, out);
   // Every output of the run is written all or nothing.
-  OutputSet files;
-  std::map<std::string, std::string> staged;
-  auto stage = [&](const std::string& target) {
-    const std::string tmp = files.stage(target);
-    staged[fs::absolute(target).lexically_normal().string()] = tmp;
-    return tmp;
-  };
-  write_data_map(stage(out.shape), maps.shape);
-  if (!out.displacement.empty()) write_data_map(stage(out.displacement), maps.displacement);
+  StagedOutputs files;
+  files.data_map(out.shape, maps.shape);
+  if (!out.displacement.empty()) files.data_map(out.displacement, maps.displacement);
   if (!out.colour.empty()) {
-    write_image(stage(out.colour), maps.colour);
-    write_image(stage(out.dark), modeling::shadow_colours(maps.colour));
+    write_image(files.stage(out.colour), maps.colour);
+    write_image(files.stage(out.dark), modeling::shadow_colours(maps.colour));
   }
-  if (!out.gloss.empty()) write_data_map(stage(out.gloss), maps.gloss);
-  write_text_file(stage(out.scene), scene_to_json(scene));
-  if (!save_sketch_path.empty()) modeling::save_sketch(sketch, stage(save_sketch_path));
-  if (!render_path.empty()) {
-    const Scene rs = staged_scene(scene, staged);
-    const SceneAssets assets = load_scene_assets(rs);
-    auto context = render::create_headless_context();
-    render::Renderer renderer(*context);
-    renderer.set_scene(rs, assets);
-    write_image(stage(render_path), renderer.render());
-  }
-  files.commit();
-  return files.targets();
+  if (!out.gloss.empty()) files.data_map(out.gloss, maps.gloss);
+  write_text_file(files.stage(out.scene), scene_to_json(scene));
+  if (!save_sketch_path.empty()) modeling::save_sketch(sketch, files.stage(save_sketch_path));
+  if (!render_path.empty()) files.render(scene, render_path);
+  return files.commit();
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "mock3d/data/capture_examples.h"
 #include "mock3d/modeling/sketch.h"
 
 namespace mock3d::app {
@@ -17,6 +18,7 @@ void register_bake(CLI::App& app);
 void register_make_mesh(CLI::App& app);
 void register_diagnose(CLI::App& app);
 void register_sketch(CLI::App& app);
+void register_capture(CLI::App& app);
 
 /// Writes a solved sketch's maps beside `shape_path` and the scene that renders them (scene_path,
 /// or "" for <shape>-scene.json), optionally a render and the sketch itself as JSON ("" for none),
@@ -25,8 +27,12 @@ std::vector<std::string> write_sketch(const modeling::Sketch& sketch, const mode
                                       const std::string& shape_path, const std::string& scene_path,
                                       const std::string& render_path, const std::string& save_sketch_path);
 
-/// Writes every example into `dir`: the scenes of data::write_examples and the bundled sketches,
-/// each sketched into its maps and scene. Returns the scene files, the demo first.
+/// Captures a bundled capture example (calibrated from its spheres) into shape.png and its scene
+/// in its folder; returns the scene file.
+std::string capture_example(const data::CaptureExample& example);
+
+/// Writes every example into `dir`: the scenes of data::write_examples, the bundled sketches (each
+/// sketched into its maps and scene) and the capture examples (each captured). Returns the scene files, the demo first.
 std::vector<std::string> write_all_examples(const std::string& dir);
 
 /// Parses "x,y,z" (three numbers); Error naming `option` otherwise.

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   mock3d::app::register_make_mesh(app);
   mock3d::app::register_diagnose(app);
   mock3d::app::register_sketch(app);
+  mock3d::app::register_capture(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -100,6 +100,13 @@ void DiffusionBuilder::jump(const EdgeCrossing& c, const double* jump) {
 
 void DiffusionBuilder::set_fallback(const double* value) { std::copy(value, value + channels_, fallback_); }
 
+void DiffusionBuilder::pin(int u, int v, const double* value) {
+  if (!in_domain(u, v)) return;
+  std::array<double, kMaxChannels> a{};
+  std::copy(value, value + channels_, a.begin());
+  pins_.emplace_back(std::uint64_t(v - box_.v0) * std::uint64_t(box_.width()) + std::uint64_t(u - box_.u0), a);
+}
+
 DiffusionProblem DiffusionBuilder::build(bool biharmonic) const {
   DiffusionProblem p;
   p.box = box_;
@@ -142,6 +149,10 @@ DiffusionProblem DiffusionBuilder::build(bool biharmonic) const {
     p.pinned[i] = 1;
     for (int k = 0; k < channels_; ++k) p.pin_value[std::size_t(k)][i] = value[k];
   };
+  for (const auto& [cell, value] : pins_) {
+    const int u = box_.u0 + int(cell % std::uint64_t(box_.width())), v = box_.v0 + int(cell / std::uint64_t(box_.width()));
+    pin(p.index(u, v), 0.0, value.data());
+  }
   for (const auto& [key, e] : sorted) {
     if (!e->cut) continue;
     std::size_t ia, ib;
@@ -191,6 +202,10 @@ DiffusionProblem DiffusionBuilder::build(bool biharmonic) const {
   dk.bytes(p.domain.data(), n);
   p.domain_key = dk.h;
   Hasher hk = dk;
+  for (const auto& [cell, value] : pins_) {
+    hk.value(cell);
+    hk.bytes(value.data(), sizeof(double) * std::size_t(channels_));
+  }
   hk.value(channels_);
   hk.value(biharmonic);
   hk.bytes(p.fallback, sizeof(p.fallback));

@@ -21,6 +21,7 @@
 // conditions): values pass smoothly through interior curves instead of forming a ridge on them.
 //
 // A piece of the domain that no constraint reaches takes `fallback` (its mean is set to it).
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <unordered_map>
@@ -70,6 +71,8 @@ class DiffusionBuilder {
   /// A curve crosses edge c asking u_b - u_a = jump (summed over the curves that cross it).
   void jump(const EdgeCrossing& c, const double* jump);
   void set_fallback(const double* value);
+  /// Fixes pixel (u, v) of the domain at `value` (a pixel-level constraint, as a crossing at its centre).
+  void pin(int u, int v, const double* value);
 
   bool in_domain(int u, int v) const {
     return box_.contains(u, v) &&
@@ -91,6 +94,7 @@ class DiffusionBuilder {
   int channels_;
   double fallback_[kMaxChannels] = {0, 0, 0, 0};
   std::unordered_map<std::uint64_t, Edge> edges_;
+  std::vector<std::pair<std::uint64_t, std::array<double, kMaxChannels>>> pins_;  ///< (pixel, value)
 };
 
 struct DiffusionSolution {
