@@ -44,7 +44,7 @@ constexpr double kDegree = kPi / 180.0;
 // Sphere finding.
 constexpr double kMaxEdgeRms = 1.5;  ///< px: rounder than this, or not a sphere
 constexpr double kMinVisibleFraction = 1.0 / 3.0;
-constexpr double kMaxCentreOutside = 2.0;  ///< px the centre may lie beyond the frame
+constexpr double kMaxOutside = 2.0;  ///< px the fitted circle may reach beyond the frame (touching it is fine)
 constexpr double kEdgeBand = 1.5;          ///< px each side of the first circle searched for sub-pixel edges
 
 // Calibration.
@@ -656,10 +656,11 @@ SphereDisc find_sphere(const Image& photo, const KeyOptions& key, const std::str
     c = refined;
     rms = rms_distance(sub, c);
   }
-  const double outside = std::max({-c.cx, c.cx - photo.width, -c.cy, c.cy - photo.height});
-  if (outside > kMaxCentreOutside)
-    fail(source, "the sphere's centre lies " + fixed(outside, 1) + " px beyond the frame (" + circle_text(c) +
-                     "; at most 2): frame at least half of the sphere");
+  const double outside =
+      std::max({c.r - c.cx, c.cx + c.r - photo.width, c.r - c.cy, c.cy + c.r - photo.height});
+  if (outside > kMaxOutside)
+    fail(source, "the sphere reaches " + fixed(outside, 1) + " px beyond the frame (" + circle_text(c) +
+                     "; at most 2): frame the whole sphere, it may touch the edge");
   SphereDisc d;
   d.cx = c.cx;
   d.cy = c.cy;

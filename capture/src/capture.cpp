@@ -187,31 +187,66 @@ std::size_t fill_undecided(const Image& mask, Image& normal, const Image& decide
   return filled;
 }
 
-/// Per pixel up to two candidate normals; the one kept is the one nearest a smooth reference
-/// field. First the reference is the silhouette's own: the outward rim normals filled inward
-/// (exact on a sphere, close on any round object); then it is filled again from the pixels whose
-/// two candidates are far apart (over 20 degrees: there the first choice is safe), and every
-/// pixel chooses again. Where the two candidates meet (the normal lies in the lights' plane) a
-/// wrong choice costs little: they are close there. Pixels with no candidate stay undecided.
+/// Per pixel up to two candidate normals, c[0] = p + t d and c[1] = p - t d (d the lights' plane's
+/// normal): the branch is the sign of t. A continuous normal field can change branch only where
+/// the two candidates meet (the normal in the lights' plane), so within each connected region
+/// where they are far apart (over 20 degrees) one branch holds throughout. Each such region takes
+/// the branch its evidence favours: at the silhouette, a smooth object's normal is the outward
+/// one (the mean, over its rim pixels, of c . outward for one branch against the other), and
+/// lacking that the one facing the viewer more (the mean n_z of one branch against the other;
+/// a flat face seen head-on, whose rim votes cancel, is decided by it). The pixels in between,
+/// where the candidates are close, take the one nearest a smooth fill of the regions' choices
+/// and the silhouette. Pixels with no candidate stay undecided.
 void decide_branches(const Image& mask, const std::vector<std::array<dvec3, 2>>& cand, const std::vector<int>& count,
                      Image& normal, Image& decided) {
   const int w = mask.width, h = mask.height;
-  const Image none(w, h, 1, 0.0f);
-  Image reference = smooth_fill(mask, normal, none);
-  Image safe(w, h, 1, 0.0f);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int i = 0; i < w * h; ++i) {
-      const int n = count[std::size_t(i)];
-      if (n == 0) continue;
-      const int u = i % w, v = i / w;
-      const dvec3 ref(reference.at(u, v, 0), reference.at(u, v, 1), reference.at(u, v, 2));
-      const auto& c = cand[std::size_t(i)];
-      const dvec3 chosen = nearest(c.data(), n, glm::length(ref) > 1e-9 ? glm::normalize(ref) : dvec3(0, 0, 1));
-      for (int k = 0; k < 3; ++k) normal.at(u, v, k) = float(chosen[k]);
-      decided.at(u, v) = 1.0f;
-      safe.at(u, v) = n == 1 || glm::dot(c[0], c[1]) < std::cos(20.0 * 3.14159265358979323846 / 180.0) ? 1.0f : 0.0f;
+  const double separated = std::cos(20.0 * 3.14159265358979323846 / 180.0);
+  const Image dist = distance_inside(mask);
+  cv::Mat far(h, w, CV_8U, cv::Scalar(0)), labels;
+  for (int i = 0; i < w * h; ++i)
+    if (count[std::size_t(i)] == 2 && glm::dot(cand[std::size_t(i)][0], cand[std::size_t(i)][1]) < separated)
+      far.at<std::uint8_t>(i / w, i % w) = 1;
+  const int regions = cv::connectedComponents(far, labels, 8, CV_32S);
+  std::vector<double> rim(std::size_t(regions), 0.0), front(std::size_t(regions), 0.0);
+  std::vector<int> rim_n(std::size_t(regions), 0), front_n(std::size_t(regions), 0);
+  for (int i = 0; i < w * h; ++i) {
+    const int r = labels.at<int>(i / w, i % w);
+    if (r == 0) continue;
+    const auto& c = cand[std::size_t(i)];
+    front[std::size_t(r)] += c[0].z - c[1].z;
+    ++front_n[std::size_t(r)];
+    const int u = i % w, v = i / w;
+    if (dist.at(u, v) < 1.5f) {
+      const dvec3 o = rim_normal(dist, u, v);
+      rim[std::size_t(r)] += glm::dot(c[0], o) - glm::dot(c[1], o);
+      ++rim_n[std::size_t(r)];
     }
-    if (pass == 0) reference = smooth_fill(mask, normal, safe);
+  }
+  std::vector<int> branch(std::size_t(regions), 0);
+  for (int r = 1; r < regions; ++r) {
+    const double vote = (rim_n[std::size_t(r)] ? rim[std::size_t(r)] / rim_n[std::size_t(r)] : 0.0) +
+                        front[std::size_t(r)] / std::max(front_n[std::size_t(r)], 1);
+    branch[std::size_t(r)] = vote >= 0 ? 0 : 1;
+  }
+  Image safe(w, h, 1, 0.0f);
+  for (int i = 0; i < w * h; ++i) {
+    const int n = count[std::size_t(i)];
+    const int r = labels.at<int>(i / w, i % w);
+    if (n == 0 || (n == 2 && r == 0)) continue;
+    const dvec3 c = n == 1 ? cand[std::size_t(i)][0] : cand[std::size_t(i)][std::size_t(branch[std::size_t(r)])];
+    const int u = i % w, v = i / w;
+    for (int k = 0; k < 3; ++k) normal.at(u, v, k) = float(c[k]);
+    safe.at(u, v) = 1.0f;
+    decided.at(u, v) = 1.0f;
+  }
+  const Image reference = smooth_fill(mask, normal, safe);
+  for (int i = 0; i < w * h; ++i) {
+    if (count[std::size_t(i)] != 2 || labels.at<int>(i / w, i % w) != 0) continue;
+    const int u = i % w, v = i / w;
+    const dvec3 ref(reference.at(u, v, 0), reference.at(u, v, 1), reference.at(u, v, 2));
+    const dvec3 c = nearest(cand[std::size_t(i)].data(), 2, glm::length(ref) > 1e-9 ? glm::normalize(ref) : dvec3(0, 0, 1));
+    for (int k = 0; k < 3; ++k) normal.at(u, v, k) = float(c[k]);
+    decided.at(u, v) = 1.0f;
   }
 }
 
@@ -333,21 +368,17 @@ Capture capture_red_green(const Image& photo, const CaptureOptions& o, const Cal
     decide_branches(mask, cand, count, normal, decided);
     rep.filled_pixels = fill_undecided(mask, normal, decided);
     // A filled pixel lit by one light keeps that light's value: the point of the circle
-    // {n . l = value, |n| = 1} nearest the fill, on the dark light's side (n . l_dark <= 0).
+    // {n . l = value, |n| = 1} nearest the fill. (Its dark channel does not say n . l <= 0: a cast
+    // shadow darkens a channel as well as facing away does, and there the fill is right.)
     for (int v = 0; v < h; ++v)
       for (int u = 0; u < w; ++u) {
         const std::size_t i = std::size_t(v) * std::size_t(w) + std::size_t(u);
         if (!inside(mask, u, v) || decided.at(u, v) > 0) continue;
         const auto [a, b] = lit[i];
         if ((a < kDark) == (b < kDark)) continue;  // dark in both: the fill stands
-        const dvec3 l_lit = a >= kDark ? lr : lg, l_dark = a >= kDark ? lg : lr;
+        const dvec3 l_lit = a >= kDark ? lr : lg;
         const double value = std::min(a >= kDark ? a : b, 1.0);
-        dvec3 n = onto_circle(dvec3(normal.at(u, v, 0), normal.at(u, v, 1), normal.at(u, v, 2)), l_lit, value);
-        if (glm::dot(n, l_dark) > 0) {
-          dvec3 c[2];
-          const int k = two_light_normals(l_lit, l_dark, value, 0.0, c);
-          n = nearest(c, k, n);
-        }
+        const dvec3 n = onto_circle(dvec3(normal.at(u, v, 0), normal.at(u, v, 1), normal.at(u, v, 2)), l_lit, value);
         for (int k = 0; k < 3; ++k) normal.at(u, v, k) = float(n[k]);
       }
     rep.mode = "red-green (calibrated)";

@@ -79,15 +79,15 @@ TEST(FindSphere, RecoversCentreAndRadiusToATenthOfAPixel) {
   }
 }
 
-TEST(FindSphere, ASphereCutByTheFrameIsFine) {
-  SpherePhoto s = disc_photo(50.4, 92.3, 60.4);  // 10 px beyond the left edge
+TEST(FindSphere, ASphereTouchingTheFrameIsFine) {
+  SpherePhoto s = disc_photo(59.4, 92.3, 60.4);  // 1 px beyond the left edge
   expect_disc(find_sphere(render_sphere(s), KeyOptions{}, "cut.png"), s);
-  s = disc_photo(110.2, 130.7, 60.1);  // 10.8 px beyond the bottom edge
+  s = disc_photo(110.2, 121.7, 60.1);  // 1.8 px beyond the bottom edge
   expect_disc(find_sphere(render_sphere(s), KeyOptions{}, "cut.png"), s);
 }
 
 TEST(FindSphere, RefusesACentreBeyondTheFrameASquareAndAnEmptyPhoto) {
-  const SpherePhoto beyond = disc_photo(-5.0, 90.0, 60.0);
+  const SpherePhoto beyond = disc_photo(55.0, 90.0, 60.0);  // reaches 5 px beyond the left edge
   test::expect_one_line_error([&] { find_sphere(render_sphere(beyond), KeyOptions{}, "beyond.png"); },
                               {"beyond.png: ", "beyond the frame"});
   const SpherePhoto mostly_out = disc_photo(-40.0, 90.0, 60.0);  // 27 % of the outline in the frame

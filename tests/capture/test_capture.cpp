@@ -13,7 +13,10 @@
 #include "mock3d/capture/calibration.h"
 #include "mock3d/capture/capture.h"
 #include "mock3d/core/error.h"
+#include "mock3d/data/meshes.h"
 #include "mock3d/data/photos.h"
+#include "mock3d/core/mesh.h"
+#include "mock3d/modeling/mesh_raycast.h"
 
 namespace mock3d {
 namespace {
@@ -49,8 +52,22 @@ Angles measure(const capture::Capture& c, const data::PhotoSubject& truth) {
 
 capture::CaptureOptions default_options() { return capture::CaptureOptions{}; }
 
+// The block-out mesh (a base, a tower, an arch-like overhang, a sphere, a torus) baked by the
+// CPU ray caster: flat faces seen head-on and long cast shadows.
+data::PhotoSubject baked_subject(int n) {
+  Mesh fitted = data::example_mesh("blockout");
+  BakeOptions o;
+  o.width = o.height = n;
+  o.supersample = 2;
+  apply_fit(fitted, fit_to_unit_cube(mesh_bounds(fitted), {n, n, 0.06}));
+  const BakedMaps maps = modeling::raycast_bake(fitted, o);
+  return data::subject_from_maps(maps.normal, maps.displacement, maps.coverage);
+}
+
+std::vector<data::PhotoSubject> subjects() { return {data::sphere_subject(256), data::torus_subject(256), baked_subject(256)}; }
+
 TEST(Capture, CalibratedRedGreenMeetsItsTargets) {
-  for (const auto& subject : {data::sphere_subject(256), data::torus_subject(256)}) {
+  for (const auto& subject : subjects()) {
     const data::Shot shot = data::red_green_shot(45);
     const Image photo = data::photograph(subject, shot);
     // The sphere photographed the same way, and the fit from it.
@@ -87,7 +104,7 @@ TEST(Capture, UncalibratedRedGreenIsTheBaselineAndFarBehind) {
 
 TEST(Capture, FourLightsMeetTheirTargetsWithGivenAndFittedDirections) {
   const std::vector<data::Shot> shots = data::four_light_shots(45);
-  for (const auto& subject : {data::sphere_subject(256), data::torus_subject(256)}) {
+  for (const auto& subject : subjects()) {
     std::vector<Image> photos, spheres;
     std::vector<capture::FittedLight> given;
     for (const data::Shot& s : shots) {

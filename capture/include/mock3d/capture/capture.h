@@ -65,8 +65,8 @@ struct Capture {
 /// the plane of the two lights, and the one nearest a smooth reference is kept: the silhouette's
 /// outward normals filled inward, then refilled from the pixels whose two candidates are far
 /// apart (where the first choice is safe). A pixel
-/// dark in a channel faces away from that light (n . l <= 0): its normal is filled smoothly from
-/// its neighbours, then made to satisfy its other channel and the inequality. `source` names the
+/// dark in a channel faces away from that light or lies in a cast shadow (the photo cannot tell):
+/// its normal is filled smoothly from its neighbours, then made to satisfy its other channel. `source` names the
 /// photo in errors (fewer than 3 channels, no object).
 Capture capture_red_green(const Image& photo, const CaptureOptions& options, const Calibration* calibration,
                           const std::string& source);
