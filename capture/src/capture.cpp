@@ -28,6 +28,25 @@ constexpr double kDark = 0.05;
 constexpr double kShadowOfBrightest = 0.1;
 constexpr double kSaturated = 254.0 / 255.0;
 
+/// A response's to_linear tabulated at 4096 steps and interpolated (the curve is smooth: off by
+/// under 1e-7), for the millions of samples of a photo set (pow per sample is most of the time).
+class LinearTable {
+ public:
+  explicit LinearTable(const Response& r) : t_(kSteps + 1) {
+    for (int i = 0; i <= kSteps; ++i) t_[std::size_t(i)] = r.to_linear(double(i) / kSteps);
+  }
+  double operator()(double e) const {
+    const double x = std::clamp(e, 0.0, 1.0) * kSteps;
+    const int i = std::min(int(x), kSteps - 1);
+    const double f = x - i;
+    return (1 - f) * t_[std::size_t(i)] + f * t_[std::size_t(i) + 1];
+  }
+
+ private:
+  static constexpr int kSteps = 4096;
+  std::vector<double> t_;
+};
+
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 bool inside(const Image& mask, int u, int v) { return mask.at(u, v) > 0.5f; }
@@ -145,8 +164,8 @@ dvec3 nearest(const dvec3* c, int n, const dvec3& reference) {
 /// The object's undecided pixels filled smoothly from the decided ones and the silhouette (its
 /// outward normal fixed on undecided rim pixels): n_x and n_y by Laplace's equation (exact where
 /// they are linear, as on a sphere), n_z from the unit length; `filled` counts them.
-Image smooth_fill(const Image& mask, const Image& normal, const Image& decided, std::size_t* filled = nullptr) {
-  const Image dist = distance_inside(mask);
+Image smooth_fill(const Image& mask, const Image& dist, const Image& normal, const Image& decided,
+                  std::size_t* filled = nullptr) {
   Image known = decided, values(mask.width, mask.height, 2), out = normal;
   std::size_t count = 0;
   for (int v = 0; v < mask.height; ++v)
@@ -181,9 +200,9 @@ Image smooth_fill(const Image& mask, const Image& normal, const Image& decided, 
   return out;
 }
 
-std::size_t fill_undecided(const Image& mask, Image& normal, const Image& decided) {
+std::size_t fill_undecided(const Image& mask, const Image& dist, Image& normal, const Image& decided) {
   std::size_t filled = 0;
-  normal = smooth_fill(mask, normal, decided, &filled);
+  normal = smooth_fill(mask, dist, normal, decided, &filled);
   return filled;
 }
 
@@ -197,11 +216,10 @@ std::size_t fill_undecided(const Image& mask, Image& normal, const Image& decide
 /// a flat face seen head-on, whose rim votes cancel, is decided by it). The pixels in between,
 /// where the candidates are close, take the one nearest a smooth fill of the regions' choices
 /// and the silhouette. Pixels with no candidate stay undecided.
-void decide_branches(const Image& mask, const std::vector<std::array<dvec3, 2>>& cand, const std::vector<int>& count,
-                     Image& normal, Image& decided) {
+void decide_branches(const Image& mask, const Image& dist, const std::vector<std::array<dvec3, 2>>& cand,
+                     const std::vector<int>& count, Image& normal, Image& decided) {
   const int w = mask.width, h = mask.height;
   const double separated = std::cos(20.0 * 3.14159265358979323846 / 180.0);
-  const Image dist = distance_inside(mask);
   cv::Mat far(h, w, CV_8U, cv::Scalar(0)), labels;
   for (int i = 0; i < w * h; ++i)
     if (count[std::size_t(i)] == 2 && glm::dot(cand[std::size_t(i)][0], cand[std::size_t(i)][1]) < separated)
@@ -239,7 +257,7 @@ void decide_branches(const Image& mask, const std::vector<std::array<dvec3, 2>>&
     safe.at(u, v) = 1.0f;
     decided.at(u, v) = 1.0f;
   }
-  const Image reference = smooth_fill(mask, normal, safe);
+  const Image reference = smooth_fill(mask, dist, normal, safe);
   for (int i = 0; i < w * h; ++i) {
     if (count[std::size_t(i)] != 2 || labels.at<int>(i / w, i % w) != 0) continue;
     const int u = i % w, v = i / w;
@@ -350,7 +368,7 @@ Capture capture_red_green(const Image& photo, const CaptureOptions& o, const Cal
     if (cal->lights.size() != 2) fail(source, "a red/green calibration has two lights");
     const dvec3 lr = glm::normalize(cal->lights[0].direction), lg = glm::normalize(cal->lights[1].direction);
     const double ir = std::max(cal->lights[0].intensity, 1e-9), ig = std::max(cal->lights[1].intensity, 1e-9);
-    const Response& f = cal->response;
+    const LinearTable to_linear(cal->response);
     std::vector<std::array<dvec3, 2>> cand(std::size_t(w) * std::size_t(h));
     std::vector<int> count(cand.size(), 0);
     std::vector<std::array<double, 2>> lit(cand.size());
@@ -358,15 +376,16 @@ Capture capture_red_green(const Image& photo, const CaptureOptions& o, const Cal
       for (int u = 0; u < w; ++u) {
         if (!inside(mask, u, v)) continue;
         const std::size_t i = std::size_t(v) * std::size_t(w) + std::size_t(u);
-        const double a = (f.to_linear(photo.at(u, v, 0)) - cal->ambient) / ir;
-        const double b = (f.to_linear(photo.at(u, v, 1)) - cal->ambient) / ig;
+        const double a = (to_linear(photo.at(u, v, 0)) - cal->ambient) / ir;
+        const double b = (to_linear(photo.at(u, v, 1)) - cal->ambient) / ig;
         lit[i] = {a, b};
         if (a < kDark || b < kDark) continue;  // faces away from a light: decided by the fill below
         count[i] = two_light_normals(lr, lg, std::min(a, 1.0), std::min(b, 1.0), cand[i].data());
       }
     Image decided(w, h, 1, 0.0f);
-    decide_branches(mask, cand, count, normal, decided);
-    rep.filled_pixels = fill_undecided(mask, normal, decided);
+    const Image dist = distance_inside(mask);
+    decide_branches(mask, dist, cand, count, normal, decided);
+    rep.filled_pixels = fill_undecided(mask, dist, normal, decided);
     // A filled pixel lit by one light keeps that light's value: the point of the circle
     // {n . l = value, |n| = 1} nearest the fill. (Its dark channel does not say n . l <= 0: a cast
     // shadow darkens a channel as well as facing away does, and there the fill is right.)
@@ -394,6 +413,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
   const auto t0 = Clock::now();
   const std::size_t m = photos.size();
   if (m < 3) fail(sources.empty() ? "capture lights" : sources[0], "photometric stereo needs three or more photos, not " + std::to_string(m));
+  if (m > 64) fail(sources[0], std::to_string(m) + " photos: photometric stereo here takes at most 64");
   if (lights.size() != m)
     fail(sources[0], std::to_string(m) + " photos but " + std::to_string(lights.size()) + " light direction(s): give one per photo");
   for (std::size_t k = 0; k < m; ++k) {
@@ -404,7 +424,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
                            ": the photos must be taken from one place, of one size");
   }
   const int w = photos[0].width, h = photos[0].height;
-  const Response& f = fitted_response ? *fitted_response : o.response;
+  const LinearTable to_linear(fitted_response ? *fitted_response : o.response);
   // The object: in any photo (a pixel in shadow in one is still the object in the others).
   Image mask(w, h, 1, 0.0f);
   for (std::size_t k = 0; k < m; ++k) {
@@ -425,13 +445,13 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
       const std::size_t p = std::size_t(v) * std::size_t(w) + std::size_t(u);
       int n_usable = 0;
       double y_max = 0;
-      std::vector<bool> saturated(m, false);
+      std::uint64_t saturated = 0;
       for (std::size_t k = 0; k < m; ++k) {
         double y = 0;
         for (int c = 0; c < 3; ++c) {
           const double e = photos[k].at(u, v, c);
-          saturated[k] = saturated[k] || e >= kSaturated;
-          y += (c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722) * f.to_linear(e);
+          if (e >= kSaturated) saturated |= std::uint64_t(1) << k;
+          y += (c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722) * to_linear(e);
         }
         y -= ambient;
         lum[p * m + k] = float(y);
@@ -439,7 +459,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
       }
       for (std::size_t k = 0; k < m; ++k) {
         const double y = lum[p * m + k];
-        const bool ok = m < 4 || (!saturated[k] && y >= kDark * glm::length(L[k]) && y >= kShadowOfBrightest * y_max);
+        const bool ok = m < 4 || (!(saturated >> k & 1u) && y >= kDark * glm::length(L[k]) && y >= kShadowOfBrightest * y_max);
         usable[p * m + k] = ok;
         n_usable += ok;
         if (!ok) ++rep.dropped_samples;
@@ -469,8 +489,8 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
   // y2 L1 - y1 L2; the unit normal of that plane nearest the neighbours' (filled) normals is kept.
   // (Dividing by an albedo taken from the neighbours instead is fragile at a rim, where the
   // neighbours' own estimates are worst.)
-  const Image rho_fill = modeling::harmonic_fill(albedo_y, decided, mask);
-  const Image n_fill = smooth_fill(mask, normal, decided);
+  const Image dist = distance_inside(mask);
+  const Image n_fill = smooth_fill(mask, dist, normal, decided);
   Image two(w, h, 1, 0.0f);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
@@ -492,12 +512,19 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
       if (glm::dot(n, L[k1]) <= 0 || glm::dot(n, L[k2]) <= 0) continue;
       for (int k = 0; k < 3; ++k) normal.at(u, v, k) = float(n[k]);
       two.at(u, v) = 1.0f;
-      albedo_y.at(u, v) = rho_fill.at(u, v);
       ++rep.two_light_pixels;
     }
   for (std::size_t i = 0; i < two.pixels.size(); ++i) decided.pixels[i] = std::max(decided.pixels[i], two.pixels[i]);
-  rep.filled_pixels = fill_undecided(mask, normal, decided);
-  // Colour albedo: per channel, the least-squares reflectance given the normal.
+  rep.filled_pixels = fill_undecided(mask, dist, normal, decided);
+  // Colour albedo: per channel, the least-squares reflectance given the normal (a pixel no usable
+  // light faces gets the object's mean).
+  double mean_albedo = 0, albedo_count = 0;
+  for (std::size_t i = 0; i < albedo_y.pixels.size(); ++i)
+    if (albedo_y.pixels[i] > 0) {
+      mean_albedo += double(albedo_y.pixels[i]);
+      albedo_count += 1;
+    }
+  mean_albedo = albedo_count > 0 ? mean_albedo / albedo_count : 0.5;
   Capture out = finish(normal, mask, o.thickness, sources[0]);
   out.albedo = Image(w, h, 4, 0.0f, Encoding::SRGB);
   for (int v = 0; v < h; ++v)
@@ -510,10 +537,10 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
         for (std::size_t k = 0; k < m; ++k) {
           const double s = glm::dot(n, L[k]);
           if (!usable[p * m + k] || s <= 0) continue;
-          num += (f.to_linear(photos[k].at(u, v, c)) - ambient) * s;
+          num += (to_linear(photos[k].at(u, v, c)) - ambient) * s;
           den += s * s;
         }
-        const double rho = den > 0 ? num / den : double(rho_fill.at(u, v));
+        const double rho = den > 0 ? num / den : mean_albedo;
         out.albedo.at(u, v, c) = float(Response{}.to_encoded(std::clamp(rho, 0.0, 1.0)));
       }
       out.albedo.at(u, v, 3) = 1.0f;
