@@ -35,6 +35,13 @@ class LinearTable {
   explicit LinearTable(const Response& r) : t_(kSteps + 1) {
     for (int i = 0; i <= kSteps; ++i) t_[std::size_t(i)] = r.to_linear(double(i) / kSteps);
   }
+  /// The table of an arbitrary function of [0, 1].
+  template <class F>
+  static LinearTable of(F&& f) {
+    LinearTable t;
+    for (int i = 0; i <= kSteps; ++i) t.t_[std::size_t(i)] = f(double(i) / kSteps);
+    return t;
+  }
   double operator()(double e) const {
     const double x = std::clamp(e, 0.0, 1.0) * kSteps;
     const int i = std::min(int(x), kSteps - 1);
@@ -43,6 +50,7 @@ class LinearTable {
   }
 
  private:
+  LinearTable() : t_(kSteps + 1) {}
   static constexpr int kSteps = 4096;
   std::vector<double> t_;
 };
@@ -525,6 +533,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
       albedo_count += 1;
     }
   mean_albedo = albedo_count > 0 ? mean_albedo / albedo_count : 0.5;
+  const LinearTable to_srgb = LinearTable::of([](double x) { return Response{}.to_encoded(x); });
   Capture out = finish(normal, mask, o.thickness, sources[0]);
   out.albedo = Image(w, h, 4, 0.0f, Encoding::SRGB);
   for (int v = 0; v < h; ++v)
@@ -541,7 +550,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
           den += s * s;
         }
         const double rho = den > 0 ? num / den : mean_albedo;
-        out.albedo.at(u, v, c) = float(Response{}.to_encoded(std::clamp(rho, 0.0, 1.0)));
+        out.albedo.at(u, v, c) = float(to_srgb(rho));
       }
       out.albedo.at(u, v, 3) = 1.0f;
     }

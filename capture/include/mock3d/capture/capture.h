@@ -62,9 +62,10 @@ struct Capture {
 /// for lights in the image plane; the baseline). Calibrated: each pixel's two linear channels
 /// (the calibration's response, ambient subtracted, divided by the light's intensity) are n . l_r
 /// and n . l_g of a white surface; with |n| = 1 that leaves two normals, mirror images through
-/// the plane of the two lights, and the one nearest a smooth reference is kept: the silhouette's
-/// outward normals filled inward, then refilled from the pixels whose two candidates are far
-/// apart (where the first choice is safe). A pixel
+/// the plane of the two lights. Each connected region where the two stay more than 20 degrees
+/// apart keeps one branch throughout (a continuous field changes branch only where they meet):
+/// the one its silhouette pixels favour (outward), else the one facing the viewer more; pixels
+/// where they are close take the one nearest a smooth fill of the regions' choices. A pixel
 /// dark in a channel faces away from that light or lies in a cast shadow (the photo cannot tell):
 /// its normal is filled smoothly from its neighbours, then made to satisfy its other channel. `source` names the
 /// photo in errors (fewer than 3 channels, no object).
