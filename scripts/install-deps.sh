@@ -10,6 +10,8 @@ PACKAGES=(
   libeigen3-dev libopencv-dev libopenimageio-dev openimageio-tools libglfw3-dev libimgui-dev libceres-dev
   # OpenGL / EGL (Mesa's llvmpipe stands in for a GPU) and a virtual display for window tests
   libglm-dev glslang-tools libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri mesa-utils xvfb xauth x11-utils
+  # the studio's window tests: real X input and reading the window back
+  xdotool x11-apps
   # support libraries
   nlohmann-json3-dev libcli11-dev libassimp-dev libfftw3-dev libzip-dev libpugixml-dev
   # tests and benchmarks

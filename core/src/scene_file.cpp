@@ -1,4 +1,5 @@
 #include "mock3d/core/scene_file.h"
+#include "mock3d/core/scene_ranges.h"
 
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,7 @@ namespace {
 
 using detail::ObjectReader;
 using nlohmann::json;
+namespace R = scene_range;
 
 // A colour source: "file.png", "#rrggbb", [r, g, b] or [r, g, b, a] (sRGB-encoded, in [0, 1]).
 // Errors name `key` inside r's object (a key or an array element such as "images[2]").
@@ -50,13 +52,13 @@ Light parse_light(const json& j, const std::string& file, const std::string& pat
   l.type = type == "point" ? LightType::Point : LightType::Directional;
   if (l.type == LightType::Point) {
     double p[3] = {l.position.x, l.position.y, l.position.z};
-    r.numbers("position", p, 3, -1e6, 1e6);
+    r.numbers("position", p, 3, R::light_coordinate.lo, R::light_coordinate.hi);
     l.position = {p[0], p[1], p[2]};
-    l.falloff_distance = r.number("falloff_distance", 0.0, 0.0, 1e6);
+    l.falloff_distance = r.number("falloff_distance", 0.0, R::falloff_distance.lo, R::falloff_distance.hi);
     if (r.has("direction")) r.error("direction", "a point light has a position, not a direction (or set \"type\": \"directional\")");
   } else {
     double d[3] = {l.direction.x, l.direction.y, l.direction.z};
-    r.numbers("direction", d, 3, -1e6, 1e6);
+    r.numbers("direction", d, 3, R::light_coordinate.lo, R::light_coordinate.hi);
     if (d[0] == 0.0 && d[1] == 0.0 && d[2] == 0.0) r.error("direction", "must not be the zero vector");
     l.direction = {d[0], d[1], d[2]};
     if (r.has("position")) r.error("position", "a directional light has a direction, not a position (or set \"type\": \"point\")");
@@ -95,9 +97,9 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     ObjectReader o(*j, file, r.where("ambient_occlusion"));
     AmbientOcclusion& a = l.ao;
     a.enabled = o.boolean("enabled", true);
-    a.radius = o.integer("radius", a.radius, 1, 32);
-    a.spacing = o.number("spacing", a.spacing, 1e-5, 0.25);
-    a.gain = o.number("gain", a.gain, 0.0, 100.0);
+    a.radius = o.integer("radius", a.radius, int(R::ao_radius.lo), int(R::ao_radius.hi));
+    a.spacing = o.number("spacing", a.spacing, R::ao_spacing.lo, R::ao_spacing.hi);
+    a.gain = o.number("gain", a.gain, R::ao_gain.lo, R::ao_gain.hi);
     a.gaussian = o.choice("weights", "uniform", {"uniform", "gaussian"}) == "gaussian";
     o.finish();
   }
@@ -106,16 +108,16 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     Shadow& s = l.shadow;
     s.enabled = o.boolean("enabled", true);
     s.method = o.choice("method", "lines", {"lines", "rays"}) == "rays" ? ShadowMethod::Rays : ShadowMethod::Lines;
-    s.step = o.number("step", s.step, 1e-5, 0.1);
-    s.max_steps = o.integer("max_steps", s.max_steps, 1, 65536);
-    s.normal_scale = o.number("normal_scale", s.normal_scale, 0.0, 100.0);
-    s.displacement_scale = o.number("displacement_scale", s.displacement_scale, 0.0, 100.0);
-    s.thickness_scale = o.number("thickness_scale", s.thickness_scale, 0.0, 100.0);
-    s.film = o.number("film", s.film, 0.0, 1.0);
-    s.gain = o.number("gain", s.gain, 0.0, 1e6);
-    s.quantum = o.number("quantum", s.quantum, 0.0, 2.0);
+    s.step = o.number("step", s.step, R::shadow_step.lo, R::shadow_step.hi);
+    s.max_steps = o.integer("max_steps", s.max_steps, int(R::shadow_max_steps.lo), int(R::shadow_max_steps.hi));
+    s.normal_scale = o.number("normal_scale", s.normal_scale, R::normal_scale.lo, R::normal_scale.hi);
+    s.displacement_scale = o.number("displacement_scale", s.displacement_scale, R::displacement_scale.lo, R::displacement_scale.hi);
+    s.thickness_scale = o.number("thickness_scale", s.thickness_scale, R::thickness_scale.lo, R::thickness_scale.hi);
+    s.film = o.number("film", s.film, R::film.lo, R::film.hi);
+    s.gain = o.number("gain", s.gain, R::shadow_gain.lo, R::shadow_gain.hi);
+    s.quantum = o.number("quantum", s.quantum, R::quantum.lo, R::quantum.hi);
     s.back = o.choice("back", "parallel", {"parallel", "mirror"}) == "mirror" ? BackSide::Mirror : BackSide::Parallel;
-    s.back_mirror = o.number("back_mirror", s.back_mirror, 0.0, 1.0);
+    s.back_mirror = o.number("back_mirror", s.back_mirror, R::back_mirror.lo, R::back_mirror.hi);
     o.finish();
   }
   if (const json* j = r.raw("combine")) {
@@ -123,7 +125,7 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     const std::string m = o.choice("mode", "product", {"product", "mean", "geometric"});
     l.combine.mode = m == "product" ? Combine::Product : m == "mean" ? Combine::Mean : Combine::Geometric;
     double w[3] = {1, 1, 1};
-    o.numbers("weights", w, 3, 0.0, 1e6);
+    o.numbers("weights", w, 3, R::weight.lo, R::weight.hi);
     if (w[0] + w[1] + w[2] <= 0) o.error("weights", "at least one weight must be positive");
     l.combine.weight_diffuse = w[0];
     l.combine.weight_ao = w[1];
@@ -134,14 +136,14 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     ObjectReader o(*j, file, r.where("reflection"));
     Reflection& x = l.reflection;
     x.enabled = o.boolean("enabled", true);
-    x.offset = o.number("offset", x.offset, 0.0, 10.0);
-    x.light_follow = o.number("light_follow", x.light_follow, -10.0, 10.0);
+    x.offset = o.number("offset", x.offset, R::reflection_offset.lo, R::reflection_offset.hi);
+    x.light_follow = o.number("light_follow", x.light_follow, R::light_follow.lo, R::light_follow.hi);
     if (const json* g = o.raw("gloss")) {
       if (g->is_string()) {
         x.gloss_image = g->get<std::string>();
         if (x.gloss_image.empty()) o.error("gloss", "empty path");
       } else if (g->is_number()) {
-        x.gloss = o.number("gloss", 0.0, 0.0, 1.0);
+        x.gloss = o.number("gloss", 0.0, R::gloss.lo, R::gloss.hi);
       } else {
         o.error("gloss", "must be a roughness in [0, 1] or an image path");
       }
@@ -153,9 +155,9 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     ObjectReader o(*j, file, r.where("refraction"));
     Refraction& x = l.refraction;
     x.enabled = o.boolean("enabled", true);
-    x.ior = o.number("ior", x.ior, 0.5, 2.0);
-    x.depth = o.number("depth", x.depth, 0.0, 10.0);
-    x.translucency = o.number("translucency", x.translucency, 0.0, 10.0);
+    x.ior = o.number("ior", x.ior, R::ior.lo, R::ior.hi);
+    x.depth = o.number("depth", x.depth, R::refraction_depth.lo, R::refraction_depth.hi);
+    x.translucency = o.number("translucency", x.translucency, R::translucency.lo, R::translucency.hi);
     x.wrap = parse_wrap(o);
     o.finish();
   }
@@ -165,10 +167,10 @@ void parse_effects(ObjectReader& r, Layer& l, const std::string& file) {
     if (j->is_number()) {
       const json wrapped{{"fresnel", *j}};
       ObjectReader o(wrapped, file, r.path());
-      l.fresnel.constant = o.number("fresnel", 0.0, 0.0, 1.0);
+      l.fresnel.constant = o.number("fresnel", 0.0, R::fresnel_constant.lo, R::fresnel_constant.hi);
     } else {
       ObjectReader o(*j, file, r.where("fresnel"));
-      l.fresnel.sensitivity = o.number("sensitivity", 1.0, 0.0, 100.0);
+      l.fresnel.sensitivity = o.number("sensitivity", 1.0, R::fresnel_sensitivity.lo, R::fresnel_sensitivity.hi);
       l.fresnel.minus = parse_curve(o, "minus", l.fresnel.minus);
       l.fresnel.plus = parse_curve(o, "plus", l.fresnel.plus);
       o.finish();
@@ -186,8 +188,8 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
 
   if (const json* so = r.raw("shape_options")) {
     ObjectReader o(*so, file, r.where("shape_options"));
-    l.shape_options.quality = o.number("quality", 1.0, 1e-6, 1.0);
-    l.shape_options.n2_min = o.number("n2_min", 0.05, 1e-4, 0.99);
+    l.shape_options.quality = o.number("quality", 1.0, R::quality.lo, R::quality.hi);
+    l.shape_options.n2_min = o.number("n2_min", 0.05, R::n2_min.lo, R::n2_min.hi);
     l.shape_options.flip_x = o.boolean("flip_x", false);
     l.shape_options.flip_y = o.boolean("flip_y", false);
     const std::string blue = o.choice("blue", "thickness", {"thickness", "normal_z", "normal_z_encoded"});
@@ -205,7 +207,7 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
   if (const json* c = r.raw("controls")) {
     if (two) r.error("controls", "give either \"dark\"/\"light\" or \"controls\", not both");
     ObjectReader o(*c, file, r.where("controls"));
-    l.controls.axes = o.integer("axes", 1, 1, 4);
+    l.controls.axes = o.integer("axes", 1, int(R::control_axes.lo), int(R::control_axes.hi));
     const json* imgs = o.raw("images");
     if (!imgs || !imgs->is_array()) o.error("images", "must be an array of K^axes colour sources (K >= 2)");
     for (std::size_t i = 0; i < imgs->size(); ++i)
@@ -222,13 +224,13 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
 
   if (const json* m = r.raw("remap")) {
     ObjectReader o(*m, file, r.where("remap"));
-    l.remap.center = o.number("center", 0.0, -1.0, 1.0);
-    l.remap.width = o.number("width", 1.0, 0.0, 100.0);
-    l.remap.bands = o.integer("bands", 0, 0, 256);
+    l.remap.center = o.number("center", 0.0, R::remap_center.lo, R::remap_center.hi);
+    l.remap.width = o.number("width", 1.0, R::remap_width.lo, R::remap_width.hi);
+    l.remap.bands = o.integer("bands", 0, int(R::remap_bands.lo), int(R::remap_bands.hi));
     if (l.remap.bands == 1) o.error("bands", "1 band would make everything one colour; use 0 (continuous) or >= 2");
     o.finish();
   }
-  l.alpha = r.number("alpha", 1.0, 0.0, 1.0);
+  l.alpha = r.number("alpha", 1.0, R::alpha.lo, R::alpha.hi);
   l.resample = r.boolean("resample", false);
   parse_effects(r, l, file);
   r.finish();
@@ -301,7 +303,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   if (r.has("size")) {
     double sz[2] = {0, 0};
-    r.numbers("size", sz, 2, 1, 16384);
+    r.numbers("size", sz, 2, R::size.lo, R::size.hi);
     if (sz[0] != std::floor(sz[0]) || sz[1] != std::floor(sz[1])) r.error("size", "must be whole pixels");
     s.size = std::array<int, 2>{int(sz[0]), int(sz[1])};
   }
@@ -314,7 +316,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (one && many) r.error("lights", "give either \"light\" or \"lights\", not both");
   if (one) s.lights = {parse_light(*one, source, "light")};
   if (many) {
-    if (!many->is_array() || many->empty() || many->size() > 4) r.error("lights", "must be an array of 1 to 4 lights");
+    if (!many->is_array() || many->empty() || many->size() > std::size_t(R::max_lights)) r.error("lights", "must be an array of 1 to 4 lights");
     s.lights.clear();
     for (std::size_t i = 0; i < many->size(); ++i) s.lights.push_back(parse_light((*many)[i], source, "lights[" + std::to_string(i) + "]"));
   }
