@@ -24,13 +24,6 @@ namespace fs = std::filesystem;
 namespace mock3d::app {
 namespace {
 
-struct BakeArgs {
-  std::vector<std::string> meshes;
-  std::string output, displacement, scene, render, size = "512", rotate, up = "y", thickness = "first";
-  int supersample = 2;
-  double margin = 0.05, thickness_scale = 1.0, crease = 60.0;
-  bool stats = false;
-};
 
 /// "y:30,x:-20" -> the rotations applied in that order (degrees, right-handed, scene axes).
 glm::dmat3 parse_rotation(const std::string& text) {
@@ -175,7 +168,7 @@ LayerOutput bake_layer(render::MeshBaker& baker, const Mesh& mesh, const BakeOpt
   const BakedMaps maps = baker.bake(mesh, opt);
   write_data_map(o.shape, maps.shape);
   write_data_map(o.displacement, maps.displacement);
-  std::printf("%s\n%s\n", o.shape.c_str(), o.displacement.c_str());
+  if (a.print_files) std::printf("%s\n%s\n", o.shape.c_str(), o.displacement.c_str());
   const render::BakeStats& st = baker.stats();
   if (a.stats)
     std::fprintf(stderr, "%s: %zu triangles, %dx%d, %d sample(s)/pixel: bake %.1f ms (passes %.1f, readback %.1f, finish %.1f)\n",
@@ -184,23 +177,33 @@ LayerOutput bake_layer(render::MeshBaker& baker, const Mesh& mesh, const BakeOpt
   return o;
 }
 
-void run_bake(const BakeArgs& a) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
+}  // namespace
+
+std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* fit_out) {
   if (a.output.empty()) fail("-o", "give the shape map to write, e.g. -o shape.png");
   if (a.meshes.size() > 1 && !a.displacement.empty())
     fail("--displacement", "with several meshes each layer's displacement map is named after its shape map");
   const BakeOptions opt = bake_options(a);
   MeshFit fit;
   const std::vector<Mesh> meshes = load_meshes(a, opt, fit);
-  const auto t_imported = Clock::now();
-
-  auto context = render::create_headless_context();
-  render::MeshBaker baker(*context);
+  if (fit_out) *fit_out = fit;
+  context.make_current();
+  render::MeshBaker baker(context);
   std::vector<LayerOutput> outputs;
   for (std::size_t i = 0; i < meshes.size(); ++i) outputs.push_back(bake_layer(baker, meshes[i], opt, a, i));
   const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
   save_scene(baked_scene(outputs, scene_path), scene_path);
+  return scene_path;
+}
+
+namespace {
+
+void run_bake(const BakeArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto context = render::create_headless_context();
+  MeshFit fit;
+  const std::string scene_path = bake_meshes(a, *context, &fit);
   std::printf("%s\n", scene_path.c_str());
   if (!a.render.empty()) {
     render_scene(*context, scene_path, a.render);
@@ -210,7 +213,7 @@ void run_bake(const BakeArgs& a) {
     auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
     std::fprintf(stderr, "device: %s\nfit: scale %.6g, offset (%.4g, %.4g, %.4g)\n", context->description().c_str(), fit.scale,
                  fit.offset.x, fit.offset.y, fit.offset.z);
-    std::fprintf(stderr, "import %.1f ms, whole command %.1f ms\n", ms(t_imported - t0), ms(Clock::now() - t0));
+    std::fprintf(stderr, "whole command %.1f ms\n", ms(Clock::now() - t0));
   }
 }
 

@@ -21,13 +21,6 @@ namespace fs = std::filesystem;
 namespace mock3d::app {
 namespace {
 
-struct CaptureArgs {
-  std::vector<std::string> photos, spheres, dirs;
-  std::string output, render, scene, key = "auto", segment = "key", red_from = "right", green_from = "top",
-                                      response = "srgb", thickness = "0.5", sphere;
-  double key_tolerance = 8;
-  bool stats = false;
-};
 
 std::string sibling(const std::string& base, const std::string& suffix, const std::string& ext) {
   const fs::path p(base);
@@ -117,6 +110,26 @@ void print_report(const CaptureArgs& a, const capture::Capture& c, const capture
                r.mode.c_str(), r.object_pixels, r.filled_pixels, r.two_light_pixels, r.dropped_samples, r.ms);
 }
 
+void add_common(CLI::App* cmd, CaptureArgs& a) {
+  cmd->add_option("-o,--output", a.output,
+                  "Shape map to write (16-bit .png/.tif or float .exr; R, G normal, B thickness, A the object's mask); "
+                  "the scene, the albedo and the calibration are written beside it, named after it")
+      ->required();
+  cmd->add_option("--key", a.key, "Background colour: auto (from the image border), #rrggbb or r,g,b")->capture_default_str();
+  cmd->add_option("--key-tolerance", a.key_tolerance, "Background: within this of the key in every channel (of 255)")
+      ->capture_default_str();
+  cmd->add_option("--segment", a.segment, "key (the key colour alone) | grabcut (refined by OpenCV's GrabCut)")->capture_default_str();
+  cmd->add_option("--response", a.response, "The camera's response: srgb | linear | gamma=G (a sphere calibration refits it)")
+      ->capture_default_str();
+  cmd->add_option("--thickness", a.thickness, "Thickness in the object: a number T in [0, 1], inflate, or an image")
+      ->capture_default_str();
+  cmd->add_option("--render", a.render, "Also render the scene to this image");
+  cmd->add_option("--scene", a.scene, "Scene file to write (default: <output>-scene.json)");
+  cmd->add_flag("--stats", a.stats, "Print what the capture did and its time");
+}
+
+}  // namespace
+
 std::vector<std::string> run_red_green(const CaptureArgs& a) {
   check_outputs(a);
   const capture::CaptureOptions o = options_of(a);
@@ -138,6 +151,7 @@ std::vector<std::string> run_red_green(const CaptureArgs& a) {
   return write_outputs(a, c, cal.get());
 }
 
+namespace {
 glm::dvec3 parse_dir(const std::string& text) {
   double v[3];
   parse_vec3(text, "--dirs", v);
@@ -145,6 +159,8 @@ glm::dvec3 parse_dir(const std::string& text) {
   if (!(d.x * d.x + d.y * d.y + d.z * d.z > 0)) fail("--dirs", "\"" + text + "\" is the zero vector");
   return d;
 }
+
+}  // namespace
 
 std::vector<std::string> run_lights(const CaptureArgs& a) {
   check_outputs(a);
@@ -178,26 +194,6 @@ std::vector<std::string> run_lights(const CaptureArgs& a) {
   print_report(a, c, cal.get());
   return write_outputs(a, c, cal.get());
 }
-
-void add_common(CLI::App* cmd, CaptureArgs& a) {
-  cmd->add_option("-o,--output", a.output,
-                  "Shape map to write (16-bit .png/.tif or float .exr; R, G normal, B thickness, A the object's mask); "
-                  "the scene, the albedo and the calibration are written beside it, named after it")
-      ->required();
-  cmd->add_option("--key", a.key, "Background colour: auto (from the image border), #rrggbb or r,g,b")->capture_default_str();
-  cmd->add_option("--key-tolerance", a.key_tolerance, "Background: within this of the key in every channel (of 255)")
-      ->capture_default_str();
-  cmd->add_option("--segment", a.segment, "key (the key colour alone) | grabcut (refined by OpenCV's GrabCut)")->capture_default_str();
-  cmd->add_option("--response", a.response, "The camera's response: srgb | linear | gamma=G (a sphere calibration refits it)")
-      ->capture_default_str();
-  cmd->add_option("--thickness", a.thickness, "Thickness in the object: a number T in [0, 1], inflate, or an image")
-      ->capture_default_str();
-  cmd->add_option("--render", a.render, "Also render the scene to this image");
-  cmd->add_option("--scene", a.scene, "Scene file to write (default: <output>-scene.json)");
-  cmd->add_flag("--stats", a.stats, "Print what the capture did and its time");
-}
-
-}  // namespace
 
 std::string capture_example(const data::CaptureExample& e) {
   CaptureArgs a;

@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "mock3d/core/mesh.h"
 #include "mock3d/data/capture_examples.h"
 #include "mock3d/modeling/sketch.h"
+#include "mock3d/render/context.h"
 
 namespace mock3d::app {
 
@@ -19,6 +21,7 @@ void register_make_mesh(CLI::App& app);
 void register_diagnose(CLI::App& app);
 void register_sketch(CLI::App& app);
 void register_capture(CLI::App& app);
+void register_studio(CLI::App& app);
 
 /// Writes a solved sketch's maps beside `shape_path` and the scene that renders them (scene_path,
 /// or "" for <shape>-scene.json), optionally a render and the sketch itself as JSON ("" for none),
@@ -26,6 +29,34 @@ void register_capture(CLI::App& app);
 std::vector<std::string> write_sketch(const modeling::Sketch& sketch, const modeling::SketchMaps& maps,
                                       const std::string& shape_path, const std::string& scene_path,
                                       const std::string& render_path, const std::string& save_sketch_path);
+
+/// `mock3d bake`'s arguments (docs/baking.md); the studio fills them from its bake dialog.
+struct BakeArgs {
+  std::vector<std::string> meshes;
+  std::string output, displacement, scene, render, size = "512", rotate, up = "y", thickness = "first";
+  int supersample = 2;
+  double margin = 0.05, thickness_scale = 1.0, crease = 60.0;
+  bool stats = false;
+  bool print_files = true;  ///< print each map written on stdout (the command does; the studio does not)
+};
+
+/// Bakes the meshes into their maps and the scene that renders them with `context` (made
+/// current); returns the scene file. `fit`, when given, receives the fit to the unit cube.
+std::string bake_meshes(const BakeArgs& args, render::GLContext& context, MeshFit* fit = nullptr);
+
+/// `mock3d capture`'s arguments (docs/capture.md); the studio fills them from its capture dialog.
+struct CaptureArgs {
+  std::vector<std::string> photos, spheres, dirs;
+  std::string output, render, scene, key = "auto", segment = "key", red_from = "right", green_from = "top",
+                                      response = "srgb", thickness = "0.5", sphere;
+  double key_tolerance = 8;
+  bool stats = false;
+};
+
+/// `capture red-green` and `capture lights`: capture, write the shape map, albedo, scene and
+/// calibration all or nothing, and return the files written (the scene among them).
+std::vector<std::string> run_red_green(const CaptureArgs& args);
+std::vector<std::string> run_lights(const CaptureArgs& args);
 
 /// Captures a bundled capture example (calibrated from its spheres) into shape.png and its scene
 /// in its folder; returns the scene file.

@@ -28,6 +28,7 @@ class Document {
   void edit(const Scene& after, const std::string& what, const std::string& merge_key = "");
   void end_merge();
   bool can_undo() const;
+  std::size_t undo_depth() const { return undo_.size(); }  ///< undo steps recorded
   bool can_redo() const;
   /// Steps back / forward; returns what was undone / redone ("" when nothing). Writes the autosave.
   std::string undo();
