@@ -63,6 +63,12 @@ void help(const char* text) {
 
 }  // namespace
 
+bool StudioApp::header(const char* label, bool open_by_default) {
+  const bool open = ImGui::CollapsingHeader(label, open_by_default ? ImGuiTreeNodeFlags_DefaultOpen : 0);
+  trace_item(std::string("header:") + label);
+  return open;
+}
+
 void StudioApp::edited(const Scene& s, bool changed, const std::string& what, const std::string& key) {
   if (changed) apply(s, what, key);
   if (ImGui::IsItemDeactivated()) doc_->end_merge();
@@ -81,7 +87,7 @@ void StudioApp::draw_scene_panel() {
   ImGui::PushItemWidth(-150);
   Scene s = doc_->scene();
 
-  if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("Scene", true)) {
     ImGui::PushID("scene");
     bool fixed = s.size.has_value();
     if (ImGui::Checkbox("fixed size", &fixed)) {
@@ -106,8 +112,8 @@ void StudioApp::draw_scene_panel() {
     edited(s, enum_combo("blend", s.blend, "encoded (as painted)\0linear light\0"), "blend", "");
     ImGui::PopID();
   }
-  if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) draw_lights_panel(s);
-  if (ImGui::CollapsingHeader("Layers", ImGuiTreeNodeFlags_DefaultOpen)) draw_layers_panel(s);
+  if (header("Lights", true)) draw_lights_panel(s);
+  if (header("Layers", true)) draw_layers_panel(s);
   if (selected_ >= 0 && selected_ < int(s.layers.size())) draw_layer_panel(s, selected_);
   ImGui::PopItemWidth();
   ImGui::End();
@@ -206,7 +212,9 @@ void StudioApp::draw_lights_panel(Scene& s) {
     apply(s, "remove light " + std::to_string(remove));
     trace_lights();
   }
-  if (s.lights.size() < std::size_t(R::max_lights) && ImGui::Button("Add light")) {
+  const bool add = s.lights.size() < std::size_t(R::max_lights) && ImGui::Button("Add light");
+  if (s.lights.size() < std::size_t(R::max_lights)) trace_item("add-light");
+  if (add) {
     Light l;
     l.position = {0.15 + 0.2 * double(s.lights.size()), 0.85, 0.9};
     s.lights.push_back(l);
@@ -227,18 +235,22 @@ void StudioApp::draw_layers_panel(Scene& s) {
     if (ImGui::Checkbox("##visible", &visible)) {
       hidden_[std::size_t(i)] = !visible;
       need_render_ = true;
+      trace("layer " + std::to_string(i) + (visible ? " shown" : " hidden"));
     }
+    trace_item("layer-visible:" + std::to_string(i));
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("show / hide (the file keeps every layer)");
     ImGui::SameLine();
     const Layer& l = s.layers[std::size_t(i)];
     const std::string name = (l.name.empty() ? file_label(l.shape) : l.name) + (sketch_of(i) ? "  [sketch]" : "");
     if (ImGui::Selectable(name.c_str(), selected_ == i, 0, ImVec2(ImGui::GetContentRegionAvail().x - 90, 0))) selected_ = i;
+    trace_item("layer:" + std::to_string(i));
     ImGui::SameLine();
     if (ImGui::ArrowButton("##up", ImGuiDir_Up) && i + 1 < int(s.layers.size())) move_from = i, move_to = i + 1;
     ImGui::SameLine();
     if (ImGui::ArrowButton("##down", ImGuiDir_Down) && i > 0) move_from = i, move_to = i - 1;
     ImGui::SameLine();
     if (ImGui::SmallButton("x")) remove = i;
+    trace_item("layer-remove:" + std::to_string(i));
     ImGui::PopID();
   }
   if (move_from >= 0) {
@@ -290,7 +302,7 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
   }
   if (sketch_of(i)) draw_sketch_panel(i);
 
-  if (ImGui::CollapsingHeader("Shape map", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("Shape map", true)) {
     ImGui::TextDisabled("%s", file_label(l.shape).c_str());
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", s.resolve(l.shape).c_str());
     ImGui::SameLine();
@@ -335,7 +347,7 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     edited(s, slider("alpha", l.alpha, R::alpha), "alpha", "alpha " + n);
   }
 
-  if (ImGui::CollapsingHeader("Colours", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("Colours", true)) {
     Controls& c = l.controls;
     if (c.axes == 1 && c.images.size() == 2) {
       colour_source_editor("dark", s, c.images[0], i, 0);
@@ -378,9 +390,10 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     }
   }
 
-  if (ImGui::CollapsingHeader("Ambient occlusion")) {
+  if (header("Ambient occlusion")) {
     AmbientOcclusion& a = l.ao;
     edited(s, ImGui::Checkbox("enabled##ao", &a.enabled), a.enabled ? "ambient occlusion on" : "ambient occlusion off", "");
+    trace_item("ao-enabled");
     edited(s, slider_int("radius M", a.radius, R::ao_radius), "AO radius", "aor " + n);
     help("The window is (2M + 1)^2 samples.");
     edited(s, slider("spacing", a.spacing, R::ao_spacing, "%.5f"), "AO spacing", "aos " + n);
@@ -389,9 +402,10 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     edited(s, ImGui::Checkbox("gaussian weights", &a.gaussian), "AO weights", "");
   }
 
-  if (ImGui::CollapsingHeader("Shadows")) {
+  if (header("Shadows")) {
     Shadow& sh = l.shadow;
     edited(s, ImGui::Checkbox("enabled##sh", &sh.enabled), sh.enabled ? "shadows on" : "shadows off", "");
+    trace_item("shadow-enabled");
     edited(s, enum_combo("method", sh.method, "lines (fast)\0rays (exact)\0"), "shadow method", "");
     edited(s, slider("step", sh.step, R::shadow_step, "%.5f"), "shadow step", "ss " + n);
     edited(s, slider_int("max steps", sh.max_steps, R::shadow_max_steps), "shadow max steps", "sm " + n);
@@ -406,7 +420,7 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     if (sh.back == BackSide::Mirror) edited(s, slider("mirror k", sh.back_mirror, R::back_mirror), "back mirror", "bm " + n);
   }
 
-  if (ImGui::CollapsingHeader("Combine")) {
+  if (header("Combine")) {
     Combination& c = l.combine;
     edited(s, enum_combo("mode", c.mode, "product\0weighted mean\0geometric mean\0"), "combine mode", "");
     if (c.mode != Combine::Product) {
@@ -416,7 +430,7 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     }
   }
 
-  if (ImGui::CollapsingHeader("Reflection")) {
+  if (header("Reflection")) {
     Reflection& x = l.reflection;
     edited(s, ImGui::Checkbox("enabled##refl", &x.enabled), x.enabled ? "reflection on" : "reflection off", "");
     edited(s, slider("offset k", x.offset, R::reflection_offset), "reflection offset", "ro " + n);
@@ -440,7 +454,7 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     edited(s, enum_combo("wrap##refl", x.wrap, "clamp\0mirror\0repeat\0"), "reflection wrap", "");
   }
 
-  if (ImGui::CollapsingHeader("Refraction")) {
+  if (header("Refraction")) {
     Refraction& x = l.refraction;
     edited(s, ImGui::Checkbox("enabled##refr", &x.enabled), x.enabled ? "refraction on" : "refraction off", "");
     edited(s, slider("ior", x.ior, R::ior), "ior", "ri " + n);
@@ -449,7 +463,7 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     edited(s, enum_combo("wrap##refr", x.wrap, "clamp\0mirror\0repeat\0"), "refraction wrap", "");
   }
 
-  if (ImGui::CollapsingHeader("Fresnel")) {
+  if (header("Fresnel")) {
     Fresnel& f = l.fresnel;
     bool constant = f.constant >= 0;
     if (ImGui::Checkbox("constant", &constant)) {
@@ -526,7 +540,7 @@ void StudioApp::draw_inspect_panel() {
   ImGui::SetNextWindowSize(ImVec2(w, vp->Size.y - top - bottom));
   ImGui::Begin("Inspect", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                        ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus);
-  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("View", true)) {
     for (int k = 0; k < kInspectCount; ++k) {
       const Inspect v = Inspect(k);
       if (ImGui::RadioButton(inspect_name(v), inspect_ == v)) {
@@ -534,6 +548,7 @@ void StudioApp::draw_inspect_panel() {
         need_render_ = true;
         trace(std::string("inspect ") + inspect_name(v));
       }
+      trace_item(std::string("inspect:") + std::to_string(k));
       if (k % 2 == 0 && k + 1 < kInspectCount) ImGui::SameLine(150);
     }
     ImGui::PushTextWrapPos(0.0f);
@@ -544,7 +559,7 @@ void StudioApp::draw_inspect_panel() {
       ImGui::TextDisabled("Non-integrable share of the field: %.2f %%", 100.0 * inspect_cache_.views.non_integrable_share);
     ImGui::PopTextWrapPos();
   }
-  if (ImGui::CollapsingHeader("Pass plan", ImGuiTreeNodeFlags_DefaultOpen)) draw_plan_panel();
+  if (header("Pass plan", true)) draw_plan_panel();
   ImGui::End();
 }
 

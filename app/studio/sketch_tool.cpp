@@ -304,7 +304,7 @@ void StudioApp::draw_sketch_panel(int layer) {
   SketchLayer* sl = sketch_of(layer);
   if (!sl) return;
   modeling::Sketch& sk = sl->sketch;
-  if (!ImGui::CollapsingHeader("Sketch", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!header("Sketch", true)) return;
   ImGui::PushID("sketch");
   ImGui::TextDisabled("%s (%dx%d canvas)", fs::path(sl->sketch_path).filename().string().c_str(), sk.width, sk.height);
   ImGui::TextDisabled("Drag a point to reshape; the maps re-solve as it moves.");

@@ -194,6 +194,13 @@ void StudioApp::request_quit() {
 
 void StudioApp::frame() {
   need_frame_ = false;
+  const auto frame_start = Clock::now();
+  if (drag_light_ >= 0 || drag_point_ >= 0) {  // the time a frame takes while a handle moves
+    char line[48];
+    std::snprintf(line, sizeof line, "frame %.1f", std::chrono::duration<double, std::milli>(frame_start - last_frame_).count());
+    trace(line);
+  }
+  last_frame_ = frame_start;
   poll_files();
   handle_drops();
 
@@ -249,6 +256,20 @@ void StudioApp::trace(const std::string& line) const {
   std::fputs(line.c_str(), stdout);
   std::fputc('\n', stdout);
   std::fflush(stdout);
+}
+
+void StudioApp::trace_item(const std::string& label) {
+  if (!options_.trace) return;
+  std::string name = label;
+  std::replace(name.begin(), name.end(), ' ', '-');  // one word: "header:Ambient-occlusion"
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  char line[256];
+  std::snprintf(line, sizeof line, "item %s %d %d %d %d", name.c_str(), int(a.x), int(a.y), int(b.x - a.x), int(b.y - a.y));
+  std::string& last = traced_items_[name];
+  if (last != line) {
+    last = line;
+    trace(line);
+  }
 }
 
 void StudioApp::set_status(const std::string& text, bool error) {

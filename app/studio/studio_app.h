@@ -93,6 +93,7 @@ class StudioApp {
   void draw_layers_panel(Scene& s);
   void draw_layer_panel(Scene& s, int i);
   void draw_inspect_panel();
+  bool header(const char* label, bool open_by_default = false);  ///< a collapsing header, traced
   /// A colour source (a constant colour or an image file); `layer` and `control` say which one
   /// for the file dialog: layer -2 the background, -3 the environment, else layer's control image.
   void colour_source_editor(const char* label, Scene& s, ColourSource& c, int layer, int control);
@@ -107,6 +108,11 @@ class StudioApp {
   void redo();
   void set_status(const std::string& text, bool error = false);
   void trace(const std::string& line) const;
+  /// With --trace: "item NAME X Y W H", the last widget's rectangle (window pixels), printed when
+  /// it changes, so scripts can click the panels' widgets (docs/studio.md, "Trace").
+  void trace_item(const std::string& name);
+  std::map<std::string, std::string> traced_items_;
+  std::chrono::steady_clock::time_point last_frame_{};
 
   // --- files (studio_app.cpp) ---
   void open(const std::string& path);  ///< by its kind: scene, sketch, mesh or image
