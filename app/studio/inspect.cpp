@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mock3d/core/error.h"
 #include "mock3d/core/glsl_math.h"
 #include "mock3d/modeling/curl.h"
 #include "mock3d/modeling/diagnostics.h"
@@ -23,6 +24,13 @@ const char* inspect_name(Inspect view) {
     case Inspect::Residual: return "Residual";
   }
   return "?";
+}
+
+Inspect parse_inspect(const std::string& name, const std::string& option) {
+  static const char* names[kInspectCount] = {"composite", "c", "c_D", "c_A", "c_S", "normal", "height", "coverage", "curl", "residual"};
+  for (int k = 0; k < kInspectCount; ++k)
+    if (name == names[k]) return Inspect(k);
+  fail(option, "\"" + name + "\" is not one of composite, c, c_D, c_A, c_S, normal, height, coverage, curl, residual");
 }
 
 const char* inspect_legend(Inspect view) {

@@ -25,6 +25,9 @@ enum class Inspect {
 inline constexpr int kInspectCount = 10;
 const char* inspect_name(Inspect view);   ///< "c_D (diffuse)", ...
 const char* inspect_legend(Inspect view); ///< one line: what black and white mean
+/// The views by their command-line names: composite, c, c_D, c_A, c_S, normal, height, coverage,
+/// curl, residual. Error naming `option` for another name.
+Inspect parse_inspect(const std::string& name, const std::string& option);
 
 /// Display pictures (RGBA, sRGB-encoded, alpha 0 outside the domain) from the renderer's views
 /// of one layer (render::View). `normal` is View::Normal's (n_x, n_y, n_z, T), `coverage`

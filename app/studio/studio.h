@@ -14,6 +14,10 @@ struct StudioOptions {
   /// point X Y Z handle U V", "render full MS", "saved PATH", "status TEXT", ...): for tests and
   /// scripts that drive the window (docs/studio.md, "Trace").
   bool trace = false;
+  /// While a handle is dragged, render at 1/preview of the size (0: automatic, about a quarter
+  /// megapixel; 1: full quality at every step).
+  int preview = 0;
+  std::string inspect;  ///< the view to start in ("composite", "c", "c_D", ... as `--inspect` names them)
 };
 
 /// Opens the window and runs until it is closed; returns the exit status. Errors before the window

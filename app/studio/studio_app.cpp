@@ -77,7 +77,9 @@ void on_drop(GLFWwindow*, int count, const char** paths) {
 
 // Dear ImGui 1.86 reads keys as a state (io.KeysDown) once per frame, so a key pressed and
 // released between two frames (a quick tap, a script's xdotool key, Ctrl+S typed fast) would
-// never be seen down. A release of a key pressed since the last frame waits for the next one.
+// never be seen down. So while any key has been pressed since the last frame, releases wait for
+// the next one: Ctrl pressed one frame, then S pressed and Ctrl released (xdotool releases the
+// modifier first) before the next must still be Ctrl+S in that frame.
 struct KeyEvent {
   int key, scancode, action, mods;
 };
@@ -86,7 +88,7 @@ std::vector<int> g_pressed_this_frame;
 
 void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
   if (action == GLFW_PRESS) g_pressed_this_frame.push_back(key);
-  if (action == GLFW_RELEASE && std::find(g_pressed_this_frame.begin(), g_pressed_this_frame.end(), key) != g_pressed_this_frame.end()) {
+  if (action == GLFW_RELEASE && !g_pressed_this_frame.empty()) {
     g_deferred_releases.push_back({key, scancode, action, mods});
     return;
   }
@@ -106,6 +108,7 @@ void replay_deferred_keys(GLFWwindow* window) {
 // Start and end
 
 StudioApp::StudioApp(const StudioOptions& options) : options_(options), doc_(std::make_unique<Document>()) {
+  if (!options.inspect.empty()) inspect_ = parse_inspect(options.inspect, "--inspect");
   window_ = render::create_window_context(options.width, options.height, "mock3d studio");
   GLFWwindow* win = static_cast<GLFWwindow*>(window_->native_window());
   glfwSetWindowSizeLimits(win, 640, 480, GLFW_DONT_CARE, GLFW_DONT_CARE);
@@ -447,12 +450,12 @@ void StudioApp::render_if_needed() {
       if (!load_assets(s, key)) return;
     }
   }
-  const bool preview = preview_;
+  const bool preview = preview_ && options_.preview != 1;
   render::RenderOptions o;
   if (preview) {
     // About a quarter of a megapixel at most while a handle moves.
     const double pixels = double(scene_w_) * scene_h_;
-    const int f = std::max(2, int(std::ceil(std::sqrt(pixels / 131072.0))));
+    const int f = options_.preview > 0 ? options_.preview : std::max(2, int(std::ceil(std::sqrt(pixels / 131072.0))));
     o.width = std::max(1, scene_w_ / f);
     o.height = std::max(1, scene_h_ / f);
   }
@@ -1082,6 +1085,8 @@ int run_studio(const StudioOptions& options) {
   if (options.width < 640 || options.height < 480)
     fail("--size", std::to_string(options.width) + "x" + std::to_string(options.height) + " is below the smallest window, 640x480");
   if (options.frames < 0) fail("--frames", "must be >= 0");
+  if (options.preview < 0 || options.preview > 16) fail("--preview", "must be 0 (automatic) to 16");
+  if (!options.inspect.empty()) parse_inspect(options.inspect, "--inspect");
   if (!options.screenshot.empty()) {
     const fs::path out(options.screenshot);
     const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
