@@ -12,6 +12,8 @@ PACKAGES=(
   libglm-dev glslang-tools libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri mesa-utils xvfb xauth x11-utils
   # the studio's window tests: real X input and reading the window back
   xdotool x11-apps
+  # the studio's interface font (DejaVu Sans; Dear ImGui's built-in bitmap font without it)
+  fonts-dejavu-core
   # support libraries
   nlohmann-json3-dev libcli11-dev libassimp-dev libfftw3-dev libzip-dev libpugixml-dev
   # tests and benchmarks

@@ -41,11 +41,14 @@ mock3d_add_tests(bake bake LIBS mock3d::modeling mock3d::render mock3d::data)
 # the executable's CROSSCOMPILING_EMULATOR, which gtest_discover_tests puts in front of the test
 # listing and of every test command. Without xvfb-run the tests that need a display skip.
 file(GLOB studio_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.cpp)
-list(REMOVE_ITEM studio_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/studio/x_probe.cpp)
+list(REMOVE_ITEM studio_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/studio/x_probe.cpp ${CMAKE_CURRENT_SOURCE_DIR}/studio/x_harness.cpp)
+add_library(mock3d_x_harness STATIC studio/x_harness.cpp)  # also drives mock3d-bench-studio
+target_include_directories(mock3d_x_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+target_link_libraries(mock3d_x_harness PUBLIC mock3d::core PRIVATE mock3d::warnings)
 add_executable(studio_x_probe studio/x_probe.cpp)  # the harness's own test window (GLFW + GL)
 target_link_libraries(studio_x_probe PRIVATE glfw PkgConfig::EPOXY mock3d::warnings mock3d::sanitizers)
 add_executable(test_studio ${studio_test_sources})
-target_link_libraries(test_studio PRIVATE mock3d_test_support GTest::gtest_main mock3d::core)
+target_link_libraries(test_studio PRIVATE mock3d_x_harness mock3d_test_support GTest::gtest_main mock3d::core)
 target_compile_definitions(test_studio PRIVATE MOCK3D_STUDIO_X_PROBE="$<TARGET_FILE:studio_x_probe>")
 add_dependencies(test_studio mock3d studio_x_probe)
 find_program(MOCK3D_XVFB_RUN xvfb-run)

@@ -30,7 +30,7 @@ void register_studio(CLI::App& app) {
   cmd->add_option("--inspect", *inspect, "Start in this view: composite, c, c_D, c_A, c_S, normal, height, coverage, curl, residual");
   cmd->add_flag("--trace", *trace, "Print what happens on stdout, one line each (for scripts and tests; docs/studio.md)");
   cmd->footer("\nNeeds a display; on a server run it under `xvfb-run -a`. Shortcuts: Ctrl+O open, Ctrl+S save, Ctrl+Shift+S save as,\n"
-              "Ctrl+Z undo, Ctrl+Shift+Z redo, Ctrl+E export the render, H light handles, F fit, 1 100 %.");
+              "Ctrl+Z undo, Ctrl+Shift+Z redo, Ctrl+E export the render, H handles (lights, sketch curves), F fit, 1 100 %.");
   cmd->callback([=] {
 #ifdef MOCK3D_HAVE_STUDIO
     studio::StudioOptions so;

@@ -99,7 +99,7 @@ std::optional<std::string> FileDialog::draw() {
     }
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
     ImGui::SetNextItemWidth(-120);
-    const bool entered = ImGui::InputText("##path", &name_, ImGuiInputTextFlags_EnterReturnsTrue);
+    const bool entered = ImGui::InputText("##path", &name_, ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
     ImGui::SameLine();
     const bool ok = ImGui::Button(mode_ == Mode::Save ? "Save" : "Open", ImVec2(50, 0));
     ImGui::SameLine();

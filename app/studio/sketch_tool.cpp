@@ -120,6 +120,9 @@ void StudioApp::solve_sketch_layer(int layer, bool commit, const std::string& wh
   SketchLayer* sl = sketch_of(layer);
   if (!sl) return;
   for (modeling::SketchCurve& c : sl->sketch.curves) c.path_data = modeling::to_svg_path_data(c.path);
+  // While a point moves, each solve starts from the last (fast, within the solver's tolerance);
+  // the committed maps are solved cold, so that they are the ones `mock3d sketch` writes.
+  if (commit) sl->solver->reset();
   const modeling::SketchMaps& maps = sl->solver->solve(sl->sketch);
   const modeling::SketchOutputs out = modeling::sketch_outputs(sl->shape_path, maps);
   if (commit) {
@@ -288,7 +291,7 @@ void StudioApp::draw_sketch_overlay() {
     }
     if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       drag_point_ = drag_curve_ = -1;
-      preview_ = false;
+      end_preview();
       try {
         solve_sketch_layer(selected_, true, "move a point of " + sk.curves[std::size_t(sketch_curve_)].name);
         set_status("moved a point of " + sk.curves[std::size_t(sketch_curve_)].name);
@@ -383,6 +386,7 @@ void StudioApp::restore_sketch(const std::string& key, const modeling::Sketch& s
   it->second.sketch = sketch;
   it->second.committed = sketch;
   sketch_curve_ = -1;
+  it->second.solver->reset();  // cold, as `mock3d sketch` solves it: undo gives back the same maps
   const modeling::SketchMaps& maps = it->second.solver->solve(sketch);
   app::write_sketch(sketch, maps, it->second.shape_path, "", "", "");
   it->second.dirty = true;

@@ -95,6 +95,35 @@ void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
   ImGui_ImplGlfw_KeyCallback(window, key, scancode, action, mods);
 }
 
+// The same for the pointer: the backend samples the cursor once per frame, so after a slow frame a
+// press and the motion that followed it would arrive together and the press would land where the
+// pointer ended up (a grab of a light's handle turning into a pan). The frame that sees a press
+// sees the pointer where the press happened; the motion after it comes with the next frame.
+double g_cursor_x = 0, g_cursor_y = 0, g_press_x = 0, g_press_y = 0;
+bool g_press_pending = false;
+
+void on_cursor(GLFWwindow*, double x, double y) {
+  g_cursor_x = x;
+  g_cursor_y = y;
+}
+
+void on_mouse_button(GLFWwindow* window, int button, int action, int mods) {
+  if (action == GLFW_PRESS && !g_press_pending) {
+    g_press_pending = true;
+    g_press_x = g_cursor_x;
+    g_press_y = g_cursor_y;
+  }
+  ImGui_ImplGlfw_MouseButtonCallback(window, button, action, mods);
+}
+
+/// After ImGui_ImplGlfw_NewFrame: the pointer of this frame's first press. True when there was one.
+bool place_pointer_at_press() {
+  if (!g_press_pending) return false;
+  g_press_pending = false;
+  ImGui::GetIO().MousePos = ImVec2(float(g_press_x), float(g_press_y));
+  return true;
+}
+
 void replay_deferred_keys(GLFWwindow* window) {
   g_pressed_this_frame.clear();
   const std::vector<KeyEvent> releases = std::move(g_deferred_releases);
@@ -129,7 +158,9 @@ StudioApp::StudioApp(const StudioOptions& options) : options_(options), doc_(std
   st.FrameRounding = 3;
   st.ScrollbarRounding = 3;
   ImGui_ImplGlfw_InitForOpenGL(win, true);
-  glfwSetKeyCallback(win, on_key);  // in front of Dear ImGui's (which it calls)
+  glfwSetKeyCallback(win, on_key);  // in front of Dear ImGui's (which they call)
+  glfwSetMouseButtonCallback(win, on_mouse_button);
+  glfwSetCursorPosCallback(win, on_cursor);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
   renderer_ = std::make_unique<render::Renderer>(*window_);
@@ -147,6 +178,7 @@ StudioApp::~StudioApp() {
   window_->make_current();
   if (texture_.id) glDeleteTextures(1, &texture_.id);
   renderer_.reset();
+  preview_renderer_.reset();
   inspector_.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
@@ -209,6 +241,7 @@ void StudioApp::frame() {
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
+  if (place_pointer_at_press()) need_frame_ = true;  // the motion since waits for the next frame
   ImGui::NewFrame();
   handle_shortcuts();
   draw_menu();
@@ -252,6 +285,7 @@ void StudioApp::frame() {
     }
   }
   window_->swap_buffers();
+  if (ready_ && placed && full_on_screen_ && options_.screenshot.empty()) warm_preview();
 }
 
 void StudioApp::trace(const std::string& line) const {
@@ -362,6 +396,12 @@ Scene StudioApp::visible_scene() const {
   std::vector<Layer> kept;
   for (std::size_t i = 0; i < s.layers.size(); ++i)
     if (i >= hidden_.size() || !hidden_[i]) kept.push_back(s.layers[i]);
+  // Every layer hidden: the background alone, through the first layer at opacity 0 (the scene's
+  // size and the renderer's compositing stay as they are).
+  if (kept.empty() && !s.layers.empty()) {
+    kept.push_back(s.layers.front());
+    kept.back().alpha = 0.0;
+  }
   s.layers = std::move(kept);
   return s;
 }
@@ -404,6 +444,8 @@ bool StudioApp::load_assets(const Scene& s, const std::string& key) {
       }
     }
     renderer_->set_scene(s, a);
+    preview_key_.clear();
+    if (a.width != assets_.width || a.height != assets_.height) preview_factor_ = 0;
     assets_ = std::move(a);
     assets_key_ = key;
     have_assets_ = true;
@@ -452,17 +494,24 @@ void StudioApp::render_if_needed() {
   }
   const bool preview = preview_ && options_.preview != 1;
   render::RenderOptions o;
+  render::Renderer* r = renderer_.get();
   if (preview) {
-    // About a quarter of a megapixel at most while a handle moves.
-    const double pixels = double(scene_w_) * scene_h_;
-    const int f = options_.preview > 0 ? options_.preview : std::max(2, int(std::ceil(std::sqrt(pixels / 131072.0))));
-    o.width = std::max(1, scene_w_ / f);
-    o.height = std::max(1, scene_h_ / f);
+    // Automatic: about a quarter of a megapixel at most to start with, coarser after a drag whose
+    // renders were slow (end_preview).
+    try {
+      o = prepare_preview(s);
+    } catch (const Error& e) {
+      preview_key_.clear();
+      set_status(e.what(), true);
+      full_on_screen_ = true;
+      return;
+    }
+    r = preview_renderer_.get();
   }
   Image shown;
   try {
     if (inspect_ == Inspect::Composite || preview) {
-      shown = renderer_->render(o);
+      shown = r->render(o);
     } else {
       shown = inspect_image(s);
     }
@@ -473,11 +522,61 @@ void StudioApp::render_if_needed() {
   }
   last_render_ms_ = ms_since(t0);
   last_render_preview_ = preview;
+  if (preview) drag_preview_ms_.push_back(last_render_ms_);
   show_image(shown, preview);
   full_on_screen_ = !preview;
   char line[96];
   std::snprintf(line, sizeof line, "render %s %.1f", preview ? "preview" : "full", last_render_ms_);
   trace(line);
+}
+
+render::RenderOptions StudioApp::prepare_preview(const Scene& s) {
+  const double pixels = double(scene_w_) * scene_h_;
+  preview_factor_ = std::max(preview_factor_, std::max(2, int(std::ceil(std::sqrt(pixels / 131072.0)))));
+  const int f = options_.preview > 0 ? options_.preview : preview_factor_;
+  render::RenderOptions o;
+  o.width = std::max(1, scene_w_ / f);
+  o.height = std::max(1, scene_h_ / f);
+  if (!preview_renderer_) preview_renderer_ = std::make_unique<render::Renderer>(*window_);
+  if (preview_key_ != assets_key_) {
+    preview_key_.clear();
+    preview_renderer_->set_scene(s, assets_);
+    preview_key_ = assets_key_;
+  } else {
+    preview_renderer_->set_parameters(s);
+  }
+  return o;
+}
+
+void StudioApp::warm_preview() {
+  // Once the full render is on screen and nothing else waits: the preview renderer's uploads and
+  // light-independent passes, so that the first drag is as quick as the next ones.
+  if (options_.preview == 1 || !have_assets_ || preview_key_ == assets_key_ || need_render_ || preview_) return;
+  try {
+    const Scene s = visible_scene();
+    window_->make_current();
+    const auto t0 = Clock::now();
+    preview_renderer_warm_ms_ = 0;
+    const render::RenderOptions o = prepare_preview(s);  // creates preview_renderer_: before the call below
+    preview_renderer_->render(o);
+    preview_renderer_warm_ms_ = ms_since(t0);
+    char line[64];
+    std::snprintf(line, sizeof line, "preview-warm %dx%d %.1f", o.width, o.height, preview_renderer_warm_ms_);
+    trace(line);
+  } catch (const Error& e) {
+    trace(std::string("preview-warm failed: ") + e.what());  // the next drag shows the error
+  }
+}
+
+void StudioApp::end_preview() {
+  preview_ = false;
+  if (options_.preview == 0 && !drag_preview_ms_.empty()) {
+    std::vector<double> t = drag_preview_ms_;
+    std::nth_element(t.begin(), t.begin() + std::ptrdiff_t(t.size() / 2), t.end());
+    const int next = preview_factor_ + 1;
+    if (t[t.size() / 2] > 60.0 && std::min(scene_w_, scene_h_) / next >= 96) preview_factor_ = next;
+  }
+  drag_preview_ms_.clear();
 }
 
 void StudioApp::show_image(const Image& image, bool preview) {

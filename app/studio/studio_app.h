@@ -141,6 +141,19 @@ class StudioApp {
   std::unique_ptr<render::WindowContext> window_;
   std::unique_ptr<render::Renderer> renderer_;   ///< the composite
   std::unique_ptr<render::Renderer> inspector_;  ///< the pass views (the layers up to the selected one)
+  /// The coarser render while a handle moves: a renderer of its own, so that neither size's
+  /// light-independent passes are recomputed when a drag starts or ends.
+  std::unique_ptr<render::Renderer> preview_renderer_;
+  std::string preview_key_;            ///< the assets key preview_renderer_ was given
+  int preview_factor_ = 0;             ///< automatic preview: 1/f of the size (0: not chosen yet)
+  std::vector<double> drag_preview_ms_;  ///< the preview renders of the drag in progress
+  /// At the end of a drag: a slower automatic preview than 60 ms a render gets coarser for the next.
+  void end_preview();
+  /// The preview's size, with preview_renderer_ given the scene (uploads when the assets changed).
+  render::RenderOptions prepare_preview(const Scene& s);
+  /// Prepares the preview renderer while the studio is idle after a load (warm, not shown).
+  void warm_preview();
+  double preview_renderer_warm_ms_ = 0;
   ViewTexture texture_;
 
   std::unique_ptr<Document> doc_;

@@ -194,7 +194,7 @@ void StudioApp::draw_viewport() {
       reinterpret_cast<void*>((std::uintptr_t(texture_.id) << 1) | (nearest ? 1u : 0u)));
   dl->AddImage(reinterpret_cast<ImTextureID>(std::uintptr_t(texture_.id)), p0, p1);
   dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
-  if (sketch_of(selected_)) draw_sketch_overlay();
+  if (show_handles_ && sketch_of(selected_)) draw_sketch_overlay();  // H hides curves and lights alike
 
   // Light handles.
   const Scene& sc = doc_->scene();
@@ -272,7 +272,7 @@ void StudioApp::draw_viewport() {
       drag_light_to(drag_light_, m.x + 0.5f - grab_dx_, m.y + 0.5f - grab_dy_);
       doc_->end_merge();
       drag_light_ = -1;
-      preview_ = false;
+      end_preview();
       need_render_ = true;
       trace_lights();
     }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -68,7 +69,8 @@ Image background(int size, float tint) {
 }
 
 /// Writes the scene into `dir`; returns the scene file. `extra_layer_keys` go into the layer.
-std::string write_scene(const std::string& dir, const std::string& extra_layer_keys = "") {
+std::string write_scene(const std::string& dir, const std::string& extra_layer_keys = "",
+                        const std::string& light = R"({"type": "point", "position": [0.3, 0.75, 0.6]})") {
   fs::create_directories(dir);
   WriteOptions w;
   w.format = SampleFormat::U16;
@@ -77,7 +79,7 @@ std::string write_scene(const std::string& dir, const std::string& extra_layer_k
   const std::string json = R"({
   "format": "mock3d-scene/1",
   "background": "background.png",
-  "light": {"type": "point", "position": [0.3, 0.75, 0.6]},
+  "light": )" + light + R"(,
   "layers": [{
     "name": "sphere",
     "shape": "shape.png",
@@ -113,6 +115,13 @@ std::optional<Layout> parse_layout(const std::string& line) {
   Layout l;
   if (std::sscanf(line.c_str(), "layout image %d %d %d %d zoom %lf", &l.x, &l.y, &l.w, &l.h, &l.zoom) != 5) return std::nullopt;
   return l;
+}
+
+std::optional<std::pair<std::string, Layout>> parse_item(const std::string& line) {
+  char name[128] = {};
+  Layout l;
+  if (std::sscanf(line.c_str(), "item %127s %d %d %d %d", name, &l.x, &l.y, &l.w, &l.h) != 5) return std::nullopt;
+  return std::make_pair(std::string(name), l);
 }
 
 std::optional<LightLine> parse_light(const std::string& line) {
@@ -153,6 +162,7 @@ class Studio {
         continue;
       }
       if (auto l = parse_layout(*line)) layout_ = *l;
+      if (auto i = parse_item(*line)) items_[i->first] = i->second;
       if (auto l = parse_light(*line)) {
         if (lights_.size() <= std::size_t(l->index)) lights_.resize(std::size_t(l->index) + 1);
         lights_[std::size_t(l->index)] = *l;
@@ -187,9 +197,22 @@ class Studio {
     std::this_thread::sleep_for(400ms);
   }
 
+  /// Clicks the middle of a panel widget the trace named ("item NAME X Y W H").
+  void click(const std::string& item) {
+    auto it = items_.find(item);
+    ASSERT_NE(it, items_.end()) << "no item " << item << " in the trace" << tail();
+    const Layout& r = it->second;
+    mouse_move(window_, r.x + r.w / 2, r.y + r.h / 2);
+    std::this_thread::sleep_for(100ms);
+    mouse_down();
+    std::this_thread::sleep_for(60ms);
+    mouse_up();
+  }
+
   Child child_;
   unsigned long window_ = 0;
   Layout layout_;
+  std::map<std::string, Layout> items_;
   std::vector<LightLine> lights_;
 };
 
@@ -454,6 +477,213 @@ TEST(Studio, ScreenshotWritesTheWholeWindowAndExits) {
   // And the panels are there: the left panel is not the viewport's colour.
   EXPECT_GT(std::fabs(img.at(20, 300, 0) - img.at(layout->x - 5, 300, 0)) + std::fabs(img.at(20, 60, 1) - img.at(layout->x - 5, 60, 1)),
             0.0);
+}
+
+TEST(Studio, DraggingADirectionalLightMatchesRenderLightDir) {
+  REQUIRE_DISPLAY();
+  const std::string dir = temp_dir();
+  const std::string scene = write_scene(dir, "", R"({"type": "directional", "direction": [-0.5, 0.5, 0.70710678118654757]})");
+  Studio s({scene});
+  s.wait_ready();
+  ASSERT_EQ(s.layout_.zoom, 1.0);
+  ASSERT_EQ(s.lights_.size(), 1u);
+  ASSERT_EQ(s.lights_[0].type, "directional");
+  // docs/studio.md: the handle lies on a disc about the image centre of radius R = 0.45 of the
+  // shorter side; its offset from the centre is (d_x, -d_y) R for the unit direction d.
+  const double R = 0.45 * kSize, cx = s.layout_.x + 0.5 * kSize, cy = s.layout_.y + 0.5 * kSize;
+  EXPECT_NEAR(s.lights_[0].hx + 0.5, cx - 0.5 * R, 1.0);
+  EXPECT_NEAR(s.lights_[0].hy + 0.5, cy - 0.5 * R, 1.0);
+  // Drag it to the lower right of the disc: the light comes from there, lower in the sky.
+  const int tx = int(cx + 0.55 * R), ty = int(cy + 0.35 * R);
+  drag(s.window_, s.lights_[0].hx, s.lights_[0].hy, tx, ty, 10, 40);
+  ASSERT_TRUE(s.wait_for("render full", 30s)) << s.tail();
+  const double ox = (tx + 0.5 - cx) / R, oy = -(ty + 0.5 - cy) / R;
+  const double expect[3] = {ox, oy, std::sqrt(1.0 - ox * ox - oy * oy)};
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.lights_[0].v[k], expect[k], 1e-6) << "component " << k;
+  s.hide_handles();
+  std::string where;
+  EXPECT_LE(max_abs_diff(s.viewport(), render_cli(scene, dir + "/ref.png", "--light-dir " + light_arg(s.lights_[0].v)), &where),
+            2.0 / 255 + 1e-6)
+      << "at " << where;
+}
+
+TEST(Studio, TheWheelOverAPointLightRaisesIt) {
+  REQUIRE_DISPLAY();
+  const std::string dir = temp_dir();
+  const std::string scene = write_scene(dir);
+  Studio s({scene});
+  s.wait_ready();
+  const LightLine before = s.lights_[0];
+  scroll(s.window_, before.hx, before.hy, 3);
+  // Each notch raises it by 0.05 scene units (docs/studio.md).
+  const auto end = Clock::now() + 15s;
+  while (Clock::now() < end && std::fabs(s.lights_[0].v[2] - (before.v[2] + 0.15)) > 1e-9) s.wait_for("light 0", 1s);
+  EXPECT_NEAR(s.lights_[0].v[2], before.v[2] + 0.15, 1e-9) << s.tail();
+  EXPECT_EQ(s.lights_[0].v[0], before.v[0]);
+  EXPECT_EQ(s.lights_[0].v[1], before.v[1]);
+  std::this_thread::sleep_for(500ms);
+  s.hide_handles();
+  std::string where;
+  EXPECT_LE(max_abs_diff(s.viewport(), render_cli(scene, dir + "/ref.png", "--light " + light_arg(s.lights_[0].v)), &where),
+            2.0 / 255 + 1e-6)
+      << "at " << where;
+}
+
+TEST(Studio, TheDiffuseViewOfASphereIsNDotL) {
+  REQUIRE_DISPLAY();
+  const std::string dir = temp_dir();
+  // Light straight from the front: c_D = n . (0, 0, 1) = n_z = sqrt(1 - x^2 - y^2) on the sphere.
+  const std::string scene = write_scene(dir, "", R"({"type": "directional", "direction": [0, 0, 1]})");
+  Studio s({scene});
+  s.wait_ready();
+  s.click("inspect:2");
+  ASSERT_TRUE(s.wait_for("inspect c_D", 10s)) << s.tail();
+  ASSERT_TRUE(s.wait_for("render full", 30s)) << s.tail();
+  s.hide_handles();
+  const Image shown = s.viewport();
+  const double c = 0.5 * kSize, r = 80.0;
+  double worst = 0;
+  int n = 0;
+  for (int v = 0; v < kSize; ++v)
+    for (int u = 0; u < kSize; ++u) {
+      const double x = (u + 0.5 - c) / r, y = (v + 0.5 - c) / r, q = x * x + y * y;
+      if (q > 0.95) continue;  // the rim's last pixels are filtered with the outside
+      const double expect = std::round(std::sqrt(1.0 - q) * 255.0) / 255.0;
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(double(shown.at(u, v, k)) - expect));
+      ++n;
+    }
+  EXPECT_GT(n, 15000);
+  EXPECT_LE(worst, 1.0 / 255 + 1e-6);
+  // Outside the shape the view is transparent: the checkerboard, not the background.
+  EXPECT_GT(std::fabs(shown.at(4, 4, 0) - shown.at(4 + 8, 4, 0)) + std::fabs(shown.at(4, 4, 0) - shown.at(4, 4 + 8, 0)), 0.02)
+      << "no checkerboard outside the shape";
+}
+
+TEST(Studio, HidingTheLayerShowsTheBackground) {
+  REQUIRE_DISPLAY();
+  const std::string dir = temp_dir();
+  const std::string scene = write_scene(dir);
+  const std::string original = read_text_file(scene);
+  Studio s({scene});
+  s.wait_ready();
+  s.click("layer-visible:0");
+  ASSERT_TRUE(s.wait_for("layer 0 hidden", 10s)) << s.tail();
+  ASSERT_TRUE(s.wait_for("render full", 30s)) << s.tail();
+  s.hide_handles();
+  std::string where;
+  EXPECT_LE(max_abs_diff(s.viewport(), quantised(background(kSize, 1.0f)), &where), 0.5 / 255 + 1e-6) << "at " << where;
+  // Hiding is a view of the scene, not an edit: nothing to save, and a second click shows it again.
+  key(s.window_, "ctrl+s");
+  std::this_thread::sleep_for(300ms);
+  s.click("layer-visible:0");
+  ASSERT_TRUE(s.wait_for("layer 0 shown", 10s)) << s.tail();
+  ASSERT_TRUE(s.wait_for("render full", 30s)) << s.tail();
+  EXPECT_EQ(read_text_file(scene), original);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_LE(max_abs_diff(s.viewport(), render_cli(scene, dir + "/ref.png"), &where), 2.0 / 255 + 1e-6) << "at " << where;
+}
+
+TEST(Studio, ExportWritesWhatRenderWrites) {
+  REQUIRE_DISPLAY();
+  const std::string dir = temp_dir();
+  const std::string scene = write_scene(dir);
+  Studio s({scene});
+  s.wait_ready();
+  const LightLine before = s.lights_[0];
+  drag(s.window_, before.hx, before.hy, s.layout_.x + 180, s.layout_.y + 90, 6, 40);
+  ASSERT_TRUE(s.wait_for("render full", 30s)) << s.tail();
+  const std::string out = dir + "/exported.png";
+  key(s.window_, "ctrl+e");
+  ASSERT_TRUE(s.wait_for("dialog Export render", 10s)) << s.tail();
+  std::this_thread::sleep_for(200ms);
+  type_text(s.window_, out);  // replaces the suggested name, which is selected
+  key(s.window_, "Return");
+  ASSERT_TRUE(s.wait_for("exported " + out, 30s)) << s.tail();
+  // The same pixels as `mock3d render` of the edited scene (the scene file itself is unsaved).
+  const Image got = read_image(out);
+  const Image ref = read_image([&] {
+    const std::string ref_path = dir + "/ref.png";
+    EXPECT_EQ(run_cli("render '" + scene + "' -o '" + ref_path + "' --light " + light_arg(s.lights_[0].v)).status, 0);
+    return ref_path;
+  }());
+  ASSERT_EQ(got.width, ref.width);
+  ASSERT_EQ(got.channels, ref.channels);
+  EXPECT_LE(max_abs_diff(got, ref), 1e-6);
+  // A bad name: the error in the status line, nothing written, still running.
+  key(s.window_, "ctrl+e");
+  ASSERT_TRUE(s.wait_for("dialog Export render", 10s)) << s.tail();
+  std::this_thread::sleep_for(200ms);
+  type_text(s.window_, dir + "/exported.bmp");
+  key(s.window_, "Return");
+  const auto err = s.wait_for("error ", 10s);
+  ASSERT_TRUE(err) << s.tail();
+  EXPECT_NE(err->find("exported.bmp"), std::string::npos) << *err;
+  EXPECT_FALSE(fs::exists(dir + "/exported.bmp"));
+  EXPECT_TRUE(s.child_.running());
+}
+
+/// A sketch of one circle of radius 80 about the centre of a 256 x 256 canvas, as two arcs.
+std::string write_sketch(const std::string& dir) {
+  fs::create_directories(dir);
+  const std::string path = dir + "/circle.json";
+  write_text_file(path, R"({"format": "mock3d-sketch/1", "size": [256, 256],
+  "curves": [{"type": "silhouette", "path": "M 48 128 A 80 80 0 0 1 208 128 A 80 80 0 0 1 48 128 Z"}]})");
+  return path;
+}
+
+TEST(Studio, ASketchRendersAsTheSketchCommandAndItsPointsMove) {
+  REQUIRE_DISPLAY();
+  const std::string dir = temp_dir();
+  const std::string sketch = write_sketch(dir + "/studio");
+  // The CLI's answer for the same sketch, in a folder of its own.
+  fs::create_directories(dir + "/cli");
+  const CommandResult cli = run_cli("sketch '" + sketch + "' -o '" + dir + "/cli/circle-shape.png' --render '" + dir + "/cli/lit.png'");
+  ASSERT_EQ(cli.status, 0) << cli.err;
+  Studio s({sketch});
+  const auto sketched = s.wait_for("sketched ", 60s);
+  ASSERT_TRUE(sketched) << s.tail();
+  s.wait_ready();
+  ASSERT_EQ(s.layout_.w, 256);
+  s.hide_handles();
+  std::string where;
+  const Image lit = quantised(rgb(read_image(dir + "/cli/lit.png")));
+  const Image start = s.viewport();
+  EXPECT_LE(max_abs_diff(start, lit, &where), 2.0 / 255 + 1e-6) << "at " << where;
+  // Drag the arc's end on the right, (208, 128), 24 pixels further right: the shape re-solves
+  // while it moves and grows to the right.
+  key(s.window_, "h");
+  ASSERT_TRUE(s.wait_for("handles on", 10s)) << s.tail();
+  const int px = s.layout_.x + 207, py = s.layout_.y + 127;
+  drag(s.window_, px, py, px + 24, py, 8, 50);
+  ASSERT_TRUE(s.wait_for("sketch-solve", 30s)) << s.tail();
+  ASSERT_TRUE(s.wait_for("render full", 30s)) << s.tail();
+  s.hide_handles();
+  const Image moved = s.viewport();
+  // Right of the old outline, on the middle row, the shape now covers what was background.
+  EXPECT_GT(max_abs_diff(moved, start), 0.1);
+  double changed_right = 0, changed_left = 0;
+  for (int u = 212; u < 228; ++u) changed_right += double(std::fabs(moved.at(u, 128, 1) - start.at(u, 128, 1)));
+  for (int u = 28; u < 44; ++u) changed_left += double(std::fabs(moved.at(u, 128, 1) - start.at(u, 128, 1)));
+  EXPECT_GT(changed_right, 0.5) << "the shape did not grow to the right";
+  EXPECT_LT(changed_left, changed_right / 4);
+  // Undo: the circle again, as the sketch command renders it.
+  key(s.window_, "ctrl+z");
+  ASSERT_TRUE(s.wait_for("undo ", 10s)) << s.tail();
+  ASSERT_TRUE(s.wait_for("render full", 30s)) << s.tail();
+  std::this_thread::sleep_for(400ms);
+  EXPECT_LE(max_abs_diff(s.viewport(), lit, &where), 2.0 / 255 + 1e-6) << "at " << where;
+  // Redo and save: the sketch file holds the moved point.
+  key(s.window_, "ctrl+shift+z");
+  ASSERT_TRUE(s.wait_for("redo ", 10s)) << s.tail();
+  key(s.window_, "ctrl+s");
+  ASSERT_TRUE(s.wait_for("saved", 10s)) << s.tail();
+  const std::string saved = read_text_file(sketch);
+  // The point followed the cursor to the centre of the pixel it was released on, (231, 127).
+  EXPECT_NE(saved.find("A80 80 0 0 1 231.5 127.5 A80 80 0 0 1 48 128"), std::string::npos) << saved;
+  // And the saved sketch renders as the window shows it.
+  const CommandResult again = run_cli("sketch '" + sketch + "' -o '" + dir + "/cli/moved-shape.png' --render '" + dir + "/cli/moved.png'");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_LE(max_abs_diff(moved, quantised(rgb(read_image(dir + "/cli/moved.png"))), &where), 2.0 / 255 + 1e-6) << "at " << where;
 }
 
 }  // namespace
