@@ -230,7 +230,7 @@ int main(int argc, char** argv) {
     }
     fs::remove_all(dir);
 
-    std::string md;
+    std::string md = "## The studio (`mock3d studio`): a light dragged\n\n";
     md += fmt("Measured on %s, Mesa llvmpipe, under Xvfb, with `build/bench/mock3d-bench-studio` (medians of %d drags of 60 "
               "steps each, 8 ms apart, of the light of the %d^2 full-stack torus: ambient occlusion, shadows, reflection, "
               "refraction). Frame: the period of a frame that rendered, input and interface included (the studio's "

@@ -228,7 +228,7 @@ void StudioApp::draw_layers_panel(Scene& s) {
   ImGui::PushID("layers");
   hidden_.resize(s.layers.size(), false);
   int move_from = -1, move_to = -1, remove = -1;
-  ImGui::TextDisabled("back to front; the last is on top");
+  ImGui::TextDisabled("the top layer first (in front of those below it)");
   for (int i = int(s.layers.size()) - 1; i >= 0; --i) {  // the top layer first, as in paint programs
     ImGui::PushID(i);
     bool visible = !hidden_[std::size_t(i)];
@@ -568,8 +568,12 @@ void StudioApp::draw_plan_panel() {
     ImGui::TextDisabled("No scene rendered yet.");
     return;
   }
-  const render::Plan& plan = renderer_->plan();
-  const render::RenderStats& st = renderer_->stats();
+  // The renderer whose picture is on screen: a pass view's (the layers up to the selected one) or the composite's.
+  const bool pass_view = inspect_ != Inspect::Composite && !last_render_preview_ && inspector_ && !inspector_key_.empty();
+  const render::Renderer& shown = pass_view ? *inspector_ : *renderer_;
+  const render::Plan& plan = shown.plan();
+  const render::RenderStats& st = shown.stats();
+  if (pass_view) ImGui::TextDisabled("of the pass view: layers 0 to %d", selected_);
   ImGui::TextDisabled("%s", window_->description().c_str());
   ImGui::Text("last %s: %.1f ms", last_render_preview_ ? "preview" : "render", last_render_ms_);
   if (ImGui::BeginTable("plan", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp)) {
@@ -580,7 +584,10 @@ void StudioApp::draw_plan_panel() {
     std::vector<std::string> timed;  // the stats sum a pass over its layers: shown once, on its first row
     for (const render::PlannedPass& p : plan.passes) {
       const render::PassTiming* t = nullptr;
-      if (std::find(timed.begin(), timed.end(), p.name) == timed.end()) {
+      const bool first = std::find(timed.begin(), timed.end(), p.name) == timed.end();
+      int layers_with_it = 0;
+      for (const render::PlannedPass& q : plan.passes) layers_with_it += q.name == p.name;
+      if (first) {
         for (const render::PassTiming& x : st.passes)
           if (x.name == p.name) t = &x;
         timed.push_back(p.name);
@@ -591,8 +598,9 @@ void StudioApp::draw_plan_panel() {
       else ImGui::TextUnformatted(p.name.c_str());
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s%s", p.reason.c_str(), p.light_dependent ? "\n(re-runs when a light moves)" : "");
       ImGui::TableSetColumnIndex(1);
-      if (t && t->runs > 0) ImGui::Text("%.1f", t->gpu_ms);
-      else ImGui::TextDisabled("-");
+      if (t && t->runs > 0) ImGui::Text(layers_with_it > 1 ? "%.1f all" : "%.1f", t->gpu_ms);
+      else if (first) ImGui::TextDisabled("-");
+      else ImGui::TextDisabled("(above)");  // the time of all layers' runs is on the first row
       ImGui::TableSetColumnIndex(2);
       if (t && t->cached > 0) ImGui::TextDisabled("cached");
       else if (p.light_dependent) ImGui::TextDisabled("light");

@@ -636,6 +636,8 @@ void StudioApp::open(const std::string& path) {
     if (ext == ".json") {
       const std::string format = json_format(path);
       if (format == "mock3d-sketch/1") return open_sketch(path);
+      if (unsaved())  // another scene would replace this one: never drop unsaved work
+        return set_status(path + ": not opened: this document has unsaved changes (save with Ctrl+S or undo them first)", true);
       return open_scene(path);  // a scene, or the scene reader's error naming what is wrong
     }
     if (ext == ".svg") return open_sketch(path);
