@@ -15,6 +15,7 @@
 #include "mock3d/core/scene_file.h"
 #include "mock3d/core/text_file.h"
 #include "mock3d/data/meshes.h"
+#include "mock3d/modeling/bake_scene.h"
 #include "mock3d/modeling/mesh_import.h"
 #include "mock3d/render/bake.h"
 #include "mock3d/render/renderer.h"
@@ -66,10 +67,6 @@ std::string sibling(const std::string& base, const std::string& suffix, const st
   return (p.parent_path() / (p.stem().string() + "-" + suffix + ext)).string();
 }
 
-std::string relative_to(const std::string& path, const std::string& dir) {
-  return fs::proximate(fs::absolute(path), fs::absolute(dir.empty() ? "." : dir)).generic_string();
-}
-
 void write_data_map(const std::string& path, const Image& image) {
   const std::string ext = fs::path(path).extension().string();
   WriteOptions w;
@@ -77,41 +74,6 @@ void write_data_map(const std::string& path, const Image& image) {
   else if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG") fail(path, "data maps need 16-bit PNG, TIFF or EXR, not JPEG");
   else w.format = SampleFormat::U16;
   write_image(path, image, w);
-}
-
-struct LayerOutput {
-  std::string mesh, shape, displacement;
-  double front_z = 0.0;  ///< the mesh's nearest z, for the back-to-front layer order
-};
-
-Scene baked_scene(std::vector<LayerOutput> layers, const std::string& scene_path) {
-  std::stable_sort(layers.begin(), layers.end(), [](const LayerOutput& a, const LayerOutput& b) { return a.front_z < b.front_z; });
-  const std::string dir = fs::path(scene_path).parent_path().string();
-  Scene s;
-  s.background = {"", {0.80, 0.83, 0.88, 1.0}};
-  Light light;
-  light.type = LightType::Directional;
-  light.direction = {-0.45, 0.55, 0.70};  // from the upper left, in front
-  s.lights = {light};
-  for (const LayerOutput& o : layers) {
-    Layer l;
-    l.name = fs::path(o.mesh).stem().string();
-    l.shape = relative_to(o.shape, dir);
-    l.displacement = relative_to(o.displacement, dir);
-    l.displacement_mode = DisplacementMode::Absolute;
-    l.controls.images = {ColourSource{"", {0.12, 0.11, 0.17, 1.0}}, ColourSource{"", {0.95, 0.83, 0.66, 1.0}}};
-    // Shadows from the baked front depth, unquantised, as the height source (not the normals):
-    // Z in [-1, 1] spans the unit cube's depth, so s1 = 0.5 gives heights in scene units, and the
-    // baked thickness is already in scene units (s2 = 1).
-    l.shadow.enabled = true;
-    l.shadow.normal_scale = 0.0;
-    l.shadow.displacement_scale = 0.5;
-    l.shadow.thickness_scale = 1.0;
-    l.shadow.quantum = 0.0;
-    l.ao.enabled = true;
-    s.layers.push_back(l);
-  }
-  return s;
 }
 
 void render_scene(render::GLContext& context, const std::string& scene_path, const std::string& output) {
@@ -158,9 +120,9 @@ std::vector<Mesh> load_meshes(const BakeArgs& a, const BakeOptions& opt, MeshFit
 }
 
 /// Bakes mesh `i` of the command line (already fitted) and writes its two maps; returns what the scene needs of them.
-LayerOutput bake_layer(render::MeshBaker& baker, const Mesh& mesh, const BakeOptions& opt, const BakeArgs& a, std::size_t i) {
+modeling::BakedLayer bake_layer(render::MeshBaker& baker, const Mesh& mesh, const BakeOptions& opt, const BakeArgs& a, std::size_t i) {
   const std::string ext = fs::path(a.output).extension().string();
-  LayerOutput o;
+  modeling::BakedLayer o;
   o.mesh = a.meshes[i];
   o.shape = a.meshes.size() == 1 ? a.output : sibling(a.output, std::to_string(i + 1), ext);
   o.displacement = !a.displacement.empty() ? a.displacement : sibling(o.shape, "displacement", ext);
@@ -189,10 +151,10 @@ std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* 
   if (fit_out) *fit_out = fit;
   context.make_current();
   render::MeshBaker baker(context);
-  std::vector<LayerOutput> outputs;
+  std::vector<modeling::BakedLayer> outputs;
   for (std::size_t i = 0; i < meshes.size(); ++i) outputs.push_back(bake_layer(baker, meshes[i], opt, a, i));
   const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
-  save_scene(baked_scene(outputs, scene_path), scene_path);
+  save_scene(modeling::baked_scene(outputs, scene_path), scene_path);
   return scene_path;
 }
 
