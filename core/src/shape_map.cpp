@@ -22,31 +22,24 @@ ShapeMap decode_shape_map(const Image& enc, const ShapeMapOptions& opt, const st
   s.coverage = Image(enc.width, enc.height, 1);
   const bool has_alpha = enc.channels >= 4;
   const glsl::vec2 flip(opt.flip_x ? -1.0 : 1.0, opt.flip_y ? -1.0 : 1.0);
+  const int blue = opt.blue == BlueChannel::Thickness ? 0 : opt.blue == BlueChannel::NormalZ ? 1 : 2;
 
   for (int v = 0; v < enc.height; ++v) {
     for (int u = 0; u < enc.width; ++u) {
       const float r = enc.at(u, v, 0), g = enc.at(u, v, 1), b = enc.at(u, v, 2);
       const float a = has_alpha ? enc.at(u, v, 3) : 1.0f;
-      bool finite = std::isfinite(r) && std::isfinite(g) && std::isfinite(b) && std::isfinite(a);
-      if (!finite) {
+      if (!(std::isfinite(r) && std::isfinite(g) && std::isfinite(b) && std::isfinite(a))) {
         if (s.nonfinite_pixels++ == 0) { s.first_nonfinite_u = u; s.first_nonfinite_v = v; }
       }
-      double t = 0.0;
-      switch (opt.blue) {
-        case BlueChannel::Thickness: t = b; break;
-        case BlueChannel::NormalZ: t = b; break;
-        case BlueChannel::NormalZEncoded: t = 2.0 * double(b) - 1.0; break;
-      }
-      t = finite ? std::clamp(t, 0.0, 1.0) : 0.0;
-      double cov = has_alpha ? std::clamp(double(a), 0.0, 1.0) : (t > 0.0 ? 1.0 : 0.0);
-      if (!finite) cov = 0.0;
-      s.coverage.at(u, v) = float(cov);
-      if (cov > 0.0) {
+      // The decode rule shared with the GPU's decode pass (shape.glsl).
+      const glsl::vec2 domain = glsl::decode_domain(glsl::vec4(r, g, b, a), blue, has_alpha);
+      s.coverage.at(u, v) = float(domain.x);
+      if (domain.x > 0.0) {
         const glsl::vec3 n = glsl::decode_normal(glsl::vec2(r, g), flip, opt.quality, opt.n2_min);
         s.normal.at(u, v, 0) = float(n.x);
         s.normal.at(u, v, 1) = float(n.y);
         s.normal.at(u, v, 2) = float(n.z);
-        s.thickness.at(u, v) = float(t);
+        s.thickness.at(u, v) = float(domain.y);
       } else {
         s.normal.at(u, v, 2) = 1.0f;
       }
@@ -69,9 +62,8 @@ void attach_displacement(ShapeMap& shape, const Image& d, DisplacementMode mode,
   shape.displacement = Image(d.width, d.height, 1);
   for (int v = 0; v < d.height; ++v)
     for (int u = 0; u < d.width; ++u) {
-      const float x = d.at(u, v, 0);
-      shape.displacement.at(u, v) =
-          std::isfinite(x) ? std::clamp(2.0f * x - 1.0f, -1.0f, 1.0f) : (mode == DisplacementMode::Absolute ? -1.0f : 0.0f);
+      // The rule the GPU's decode pass applies to the same sample (shape.glsl).
+      shape.displacement.at(u, v) = float(glsl::decode_height(d.at(u, v, 0), mode == DisplacementMode::Absolute ? 2 : 1));
     }
   shape.displacement_mode = mode;
 }

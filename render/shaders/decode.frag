@@ -31,22 +31,15 @@ layout(location = 0) out vec4 g_aux;
 layout(location = 1) out vec4 g_geo;
 
 void main() {
+  // The decode rule is decode_sample (shape.glsl), shared with the CPU decode and the reference.
   vec2 uv = gl_FragCoord.xy / u_size;
   vec4 e = textureLod(t_shape, uv, u_lod);
-  float t = (K_BLUE == 2) ? 2.0 * e.b - 1.0 : e.b;
-  t = clamp(t, 0.0, 1.0);
-  float coverage = (K_ALPHA != 0) ? clamp(e.a, 0.0, 1.0) : (t > 0.0 ? 1.0 : 0.0);
-  float z = 0.0;
+  float raw_height = 0.5;
 #if K_DISP
-  z = clamp(2.0 * textureLod(t_displacement, uv, u_lod).r - 1.0, -1.0, 1.0);
+  raw_height = textureLod(t_displacement, uv, u_lod).r;
 #endif
-  if (coverage > 0.0) {
-    vec3 n = decode_normal(e.rg, u_flip, u_quality, u_n2min);
-    vec2 g = gradient_from_normal(n);
-    g_aux = vec4(coverage, n.z, n.x, n.y);
-    g_geo = vec4(g, t, z);
-  } else {
-    g_aux = vec4(0.0, 1.0, 0.0, 0.0);
-    g_geo = vec4(0.0, 0.0, -1.0, (K_DISP == 2) ? -1.0 : z);
-  }
+  vec4 aux, geo;
+  decode_sample(e, raw_height, K_BLUE, K_ALPHA != 0, K_DISP, u_flip, u_quality, u_n2min, aux, geo);
+  g_aux = aux;
+  g_geo = geo;
 }

@@ -224,28 +224,20 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
       for (float& z : disp_raw.pixels) z = 0.5f * (z + 1.0f);
     }
     const vec2 flip(o.flip_x ? -1.0 : 1.0, o.flip_y ? -1.0 : 1.0);
+    const int blue = o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2;
     // decode
     parallel_rows(h, threads, [&](int v) {
       for (int u = 0; u < w; ++u) {
         const float x = float((u + 0.5) / w * enc.width), y = float((v + 0.5) / h * enc.height);
-        const double r = enc.bilinear(x, y, 0), g = enc.bilinear(x, y, 1), b = enc.bilinear(x, y, 2);
-        const double a = enc.channels >= 4 ? double(enc.bilinear(x, y, 3)) : 1.0;
-        double t = o.blue == BlueChannel::NormalZEncoded ? 2 * b - 1 : b;
-        t = std::clamp(t, 0.0, 1.0);
-        const double cov = enc.channels >= 4 ? std::clamp(a, 0.0, 1.0) : (t > 0 ? 1.0 : 0.0);
-        double z = 0;
-        if (disp) z = std::clamp(2.0 * double(disp_raw.bilinear(float((u + 0.5) / w * disp_raw.width), float((v + 0.5) / h * disp_raw.height), 0)) - 1.0, -1.0, 1.0);
-        if (cov > 0) {
-          const vec3 n = glsl::decode_normal(vec2(r, g), flip, o.quality, o.n2_min);
-          const vec2 gr = glsl::gradient_from_normal(n);
-          set4(P.normal, u, v, vec4(n, t));
-          set4(P.aux, u, v, vec4(cov, n.z, n.x, n.y));
-          set4(P.geo, u, v, vec4(gr, t, z));
-        } else {
-          set4(P.normal, u, v, vec4(0, 0, 1, 0));
-          set4(P.aux, u, v, vec4(0, 1, 0, 0));
-          set4(P.geo, u, v, vec4(0, 0, -1, disp == 2 ? -1.0 : z));
-        }
+        const vec4 e(enc.bilinear(x, y, 0), enc.bilinear(x, y, 1), enc.bilinear(x, y, 2),
+                     enc.channels >= 4 ? double(enc.bilinear(x, y, 3)) : 1.0);
+        const double raw_height =
+            disp ? double(disp_raw.bilinear(float((u + 0.5) / w * disp_raw.width), float((v + 0.5) / h * disp_raw.height), 0)) : 0.5;
+        vec4 aux, geo;
+        glsl::decode_sample(e, raw_height, blue, enc.channels >= 4, disp, flip, o.quality, o.n2_min, aux, geo);
+        set4(P.aux, u, v, aux);
+        set4(P.geo, u, v, geo);
+        set4(P.normal, u, v, aux.x > 0 ? vec4(aux.z, aux.w, aux.y, geo.z) : vec4(0, 0, 1, 0));
       }
     });
     // ambient occlusion

@@ -21,6 +21,8 @@ using glm::min;
 #define OUT(T) T&
 /// The index of x's lowest set bit (x > 0); the GLSL side is in prelude.glsl.
 inline int lowest_set_bit(int x) { return __builtin_ctz(unsigned(x)); }
+/// True when x is neither NaN nor infinite; the GLSL side is in prelude.glsl.
+inline bool is_finite(double x) { return std::isfinite(x); }
 // Internal linkage: every translation unit gets its own copy (GLSL has no `inline`).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"

@@ -11,3 +11,6 @@
 // The index of x's lowest set bit (x > 0): the exponent of x & -x, a power of two that a float
 // holds exactly (GLSL 3.30 has no findLSB). The C++ side is in glsl_math.h.
 int lowest_set_bit(int x) { return ((floatBitsToInt(float(x & -x)) >> 23) & 255) - 127; }
+
+// True when x is neither NaN nor infinite. The C++ side is in glsl_math.h.
+bool is_finite(float x) { return !isnan(x) && !isinf(x); }

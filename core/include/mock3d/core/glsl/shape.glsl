@@ -23,6 +23,53 @@ vec2 gradient_from_normal(vec3 n) {
   return vec2(-n.x / nz, -n.y / nz);
 }
 
+// The decode rule: the domain and thickness of one encoded sample e = (R, G, B, A) (SPEC §1).
+// `blue` is what blue holds (ShapeMapOptions::blue, the decode variant's K_BLUE): 0 thickness,
+// 1 n_z, 2 0.5(n_z + 1). T = B (0, 1) or 2B - 1 (2), clamped to [0, 1]. Coverage is A clamped to
+// [0, 1] when the map has alpha, else 1 where T > 0 and 0 elsewhere. A sample with any non-finite
+// channel is outside (coverage 0, T 0), whatever the others hold. Returns (coverage, T).
+vec2 decode_domain(vec4 e, int blue, bool has_alpha) {
+  if (!(is_finite(e.x) && is_finite(e.y) && is_finite(e.z) && is_finite(e.w))) {
+    return vec2(0.0, 0.0);
+  }
+  real t = (blue == 2) ? 2.0 * e.z - 1.0 : e.z;
+  t = clamp(t, 0.0, 1.0);
+  real coverage = has_alpha ? clamp(e.w, 0.0, 1.0) : (t > 0.0 ? 1.0 : 0.0);
+  return vec2(coverage, t);
+}
+
+// The height Z in [-1, 1] from a displacement sample `raw` in [0, 1] (Z = 2 raw - 1, clamped).
+// `disp` is the layer's displacement mode: 0 none (Z = 0), 1 relative, 2 absolute. A non-finite
+// sample is no height: 0, or -1 (the back of the cube) for an absolute displacement.
+real decode_height(real raw, int disp) {
+  if (disp == 0) {
+    return 0.0;
+  }
+  if (!is_finite(raw)) {
+    return disp == 2 ? -1.0 : 0.0;
+  }
+  return clamp(2.0 * raw - 1.0, -1.0, 1.0);
+}
+
+// One decoded sample as the decode pass writes it (the geometry every later pass reads):
+//   aux = (coverage, n_z, n_x, n_y), geo = (G_x, G_y, T, Z) inside the domain;
+//   aux = (0, 1, 0, 0), geo = (0, 0, -1, Z; -1 for an absolute displacement) outside it.
+// `e` is the encoded shape sample, `raw_height` the displacement sample (decode_height).
+void decode_sample(vec4 e, real raw_height, int blue, bool has_alpha, int disp, vec2 flip, real quality, real n2min,
+                   OUT(vec4) aux, OUT(vec4) geo) {
+  vec2 domain = decode_domain(e, blue, has_alpha);
+  real z = decode_height(raw_height, disp);
+  if (domain.x > 0.0) {
+    vec3 n = decode_normal(vec2(e.x, e.y), flip, quality, n2min);
+    vec2 g = gradient_from_normal(n);
+    aux = vec4(domain.x, n.z, n.x, n.y);
+    geo = vec4(g.x, g.y, domain.y, z);
+  } else {
+    aux = vec4(0.0, 1.0, 0.0, 0.0);
+    geo = vec4(0.0, 0.0, -1.0, (disp == 2) ? -1.0 : z);
+  }
+}
+
 // Pixel-centre position (u + 0.5, v + 0.5) of a W x H image -> scene (x, y): x right, y up,
 // the longer side of length 1.
 vec2 pixel_to_scene(vec2 pixel_centre, vec2 size) {
