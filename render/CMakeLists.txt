@@ -10,6 +10,12 @@ add_library(mock3d_render
   src/plan.cpp
   src/light_lines.cpp
   src/reference.cpp
+  src/pass_context.cpp
+  src/pass_decode.cpp
+  src/pass_ao.cpp
+  src/pass_shadow.cpp
+  src/pass_shade.cpp
+  src/pass_composite.cpp
   src/renderer.cpp
   src/bake.cpp)
 add_library(mock3d::render ALIAS mock3d_render)

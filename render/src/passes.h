@@ -38,7 +38,8 @@ inline ProgramInterface ao_program() {
   return {"ambient_occlusion", "fullscreen.vert", "ao.frag",
           {{"u_radius", GL_INT}, {"u_spacing_px", GL_FLOAT}, {"u_gaussian", GL_INT}},
           {{"g_aux", GL_SAMPLER_2D}},
-          1};
+          1,
+          {}};
 }
 
 inline ProgramInterface shadow_program() {
@@ -48,7 +49,8 @@ inline ProgramInterface shadow_program() {
            {"u_quantum", GL_FLOAT}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT}, {"u_disp_mode", GL_INT},
            {"u_back_mirror", GL_INT}, {"u_back_k", GL_FLOAT}, {"u_gain", GL_FLOAT}, {"u_box", GL_FLOAT_VEC4}},
           {{"g_geo", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D}},
-          2};
+          2,
+          {}};
 }
 
 // One light's `lines` gather, in two passes (shadow_lines.glsl), specialised for the light's
@@ -102,7 +104,7 @@ inline ProgramInterface lines_sample_program(int kind = 1, int disp = 0) {
 
 inline ProgramInterface lines_scan_program() {
   return {"lines_scan", "rects.vert", "lines_scan.frag",
-          rect_uniforms({{"u_offset", GL_INT}}), {{"t_in0", GL_SAMPLER_2D}}, 1};
+          rect_uniforms({{"u_offset", GL_INT}}), {{"t_in0", GL_SAMPLER_2D}}, 1, {}};
 }
 
 inline ProgramInterface lines_shell_program(bool mirror = false) {
@@ -243,7 +245,7 @@ inline std::vector<ProgramInterface> composite_programs() {
 }
 
 inline ProgramInterface blit_program() {
-  return {"blit", "fullscreen.vert", "blit.frag", {{"u_size", GL_FLOAT_VEC2}, {"u_lod", GL_FLOAT}}, {{"t_source", GL_SAMPLER_2D}}, 1};
+  return {"blit", "fullscreen.vert", "blit.frag", {{"u_size", GL_FLOAT_VEC2}, {"u_lod", GL_FLOAT}}, {{"t_source", GL_SAMPLER_2D}}, 1, {}};
 }
 
 }  // namespace mock3d::render

@@ -1,0 +1,39 @@
+// The ambient occlusion pass: A from the decoded normals over a (2M + 1)^2 window (ao.frag; the
+// kernel is shading.glsl's, SPEC §3). Light-independent: cached with the geometry.
+#include "pass_context.h"
+
+namespace mock3d::render {
+namespace {
+
+class AmbientOcclusionPass final : public LayerPass {
+ public:
+  const char* name() const override { return "ambient_occlusion"; }
+
+  void run(PassContext& ctx, const LayerPassInput& in) override {
+    const AmbientOcclusion& a = in.layer.ao;
+    LayerGpu& g = in.gpu;
+    const std::string key = g.key_decode + key_of({double(a.radius), a.spacing, double(a.gaussian)});
+    if (key == g.key_ao) return ctx.reused(name());
+    if (!g.t_ao) {
+      g.t_ao = ctx.pool.target(in.w, in.h, GL_RGBA32F);
+      g.fb_ao = Framebuffer::with({&g.t_ao});
+    }
+    Program& ao = ctx.program(ao_program());
+    ctx.timed(name(), [&] {
+      g.fb_ao.bind();
+      ao.set("u_radius", a.radius);
+      ao.set("u_spacing_px", float(a.spacing * std::max(in.w, in.h)));
+      ao.set("u_gaussian", a.gaussian ? 1 : 0);
+      ao.texture("g_aux", g.g_aux.id());
+      ao.draw();
+    });
+    g.key_ao = key;
+    g.key_shade = "";
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<LayerPass> make_ao_pass() { return std::make_unique<AmbientOcclusionPass>(); }
+
+}  // namespace mock3d::render

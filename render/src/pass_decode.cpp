@@ -1,0 +1,44 @@
+// The decode pass: the layer's shape map (and displacement) sampled at each output pixel and
+// decoded into the geometry every later pass reads (decode.frag; the rule is shape.glsl's
+// decode_sample). Light-independent: cached until the map, its options or the size change.
+#include "pass_context.h"
+
+namespace mock3d::render {
+namespace {
+
+class DecodePass final : public LayerPass {
+ public:
+  const char* name() const override { return "decode"; }
+
+  void run(PassContext& ctx, const LayerPassInput& in) override {
+    const ShapeMapOptions& o = in.layer.shape_options;
+    LayerGpu& g = in.gpu;
+    const int disp = displacement_code(in.layer, bool(g.displacement));
+    const int blue = o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2;
+    const std::string key = key_of({double(in.w), double(in.h), o.quality, o.n2_min, double(o.flip_x), double(o.flip_y),
+                                    double(blue), double(disp)});
+    if (key == g.key_decode) return ctx.reused(name());
+    const float lod = ctx.lod_with_mips(g.shape, in.w, in.h);
+    if (g.displacement) ctx.lod_with_mips(g.displacement, in.w, in.h);
+    Program& decode = ctx.program(decode_program({blue, g.has_alpha, disp}));
+    ctx.timed(name(), [&] {
+      g.fb_geometry.bind();
+      decode.set("u_size", float(in.w), float(in.h));
+      decode.set("u_flip", o.flip_x ? -1.f : 1.f, o.flip_y ? -1.f : 1.f);
+      decode.set("u_quality", float(o.quality));
+      decode.set("u_n2min", float(o.n2_min));
+      decode.set("u_lod", lod);
+      decode.texture("t_shape", g.shape.id());
+      if (disp != 0) decode.texture("t_displacement", g.displacement.id());
+      decode.draw();
+    });
+    g.key_decode = key;
+    g.key_ao = g.key_shadow = g.key_shade = "";  // everything after it reads the geometry
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<LayerPass> make_decode_pass() { return std::make_unique<DecodePass>(); }
+
+}  // namespace mock3d::render
