@@ -1,7 +1,11 @@
 #include "mock3d/core/scene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+
+#include "mock3d/core/error.h"
 
 namespace mock3d {
 
@@ -21,6 +25,69 @@ std::string Scene::resolve(const std::string& path) const {
   const std::filesystem::path p(path);
   if (p.is_absolute() || base_dir.empty()) return path;
   return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+double Billboard::depth_at(double x, double y) const {
+  return centre.z - (normal.x * (x - centre.x) + normal.y * (y - centre.y)) / normal.z;
+}
+
+Billboard Billboard::resolved(double ex, double ey) const {
+  Billboard b = *this;
+  if (!centre_given) b.centre = {0.5 * ex, 0.5 * ey, 0.5};
+  if (!size_given) b.size = {ex, ey};
+  b.centre_given = b.size_given = true;
+  return b;
+}
+
+void Billboard::frame(glm::dvec3& ex, glm::dvec3& ey) const {
+  ex = glm::dvec3(1.0, 0.0, -normal.x / normal.z);
+  ex /= std::sqrt(ex.x * ex.x + ex.z * ex.z);
+  ey = glm::dvec3(normal.y * ex.z - normal.z * ex.y, normal.z * ex.x - normal.x * ex.z, normal.x * ex.y - normal.y * ex.x);
+}
+
+std::array<double, 4> Billboard::pixel_rect(int width, int height) const {
+  const double S = std::max(width, height), ey = height / S;
+  return {(centre.x - 0.5 * size.x) * S, (ey - (centre.y + 0.5 * size.y)) * S, size.x * S, size.y * S};
+}
+
+bool Scene::has_billboards() const {
+  for (const Layer& l : layers)
+    if (l.billboard) return true;
+  return false;
+}
+
+namespace {
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
+}  // namespace
+
+void check_billboards(const Scene& scene, int width, int height) {
+  const double S = std::max(width, height), ex = width / S, ey = height / S;
+  const double eps = 1e-9;
+  for (std::size_t i = 0; i < scene.layers.size(); ++i) {
+    if (!scene.layers[i].billboard) continue;
+    const Billboard b = scene.layers[i].billboard->resolved(ex, ey);
+    const std::string key = "layers[" + std::to_string(i) + "].billboard";
+    const char* names[4] = {"bottom left", "bottom right", "top left", "top right"};
+    for (int c = 0; c < 4; ++c) {
+      const double x = b.centre.x + (c % 2 == 0 ? -0.5 : 0.5) * b.size.x;
+      const double y = b.centre.y + (c < 2 ? -0.5 : 0.5) * b.size.y;
+      const double d = b.depth_at(x, y);
+      const std::string at = ": the " + std::string(names[c]) + " corner (" + num(x) + ", " + num(y) + ", " + num(d) + ")";
+      if (x < -eps || x > ex + eps)
+        fail(scene.source_path, key + at + " leaves the image (x must be in [0, " + num(ex) + "]); move the centre or shrink the size");
+      if (y < -eps || y > ey + eps)
+        fail(scene.source_path, key + at + " leaves the image (y must be in [0, " + num(ey) + "]); move the centre or shrink the size");
+      if (d < -eps || d > 1 + eps)
+        fail(scene.source_path, key + at + " leaves the unit cube (depth must be in [0, 1]); move the centre's z, tilt the "
+                                           "normal toward (0, 0, 1) or shrink the size");
+    }
+  }
 }
 
 }  // namespace mock3d

@@ -137,6 +137,7 @@ SceneAssets load_scene_assets(const Scene& scene) {
     a.width = a.layers[0].shape.width;
     a.height = a.layers[0].shape.height;
   }
+  check_billboards(scene, a.width, a.height);
   return a;
 }
 

@@ -232,6 +232,31 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
   }
   l.alpha = r.number("alpha", 1.0, R::alpha.lo, R::alpha.hi);
   l.resample = r.boolean("resample", false);
+  if (const json* bj = r.raw("billboard")) {
+    ObjectReader o(*bj, file, r.where("billboard"));
+    Billboard b;
+    double c[3] = {0.5, 0.5, 0.5}, sz[2] = {1, 1}, n[3] = {0, 0, 1};
+    b.centre_given = o.has("centre");
+    b.size_given = o.has("size");
+    o.numbers("centre", c, 3, R::billboard_centre.lo, R::billboard_centre.hi);
+    o.numbers("size", sz, 2, R::billboard_size.lo, R::billboard_size.hi);
+    o.numbers("normal", n, 3, R::billboard_normal.lo, R::billboard_normal.hi);
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(len > 1e-12)) o.error("normal", "must not be (0, 0, 0): it is the card's plane normal");
+    b.centre = {c[0], c[1], c[2]};
+    b.size = {sz[0], sz[1]};
+    b.normal = {n[0] / len, n[1] / len, n[2] / len};
+    if (b.normal.z < Billboard::kMinNormalZ) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "n_z = %.4g after normalising: the card is seen edge-on or from behind (n_z must be at least %.2f; "
+                    "tilt it toward the viewer, (0, 0, 1))",
+                    b.normal.z, Billboard::kMinNormalZ);
+      o.error("normal", why);
+    }
+    o.finish();
+    l.billboard = b;
+  }
   parse_effects(r, l, file);
   r.finish();
   return l;
@@ -386,6 +411,14 @@ std::string scene_to_json(const Scene& s) {
     o["remap"] = {{"center", l.remap.center}, {"width", l.remap.width}, {"bands", l.remap.bands}};
     o["alpha"] = l.alpha;
     if (l.resample) o["resample"] = true;
+    if (l.billboard) {
+      const Billboard& b = *l.billboard;
+      json bj = json::object();
+      if (b.centre_given) bj["centre"] = {b.centre.x, b.centre.y, b.centre.z};
+      if (b.size_given) bj["size"] = {b.size.x, b.size.y};
+      bj["normal"] = {b.normal.x, b.normal.y, b.normal.z};
+      o["billboard"] = bj;
+    }
     // An effect's block is written when the effect is on, and also when it is off but has
     // parameters of its own (then with "enabled": false), so that saving keeps every setting.
     // combine and fresnel have no switch: they are written when in use or not at their defaults.

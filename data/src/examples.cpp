@@ -197,7 +197,7 @@ Image painted_image(int w, int h, const float a[3], const float b[3], unsigned s
       const double mottle = fbm(x * 6.0, y * 6.0, seed);
       const double stroke = fbm(x * 40.0 + y * 8.0, y * 3.0, seed + 99u);
       const double k = std::clamp(0.55 * mottle + 0.45 * stroke, 0.0, 1.0);
-      for (int c = 0; c < 3; ++c) img.at(u, v, c) = float(a[c] + (b[c] - a[c]) * k);
+      for (int c = 0; c < 3; ++c) img.at(u, v, c) = float(double(a[c]) + double(b[c] - a[c]) * k);
     }
   return img;
 }

@@ -39,6 +39,7 @@ uniform int u_per_axis;           // K
 uniform int u_images;             // K^axes
 uniform float u_alpha_global;
 uniform float u_lod;              // mip level of the control images
+uniform vec4 u_map_rect;          // where the layer's maps lie, output pixels (map_uv)
 #if K_REFLECT || K_REFRACT
 uniform vec2 u_extent;            // (W/S, H/S)
 #endif
@@ -79,7 +80,7 @@ layout(location = 0) out vec4 o_colour;
 
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
-  vec2 uv = gl_FragCoord.xy / u_size;
+  vec2 uv = map_uv(gl_FragCoord.xy, u_map_rect);  // the control images (and gloss) lie on the layer's maps
   vec4 behind = texelFetch(t_behind, px, 0);
   vec4 aux = texelFetch(g_aux, px, 0);
   float coverage = aux.x;

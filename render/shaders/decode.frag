@@ -22,24 +22,31 @@ uniform sampler2D t_shape;
 #if K_DISP
 uniform sampler2D t_displacement;  // 1 channel in .r
 #endif
-uniform vec2 u_size;        // output size in pixels
 uniform vec2 u_flip;        // (+-1, +-1)
 uniform float u_quality;
 uniform float u_n2min;
 uniform float u_lod;        // mip level: log2(map size / output size), 0 when magnifying
+uniform vec4 u_map_rect;    // where the maps lie, output pixels (map_uv)
+uniform vec3 u_card_x;      // the card's frame (card_to_scene); identity for a simple layer
+uniform vec3 u_card_y;
+uniform vec3 u_card_n;
 layout(location = 0) out vec4 g_aux;
 layout(location = 1) out vec4 g_geo;
 
 void main() {
   // The decode rule is decode_sample (shape.glsl), shared with the CPU decode and the reference.
-  vec2 uv = gl_FragCoord.xy / u_size;
+  vec2 uv = map_uv(gl_FragCoord.xy, u_map_rect);
   vec4 e = textureLod(t_shape, uv, u_lod);
+  if (!on_map(uv)) {
+    e = vec4(0.5, 0.5, 0.0, 0.0);  // off the card: outside the domain
+  }
   float raw_height = 0.5;
 #if K_DISP
   raw_height = textureLod(t_displacement, uv, u_lod).r;
 #endif
   vec4 aux, geo;
-  decode_sample(e, raw_height, K_BLUE, K_ALPHA != 0, K_DISP, u_flip, u_quality, u_n2min, aux, geo);
+  decode_sample(e, raw_height, K_BLUE, K_ALPHA != 0 || !on_map(uv), K_DISP, u_flip, u_quality, u_n2min, aux, geo);
+  decoded_on_card(aux, geo, u_card_x, u_card_y, u_card_n);
   g_aux = aux;
   g_geo = geo;
 }

@@ -38,7 +38,8 @@ class CompositePass final : public LayerPass {
     const std::vector<Light>& lights = in.lights;
     const Texture& behind = *in.behind;
     const Framebuffer& target = *in.target;
-    const float controls_lod = ctx.lod_with_mips(in.gpu.controls, w, h);
+    const std::array<float, 4> rect = in.gpu.map_rect_px(w, h);
+    const float controls_lod = ctx.lod_with_mips(in.gpu.controls, std::max(1, int(rect[2])), std::max(1, int(rect[3])));
     const LayerGpu& g = in.gpu;
     const bool opaque = layer_is_opaque(layer, g.controls_opaque);
     const bool reflect = layer.reflection.enabled && !opaque;
@@ -60,13 +61,14 @@ class CompositePass final : public LayerPass {
     Program& composite = ctx.program(composite_program(variant));
     ctx.timed(name(), [&] {
       target.bind();
-      composite.set("u_size", float(w), float(h));
       composite.set("u_axes", g.axes);
       composite.set("u_per_axis", g.per_axis);
       composite.set("u_images", g.images);
       composite.set("u_alpha_global", float(layer.alpha));
       composite.set("u_lod", controls_lod);
+      composite.set("u_map_rect", rect[0], rect[1], rect[2], rect[3]);
       if (reflect || refract) {
+        composite.set("u_size", float(w), float(h));
         const float S = float(std::max(w, h));
         composite.set("u_extent", float(w) / S, float(h) / S);
       }

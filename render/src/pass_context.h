@@ -5,6 +5,7 @@
 // - LayerGpu: one layer's uploaded maps and its cached pass targets, each with the key of what it
 //   was computed from (equal keys mean equal results, so a pass whose key is unchanged is skipped);
 // - LayerPass: the interface the render loop calls for each pass the plan lists for a layer.
+#include <array>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -41,7 +42,17 @@ struct LayerGpu {
   int images = 0, axes = 1, per_axis = 2;
   bool has_alpha = false;
   bool controls_opaque = false;  ///< every control image has alpha 1 (the layer's alpha decides the rest)
-  double box[4] = {0, 0, 1, 1};  ///< the domain's bounding box as fractions of the map (u0, v0, u1, v1)
+  double map_box[4] = {0, 0, 1, 1};  ///< the domain's bounding box as fractions of the map (u0, v0, u1, v1)
+  double box[4] = {0, 0, 1, 1};      ///< the same as fractions of the output (through map_rect)
+  /// Where the maps lie, as fractions of the output (x0, y0, width, height; y down): the whole
+  /// output for a simple layer, the card's projected rectangle in a billboard scene.
+  double map_rect[4] = {0, 0, 1, 1};
+  /// The card's frame (Billboard::frame): the identity for a simple layer.
+  glm::dvec3 card_x{1, 0, 0}, card_y{0, 1, 0}, card_n{0, 0, 1};
+  /// The maps' rectangle in pixels of a w x h output (u_map_rect).
+  std::array<float, 4> map_rect_px(int w, int h) const {
+    return {float(map_rect[0] * w), float(map_rect[1] * h), float(map_rect[2] * w), float(map_rect[3] * h)};
+  }
   // Cached passes at the current output size, with the key they were computed for.
   Texture g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;  // g_aux (coverage, n_z, n_x, n_y), g_geo (decode.frag)
   Framebuffer fb_geometry, fb_ao, fb_shadow, fb_shade;

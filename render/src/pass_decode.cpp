@@ -1,6 +1,8 @@
 // The decode pass: the layer's shape map (and displacement) sampled at each output pixel and
 // decoded into the geometry every later pass reads (decode.frag; the rule is shape.glsl's
 // decode_sample). Light-independent: cached until the map, its options or the size change.
+#include <algorithm>
+
 #include "pass_context.h"
 
 namespace mock3d::render {
@@ -16,14 +18,20 @@ class DecodePass final : public LayerPass {
     const int disp = displacement_code(in.layer, bool(g.displacement));
     const int blue = o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2;
     const std::string key = key_of({double(in.w), double(in.h), o.quality, o.n2_min, double(o.flip_x), double(o.flip_y),
-                                    double(blue), double(disp)});
+                                    double(blue), double(disp), g.map_rect[0], g.map_rect[1], g.map_rect[2], g.map_rect[3],
+                                    g.card_n.x, g.card_n.y, g.card_n.z});
     if (key == g.key_decode) return ctx.reused(name());
-    const float lod = ctx.lod_with_mips(g.shape, in.w, in.h);
-    if (g.displacement) ctx.lod_with_mips(g.displacement, in.w, in.h);
+    const std::array<float, 4> rect = g.map_rect_px(in.w, in.h);
+    const int rw = std::max(1, int(rect[2])), rh = std::max(1, int(rect[3]));  // the maps' footprint in pixels
+    const float lod = ctx.lod_with_mips(g.shape, rw, rh);
+    if (g.displacement) ctx.lod_with_mips(g.displacement, rw, rh);
     Program& decode = ctx.program(decode_program({blue, g.has_alpha, disp}));
     ctx.timed(name(), [&] {
       g.fb_geometry.bind();
-      decode.set("u_size", float(in.w), float(in.h));
+      decode.set("u_map_rect", rect[0], rect[1], rect[2], rect[3]);
+      decode.set("u_card_x", float(g.card_x.x), float(g.card_x.y), float(g.card_x.z));
+      decode.set("u_card_y", float(g.card_y.x), float(g.card_y.y), float(g.card_y.z));
+      decode.set("u_card_n", float(g.card_n.x), float(g.card_n.y), float(g.card_n.z));
       decode.set("u_flip", o.flip_x ? -1.f : 1.f, o.flip_y ? -1.f : 1.f);
       decode.set("u_quality", float(o.quality));
       decode.set("u_n2min", float(o.n2_min));

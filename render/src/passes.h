@@ -17,8 +17,9 @@ struct DecodeVariant {
 
 inline ProgramInterface decode_program(const DecodeVariant& v = {}) {
   ProgramInterface p{"decode", "fullscreen.vert", "decode.frag",
-                     {{"u_size", GL_FLOAT_VEC2}, {"u_flip", GL_FLOAT_VEC2}, {"u_quality", GL_FLOAT}, {"u_n2min", GL_FLOAT},
-                      {"u_lod", GL_FLOAT}},
+                     {{"u_flip", GL_FLOAT_VEC2}, {"u_quality", GL_FLOAT}, {"u_n2min", GL_FLOAT},
+                      {"u_lod", GL_FLOAT}, {"u_map_rect", GL_FLOAT_VEC4}, {"u_card_x", GL_FLOAT_VEC3},
+                      {"u_card_y", GL_FLOAT_VEC3}, {"u_card_n", GL_FLOAT_VEC3}},
                      {{"t_shape", GL_SAMPLER_2D}},
                      2,
                      {{"K_BLUE", v.blue}, {"K_ALPHA", v.alpha}, {"K_DISP", v.displacement}}};
@@ -203,15 +204,15 @@ struct CompositeVariant {
 inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
   const bool r = v.reflect, t = v.refract, gi = r && v.gloss_image, fc = r && v.fresnel_curves, tl = t && v.translucent;
   ProgramInterface p{"composite", "fullscreen.vert", "composite.frag",
-                     {{"u_size", GL_FLOAT_VEC2}, {"u_axes", GL_INT}, {"u_per_axis", GL_INT}, {"u_images", GL_INT},
-                      {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}},
+                     {{"u_axes", GL_INT}, {"u_per_axis", GL_INT}, {"u_images", GL_INT},
+                      {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}, {"u_map_rect", GL_FLOAT_VEC4}},
                      {{"t_controls", GL_SAMPLER_2D_ARRAY}, {"t_shade", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D},
                       {"t_behind", GL_SAMPLER_2D}},
                      1,
                      {{"K_REFLECT", r}, {"K_REFRACT", t}, {"K_GLOSS_IMAGE", gi}, {"K_FRESNEL_CURVES", fc},
                       {"K_TRANSLUCENT", tl}}};
   auto& u = p.uniforms;
-  if (r || t) u.push_back({"u_extent", GL_FLOAT_VEC2});
+  if (r || t) u.insert(u.end(), {{"u_size", GL_FLOAT_VEC2}, {"u_extent", GL_FLOAT_VEC2}});  // the optics' scene positions
   if (r) {
     p.samplers.push_back({"t_env", GL_SAMPLER_2D});
     u.insert(u.end(), {{"u_refl_offset", GL_FLOAT}, {"u_follow", GL_FLOAT}, {"u_light_xy", GL_FLOAT_VEC2},

@@ -85,6 +85,28 @@ struct Renderer::Impl {
       for (Texture* t : {&g.g_aux, &g.g_geo, &g.t_shade, &g.t_ao, &g.t_shadow, &g.t_detail}) ctx.pool.give(std::move(*t));
   }
 
+  // Where each layer's maps lie in the output and how its normals turn: a card's projected
+  // rectangle and frame, or the whole output and the identity.
+  void place_layers() {
+    const double S = std::max(scene_w, scene_h), ex = scene_w / S, ey = scene_h / S;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      LayerGpu& g = layers[i];
+      const Layer& l = scene.layers[i];
+      if (l.billboard) {
+        const Billboard b = l.billboard->resolved(ex, ey);
+        const std::array<double, 4> r = b.pixel_rect(scene_w, scene_h);
+        g.map_rect[0] = r[0] / scene_w, g.map_rect[1] = r[1] / scene_h;
+        g.map_rect[2] = r[2] / scene_w, g.map_rect[3] = r[3] / scene_h;
+        b.frame(g.card_x, g.card_y);
+        g.card_n = b.normal;
+      } else {
+        g.map_rect[0] = g.map_rect[1] = 0, g.map_rect[2] = g.map_rect[3] = 1;
+        g.card_x = {1, 0, 0}, g.card_y = {0, 1, 0}, g.card_n = {0, 0, 1};
+      }
+      for (int k = 0; k < 4; ++k) g.box[k] = g.map_rect[k % 2] + g.map_box[k] * g.map_rect[2 + k % 2];
+    }
+  }
+
   void ensure_targets(int w, int h) {
     if (w == out_w && h == out_h) return;
     pool_targets();
@@ -145,7 +167,7 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
     g.per_axis = layer.controls.per_axis();
     g.controls_opaque = controls_are_opaque(la);
     const std::array<int, 4> b = domain_bounds(la.shape);
-    for (int k = 0; k < 4; ++k) g.box[k] = double(b[std::size_t(k)]) / (k % 2 == 0 ? la.shape.width : la.shape.height);
+    for (int k = 0; k < 4; ++k) g.map_box[k] = double(b[std::size_t(k)]) / (k % 2 == 0 ? la.shape.width : la.shape.height);
     if (g.per_axis < 2) fail(scene.source_path, "layers[" + std::to_string(i) + "].controls: not K^axes images");
     m.layers.push_back(std::move(g));
   }
@@ -163,6 +185,7 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
   m.scene = scene;
   m.scene_w = assets.width;
   m.scene_h = assets.height;
+  m.place_layers();
   m.has_scene = true;
   m.ctx.stats = RenderStats{};
   if (m.plan.environment_mips) m.ctx.stats.total_runs["environment_mips"] += 1;
@@ -177,8 +200,10 @@ void Renderer::set_parameters(const Scene& scene) {
     if (scene.layers[i].controls.images.size() != m.scene.layers[i].controls.images.size() ||
         scene.layers[i].controls.axes != m.scene.layers[i].controls.axes)
       fail(scene.source_path, "set_parameters: layer " + std::to_string(i) + "'s control images changed; call set_scene");
+  check_billboards(scene, m.scene_w, m.scene_h);
   const bool env_mips = m.plan.environment_mips;
   m.scene = scene;
+  m.place_layers();
   // Re-plan from what the uploaded layers know of their control images.
   std::vector<bool> controls_opaque;
   for (const LayerGpu& g : m.layers) controls_opaque.push_back(g.controls_opaque);

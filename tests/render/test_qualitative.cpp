@@ -143,7 +143,7 @@ TEST(Qualitative, RefractionDisplacementIsMonotoneInA) {
     const Image out = render_view(scene, assets, render::View::Composite);
     const int u = 40;  // right of the centre: n_x > 0, so the lookup moves left (p - a t n)
     as.push_back(std::log2(eta));
-    shift.push_back((u + 0.5) / n - out.at(u, 32, 0));
+    shift.push_back((u + 0.5) / n - double(out.at(u, 32, 0)));
   }
   EXPECT_GT(test::kendall_tau(as, shift), 0.99);
   EXPECT_GT(shift.back(), 0.0);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -118,6 +119,30 @@ struct Fresnel {
   double constant = -1.0;       ///< >= 0: f is this constant (1 = a perfect mirror), curves ignored
 };
 
+/// A layer as a card in the unit cube: a billboard scene (SPEC §2; docs/scene-format.md,
+/// "billboard"). The layer's maps are stretched over the card's projected rectangle
+/// [x_c - w/2, x_c + w/2] x [y_c - h/2, y_c + h/2] and cover nothing outside it; the shape map's
+/// normals are card-local ((0, 0, 1) is the card's normal).
+struct Billboard {
+  static constexpr double kMinNormalZ = 0.05;  ///< below it the card is seen (nearly) edge-on: refused
+  glm::dvec3 centre{0.5, 0.5, 0.5};  ///< scene units (x right, y up), z in [0, 1] toward the viewer, 1 nearest
+  glm::dvec2 size{1.0, 1.0};         ///< the card's projected width and height in the image, scene units
+  glm::dvec3 normal{0.0, 0.0, 1.0};  ///< the card's plane normal: unit, n_z >= kMinNormalZ
+  /// Whether the file gave them; else the image's centre (at z = 0.5) and the whole image (resolved()).
+  bool centre_given = false, size_given = false;
+
+  /// The depth over the card's plane at scene (x, y): d = z - (n_x (x - x_c) + n_y (y - y_c)) / n_z.
+  double depth_at(double x, double y) const;
+  /// With the defaults filled in for an image of extent (ex, ey) scene units (the longer side 1).
+  Billboard resolved(double ex, double ey) const;
+  /// The card's frame: unit vectors in its plane, ex over the image's x (the plane's direction
+  /// (1, 0, -n_x/n_z), normalised) and ey = normal x ex, so that (ex, ey, normal) is a rotation.
+  void frame(glm::dvec3& ex, glm::dvec3& ey) const;
+  /// The projected rectangle in output pixels of a W x H output, y down from the top row:
+  /// (x0, y0, width, height). Call on a resolved() card.
+  std::array<double, 4> pixel_rect(int width, int height) const;
+};
+
 struct Layer {
   std::string name;
   std::string shape;                 ///< encoded shape map (required)
@@ -134,6 +159,7 @@ struct Layer {
   Reflection reflection;
   Refraction refraction;
   Fresnel fresnel;
+  std::optional<Billboard> billboard;  ///< a card of a billboard scene; none: a simple layer
 };
 
 enum class BlendSpace { Encoded, Linear };
@@ -150,6 +176,14 @@ struct Scene {
 
   /// `path` resolved against base_dir (absolute paths unchanged).
   std::string resolve(const std::string& path) const;
+  /// True when a layer is a card (a billboard scene); in one, the other layers are full-image
+  /// backdrops at depth 0 with normal (0, 0, 1).
+  bool has_billboards() const;
 };
+
+/// Refuses (Error naming the scene file, the layer and the corner) a card whose projected corners
+/// leave the image or whose depth at a corner leaves [0, 1], for an output of width x height
+/// pixels. Nothing to check in a scene without cards.
+void check_billboards(const Scene& scene, int width, int height);
 
 }  // namespace mock3d

@@ -26,6 +26,10 @@ inline constexpr Range remap_width{0.0, 100.0};
 inline constexpr Range remap_bands{0, 256};
 // layers[]
 inline constexpr Range alpha{0.0, 1.0};
+// layers[].billboard
+inline constexpr Range billboard_centre{0.0, 1.0};
+inline constexpr Range billboard_size{1e-4, 1.0};
+inline constexpr Range billboard_normal{-1e6, 1e6};
 // layers[].ambient_occlusion
 inline constexpr Range ao_radius{1, 32};
 inline constexpr Range ao_spacing{1e-5, 0.25};

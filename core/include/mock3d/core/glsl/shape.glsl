@@ -70,6 +70,36 @@ void decode_sample(vec4 e, real raw_height, int blue, bool has_alpha, int disp, 
   }
 }
 
+// Where a layer's maps lie in the output: `rect` = (x0, y0, width, height) in output pixels, y
+// down from the top row (the whole output for a simple layer; a card's projected rectangle in a
+// billboard scene). Returns the maps' texture coordinate at fragment `frag`: [0, 1]^2 on the maps.
+vec2 map_uv(vec2 frag, vec4 rect) {
+  return vec2((frag.x - rect.x) / rect.z, (frag.y - rect.y) / rect.w);
+}
+
+bool on_map(vec2 uv) {
+  return uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0;
+}
+
+// A card-local normal in scene space: (ex, ey, en) is the card's frame (en its plane normal,
+// ex and ey unit and in its plane, ex over the image's x; Billboard::frame). A simple layer's
+// frame is the identity.
+vec3 card_to_scene(vec3 n, vec3 ex, vec3 ey, vec3 en) {
+  return n.x * ex + n.y * ey + n.z * en;
+}
+
+// decode_sample's aux and geo with the normal turned from card-local into scene space and the
+// slopes recomputed from it (outside the domain they stay as they are).
+void decoded_on_card(INOUT(vec4) aux, INOUT(vec4) geo, vec3 ex, vec3 ey, vec3 en) {
+  if (aux.x <= 0.0) {
+    return;
+  }
+  vec3 n = card_to_scene(vec3(aux.z, aux.w, aux.y), ex, ey, en);
+  vec2 g = gradient_from_normal(n);
+  aux = vec4(aux.x, n.z, n.x, n.y);
+  geo = vec4(g.x, g.y, geo.z, geo.w);
+}
+
 // Pixel-centre position (u + 0.5, v + 0.5) of a W x H image -> scene (x, y): x right, y up,
 // the longer side of length 1.
 vec2 pixel_to_scene(vec2 pixel_centre, vec2 size) {
