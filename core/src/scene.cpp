@@ -50,6 +50,18 @@ std::array<double, 4> Billboard::pixel_rect(int width, int height) const {
   return {(centre.x - 0.5 * size.x) * S, (ey - (centre.y + 0.5 * size.y)) * S, size.x * S, size.y * S};
 }
 
+LayerPlacement layer_placement(const Layer& layer, int width, int height) {
+  LayerPlacement p;
+  if (!layer.billboard) return p;
+  const double S = std::max(width, height);
+  const Billboard b = layer.billboard->resolved(width / S, height / S);
+  const std::array<double, 4> r = b.pixel_rect(width, height);
+  p.rect = {r[0] / width, r[1] / height, r[2] / width, r[3] / height};
+  b.frame(p.ex, p.ey);
+  p.en = b.normal;
+  return p;
+}
+
 bool Scene::has_billboards() const {
   for (const Layer& l : layers)
     if (l.billboard) return true;

@@ -179,11 +179,13 @@ glsl::LineArrays line_arrays(const LineGrid& G, const Light& light, const glsl::
   return A;
 }
 
-// The domain's bounding box in output pixels with one pixel of margin, as the GPU pass gets it.
-vec4 domain_box(const ShapeMap& sm, int w, int h) {
+// The domain's bounding box in output pixels with one pixel of margin, as the GPU pass gets it
+// (through the layer's placement `rect`, fractions of the output).
+vec4 domain_box(const ShapeMap& sm, const std::array<double, 4>& rect, int w, int h) {
   const std::array<int, 4> b = domain_bounds(sm);
-  return vec4(double(b[0]) / sm.width * w - 1.0, double(b[1]) / sm.height * h - 1.0, double(b[2]) / sm.width * w + 1.0,
-              double(b[3]) / sm.height * h + 1.0);
+  auto at = [&](int k, double f) { return (rect[std::size_t(k)] + f * rect[std::size_t(k) + 2]) * (k == 0 ? w : h); };
+  return vec4(at(0, double(b[0]) / sm.width) - 1.0, at(1, double(b[1]) / sm.height) - 1.0,
+              at(0, double(b[2]) / sm.width) + 1.0, at(1, double(b[3]) / sm.height) + 1.0);
 }
 
 }  // namespace
@@ -225,16 +227,22 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
     }
     const vec2 flip(o.flip_x ? -1.0 : 1.0, o.flip_y ? -1.0 : 1.0);
     const int blue = o.blue == BlueChannel::Thickness ? 0 : o.blue == BlueChannel::NormalZ ? 1 : 2;
+    const LayerPlacement place = layer_placement(L, assets.width, assets.height);
+    const vec4 rect(place.rect[0] * w, place.rect[1] * h, place.rect[2] * w, place.rect[3] * h);
     // decode
     parallel_rows(h, threads, [&](int v) {
       for (int u = 0; u < w; ++u) {
-        const float x = float((u + 0.5) / w * enc.width), y = float((v + 0.5) / h * enc.height);
-        const vec4 e(enc.bilinear(x, y, 0), enc.bilinear(x, y, 1), enc.bilinear(x, y, 2),
-                     enc.channels >= 4 ? double(enc.bilinear(x, y, 3)) : 1.0);
+        const vec2 muv = glsl::map_uv(vec2(u + 0.5, v + 0.5), rect);
+        const bool on = glsl::on_map(muv);
+        const float x = float(muv.x * enc.width), y = float(muv.y * enc.height);
+        const vec4 e = on ? vec4(enc.bilinear(x, y, 0), enc.bilinear(x, y, 1), enc.bilinear(x, y, 2),
+                                 enc.channels >= 4 ? double(enc.bilinear(x, y, 3)) : 1.0)
+                          : vec4(0.5, 0.5, 0.0, 0.0);
         const double raw_height =
-            disp ? double(disp_raw.bilinear(float((u + 0.5) / w * disp_raw.width), float((v + 0.5) / h * disp_raw.height), 0)) : 0.5;
+            disp ? double(disp_raw.bilinear(float(muv.x * disp_raw.width), float(muv.y * disp_raw.height), 0)) : 0.5;
         vec4 aux, geo;
-        glsl::decode_sample(e, raw_height, blue, enc.channels >= 4, disp, flip, o.quality, o.n2_min, aux, geo);
+        glsl::decode_sample(e, raw_height, blue, enc.channels >= 4 || !on, disp, flip, o.quality, o.n2_min, aux, geo);
+        glsl::decoded_on_card(aux, geo, place.ex, place.ey, place.en);
         set4(P.aux, u, v, aux);
         set4(P.geo, u, v, geo);
         set4(P.normal, u, v, aux.x > 0 ? vec4(aux.z, aux.w, aux.y, geo.z) : vec4(0, 0, 1, 0));
@@ -254,7 +262,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
       const Shadow& s = L.shadow;
       const glsl::ShadowParams SP{s.normal_scale, s.displacement_scale, s.thickness_scale, s.film, o.n2_min, s.quantum,
                                   s.step, s.max_steps, disp, s.back == BackSide::Mirror ? 1 : 0, s.back_mirror,
-                                  domain_box(A.shape, w, h)};
+                                  domain_box(A.shape, place.rect, w, h)};
       P.shadow = Image(w, h, 4, 1.0f);
       P.detail = Image(w, h, 4);
       // The `lines` method: each light's grid, sequentially summed and marched without skipping.
@@ -340,7 +348,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
           set4(next, u, v, here);
           continue;
         }
-        const vec2 uv((u + 0.5) / w, (v + 0.5) / h);
+        const vec2 uv = glsl::map_uv(vec2(u + 0.5, v + 0.5), rect);  // the control images lie on the layer's maps
         const vec4 c = px4(P.shade, u, v);
         vec4 I(0.0);
         for (std::size_t i = 0; i < controls.size(); ++i)

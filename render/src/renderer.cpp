@@ -88,21 +88,11 @@ struct Renderer::Impl {
   // Where each layer's maps lie in the output and how its normals turn: a card's projected
   // rectangle and frame, or the whole output and the identity.
   void place_layers() {
-    const double S = std::max(scene_w, scene_h), ex = scene_w / S, ey = scene_h / S;
     for (std::size_t i = 0; i < layers.size(); ++i) {
       LayerGpu& g = layers[i];
-      const Layer& l = scene.layers[i];
-      if (l.billboard) {
-        const Billboard b = l.billboard->resolved(ex, ey);
-        const std::array<double, 4> r = b.pixel_rect(scene_w, scene_h);
-        g.map_rect[0] = r[0] / scene_w, g.map_rect[1] = r[1] / scene_h;
-        g.map_rect[2] = r[2] / scene_w, g.map_rect[3] = r[3] / scene_h;
-        b.frame(g.card_x, g.card_y);
-        g.card_n = b.normal;
-      } else {
-        g.map_rect[0] = g.map_rect[1] = 0, g.map_rect[2] = g.map_rect[3] = 1;
-        g.card_x = {1, 0, 0}, g.card_y = {0, 1, 0}, g.card_n = {0, 0, 1};
-      }
+      const LayerPlacement p = layer_placement(scene.layers[i], scene_w, scene_h);
+      for (int k = 0; k < 4; ++k) g.map_rect[k] = p.rect[std::size_t(k)];
+      g.card_x = p.ex, g.card_y = p.ey, g.card_n = p.en;
       for (int k = 0; k < 4; ++k) g.box[k] = g.map_rect[k % 2] + g.map_box[k] * g.map_rect[2 + k % 2];
     }
   }

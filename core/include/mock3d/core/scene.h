@@ -181,6 +181,16 @@ struct Scene {
   bool has_billboards() const;
 };
 
+/// Where a layer's maps lie in the output and how its normals turn (the renderer and the
+/// reference both place layers with it): `rect` as fractions of the output (x0, y0, width,
+/// height; y down from the top row) and the card's frame; the whole output and the identity for a
+/// simple layer. `width` x `height` is the scene's size in pixels.
+struct LayerPlacement {
+  std::array<double, 4> rect{0.0, 0.0, 1.0, 1.0};
+  glm::dvec3 ex{1, 0, 0}, ey{0, 1, 0}, en{0, 0, 1};
+};
+LayerPlacement layer_placement(const Layer& layer, int width, int height);
+
 /// Refuses (Error naming the scene file, the layer and the corner) a card whose projected corners
 /// leave the image or whose depth at a corner leaves [0, 1], for an output of width x height
 /// pixels. Nothing to check in a scene without cards.

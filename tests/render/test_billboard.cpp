@@ -1,0 +1,197 @@
+// Billboard scenes (SPEC §2, docs/scene-format.md "billboard"): the format and its refusals, and a
+// card's maps laid over its projected rectangle with its normals turned into scene space,
+// against closed forms; the GPU against the reference on a tilted card with every effect.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <glm/geometric.hpp>
+
+#include "mock3d/core/error.h"
+#include "mock3d/core/image_io.h"
+#include "mock3d/core/scene_file.h"
+#include "mock3d/core/text_file.h"
+#include "mock3d/data/examples.h"
+#include "mock3d/render/reference.h"
+#include "mock3d/render/renderer.h"
+#include "render/render_test_util.h"
+#include "support/gl_fixture.h"
+#include "support/test_support.h"
+
+namespace mock3d {
+namespace {
+
+std::string scene_with_card(const std::string& card) {
+  return R"({"format": "mock3d-scene/1", "size": [128, 128], "layers": [{"shape": "s.png", "billboard": )" + card + "}]}";
+}
+
+Scene parse(const std::string& text) { return parse_scene(text, "scene.json", "."); }
+
+/// The error a scene's text gets (empty when it parses and its cards fit a 128 x 128 output).
+std::string refusal(const std::string& text) {
+  try {
+    check_billboards(parse(text), 128, 128);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BillboardFormat, ReadsNormalisesAndWritesBack) {
+  const Scene s = parse(scene_with_card(R"({"centre": [0.5, 0.4, 0.6], "size": [0.5, 0.25], "normal": [0, 3, 4]})"));
+  ASSERT_TRUE(s.layers[0].billboard);
+  const Billboard& b = *s.layers[0].billboard;
+  EXPECT_EQ(b.centre, glm::dvec3(0.5, 0.4, 0.6));
+  EXPECT_EQ(b.size, glm::dvec2(0.5, 0.25));
+  EXPECT_NEAR(b.normal.y, 0.6, 1e-15);
+  EXPECT_NEAR(b.normal.z, 0.8, 1e-15);
+  EXPECT_TRUE(s.has_billboards());
+  // d = z - (n_x (x - x_c) + n_y (y - y_c)) / n_z: 0.1 above the centre is 0.6 - 0.6 * 0.1 / 0.8 deep.
+  EXPECT_NEAR(b.depth_at(0.5, 0.5), 0.6 - 0.075, 1e-15);
+  const Scene back = parse(scene_to_json(s));
+  ASSERT_TRUE(back.layers[0].billboard);
+  EXPECT_EQ(back.layers[0].billboard->centre, b.centre);
+  EXPECT_EQ(back.layers[0].billboard->size, b.size);
+  EXPECT_NEAR(back.layers[0].billboard->normal.y, 0.6, 1e-15);
+  // A scene without cards writes none and has none.
+  const Scene plain = parse(R"({"format": "mock3d-scene/1", "layers": [{"shape": "s.png"}]})");
+  EXPECT_FALSE(plain.has_billboards());
+  EXPECT_EQ(scene_to_json(plain).find("billboard"), std::string::npos);
+}
+
+TEST(BillboardFormat, DefaultsAreTheWholeImageAtMidDepth) {
+  const Scene s = parse(scene_with_card("{}"));
+  const Billboard b = s.layers[0].billboard->resolved(1.0, 0.5);  // a 2:1 image
+  EXPECT_EQ(b.centre, glm::dvec3(0.5, 0.25, 0.5));
+  EXPECT_EQ(b.size, glm::dvec2(1.0, 0.5));
+  EXPECT_EQ(b.normal, glm::dvec3(0, 0, 1));
+  EXPECT_EQ(refusal(scene_with_card("{}")), "");
+}
+
+TEST(BillboardFormat, EdgeOnCardsAreRefused) {
+  try {
+    parse(scene_with_card(R"({"normal": [1, 0, 0.04]})"));
+    FAIL() << "an edge-on card was accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("layers[0].billboard.normal"), std::string::npos) << m;
+    EXPECT_NE(m.find("edge-on"), std::string::npos) << m;
+  }
+  EXPECT_THROW(parse(scene_with_card(R"({"normal": [0, 0, -1]})")), Error);  // from behind
+  EXPECT_THROW(parse(scene_with_card(R"({"normal": [0, 0, 0]})")), Error);
+  // n_z = 0.05 exactly after normalising is the limit, and allowed.
+  EXPECT_NO_THROW(parse(scene_with_card(R"({"normal": [0.99874921777190895, 0, 0.05], "size": [0.01, 0.01]})")));
+}
+
+TEST(BillboardFormat, CornersOutsideTheImageOrTheCubeAreRefusedByName) {
+  // The top right corner at x = 0.8 + 0.25 = 1.05.
+  const std::string right = refusal(scene_with_card(R"({"centre": [0.8, 0.5, 0.5], "size": [0.5, 0.5]})"));
+  EXPECT_NE(right.find("layers[0].billboard"), std::string::npos) << right;
+  EXPECT_NE(right.find("bottom right corner"), std::string::npos) << right;
+  EXPECT_NE(right.find("leaves the image"), std::string::npos) << right;
+  // Tilted back to the right: the right edge goes behind the cube (d = 0.2 - 0.25 * 1 / 1 < 0).
+  const std::string deep = refusal(scene_with_card(R"({"centre": [0.5, 0.5, 0.2], "size": [0.5, 0.5], "normal": [1, 0, 1]})"));
+  EXPECT_NE(deep.find("right corner"), std::string::npos) << deep;
+  EXPECT_NE(deep.find("unit cube"), std::string::npos) << deep;
+  // The same card nearer the viewer fits.
+  EXPECT_EQ(refusal(scene_with_card(R"({"centre": [0.5, 0.5, 0.5], "size": [0.5, 0.5], "normal": [1, 0, 1]})")), "");
+}
+
+TEST(BillboardFormat, TheCliRefusesABadCardInOneLineAndWritesNothing) {
+  const std::string dir = test::temp_dir();
+  write_image(dir + "/s.png", Image(16, 16, 4, 1.0f));
+  write_text_file(dir + "/scene.json", scene_with_card(R"({"centre": [0.1, 0.5, 0.5], "size": [0.5, 0.5]})"));
+  const test::CommandResult r = test::run_cli("render '" + dir + "/scene.json' -o '" + dir + "/out.png'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("mock3d: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("left corner"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::ifstream(dir + "/out.png").good());
+}
+
+/// A flat card's map: normal (0, 0, 1) everywhere, thickness 0.5, opaque.
+Image flat_map(int n) {
+  Image m(n, n, 4, 0.0f, Encoding::Data);
+  for (std::size_t p = 0; p < m.pixel_count(); ++p) {
+    m.pixels[p * 4 + 0] = m.pixels[p * 4 + 1] = 0.5f;
+    m.pixels[p * 4 + 2] = 0.5f;
+    m.pixels[p * 4 + 3] = 1.0f;
+  }
+  return m;
+}
+
+TEST(BillboardRender, ACardCoversItsRectangleWithTheCardsNormal) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {-0.3, 0.4, 0.8};
+  Scene s = test::one_layer_scene(l);
+  Billboard b;
+  b.centre = {0.5, 0.5, 0.5};
+  b.size = {0.5, 0.25};
+  b.normal = glm::normalize(glm::dvec3(0.3, -0.2, 1.0));
+  b.centre_given = b.size_given = true;
+  s.layers[0].billboard = b;
+  SceneAssets a = test::assets_for(s, flat_map(32));
+  a.width = a.height = 128;  // the output; the card's map is 32 x 32
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  const Image cov = r.render({0, 0, std::nullopt, render::View::Coverage});
+  const Image nrm = r.render({0, 0, std::nullopt, render::View::Normal});
+  const Image sh = r.render({0, 0, std::nullopt, render::View::Shading});
+  // The rectangle: x in [0.25, 0.75] -> pixels [32, 96); y in [0.375, 0.625] -> rows [48, 80).
+  const double cD = std::clamp(glm::dot(b.normal, glm::normalize(l.direction)), 0.0, 1.0);
+  int inside = 0;
+  for (int v = 0; v < 128; ++v)
+    for (int u = 0; u < 128; ++u) {
+      const bool in = u >= 32 && u < 96 && v >= 48 && v < 80;
+      ASSERT_EQ(cov.at(u, v, 0), in ? 1.0f : 0.0f) << u << ", " << v;
+      if (!in) continue;
+      ++inside;
+      for (int k = 0; k < 3; ++k) ASSERT_NEAR(nrm.at(u, v, k), b.normal[k], 2e-6) << u << ", " << v << " component " << k;
+      ASSERT_NEAR(sh.at(u, v, 0), cD, 2e-6) << "c_D = N . l at " << u << ", " << v;
+    }
+  EXPECT_EQ(inside, 64 * 32);
+}
+
+TEST(BillboardRender, GpuAgreesWithTheReferenceOnATiltedCardWithEveryEffect) {
+  Light l;
+  l.position = {0.2, 0.8, 0.7};
+  Scene s = test::one_layer_scene(l);
+  Layer& L = s.layers[0];
+  L.ao.enabled = true;
+  L.ao.radius = 3;
+  L.ao.spacing = 1.0 / 40;
+  L.shadow.enabled = true;
+  L.shadow.step = 1.0 / 64;
+  L.shadow.thickness_scale = 0.3;
+  L.reflection.enabled = true;
+  L.refraction.enabled = true;
+  L.alpha = 0.6;
+  Billboard b;
+  b.centre = {0.45, 0.55, 0.5};
+  b.size = {0.6, 0.5};
+  b.normal = glm::normalize(glm::dvec3(-0.25, 0.15, 1.0));
+  b.centre_given = b.size_given = true;
+  L.billboard = b;
+  const Image shape = data::rasterise_shape(data::torus(0.3, 0.15), 48, 40, {0.5, 0.5}, 2);
+  SceneAssets a = test::assets_for(s, shape);
+  a.width = a.height = 96;
+  a.background = data::background_image(96, 96);
+  a.environment = data::environment_image(96, 96);
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  std::vector<render::ReferencePasses> ref;
+  const Image cpu = render::reference_render(s, a, {}, &ref, 2);
+  std::string where;
+  EXPECT_LT(test::max_abs_diff(r.render({0, 0, std::nullopt, render::View::Normal}), ref[0].normal, &where), 1e-4) << where;
+  EXPECT_LT(test::max_abs_diff(r.render({0, 0, std::nullopt, render::View::AmbientOcclusion}), ref[0].ao, &where), 1e-4) << where;
+  const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+  EXPECT_LT(test::mean_abs_diff(cs, ref[0].shadow), 5e-4);
+  const Image gpu = r.render();
+  EXPECT_LT(test::mean_abs_diff(gpu, cpu), 5e-4);
+  EXPECT_LT(test::percentile_abs_diff(gpu, cpu, 0.99), 5e-3);
+}
+
+}  // namespace
+}  // namespace mock3d
