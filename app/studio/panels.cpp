@@ -12,6 +12,7 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -345,6 +346,46 @@ void StudioApp::draw_layer_panel(Scene& s, int i) {
     edited(s, ImGui::Checkbox("resample", &l.resample), "resample", "");
     help("Stretch maps of another size over the scene instead of refusing them.");
     edited(s, slider("alpha", l.alpha, R::alpha), "alpha", "alpha " + n);
+  }
+
+  if (header("Card (billboard)")) {
+    bool card = l.billboard.has_value();
+    const double S = std::max(scene_w_, scene_h_);
+    const double ex = S > 0 ? scene_w_ / S : 1.0, ey = S > 0 ? scene_h_ / S : 1.0;
+    if (ImGui::Checkbox("a card in the cube", &card)) {
+      if (card) l.billboard = Billboard{}.resolved(ex, ey);
+      else l.billboard.reset();
+      apply(s, card ? "make a card" : "make a simple layer");
+    }
+    help("A card: the layer's maps stretched over a rectangle standing in the unit cube at a depth, tilted by its "
+         "normal. Without it the layer is a simple layer (a backdrop at depth 0 in a scene with cards).");
+    if (l.billboard) {
+      Billboard b = l.billboard->resolved(ex, ey);
+      bool changed = false;
+      const R::Range unit{0.0, 1.0};
+      changed |= slider("centre x", b.centre.x, R::billboard_centre);
+      changed |= slider("centre y", b.centre.y, R::billboard_centre);
+      changed |= slider("depth z", b.centre.z, unit);
+      help("0 is the back of the cube, 1 the nearest.");
+      changed |= slider("width", b.size.x, R::billboard_size);
+      changed |= slider("height", b.size.y, R::billboard_size);
+      help("The card's projected size in the image, scene units (the longer side of the image is 1).");
+      double nx = b.normal.x, ny = b.normal.y;
+      const R::Range tilt{-0.99, 0.99};
+      bool tilted = slider("normal x", nx, tilt);
+      tilted |= slider("normal y", ny, tilt);
+      help("The card's tilt: the x and y of its unit normal (its z follows, at least 0.05).");
+      if (tilted) {
+        const double nz = std::sqrt(std::max(Billboard::kMinNormalZ * Billboard::kMinNormalZ, 1.0 - nx * nx - ny * ny));
+        const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+        b.normal = {nx / len, ny / len, nz / len};
+        changed = true;
+      }
+      if (changed) {
+        l.billboard = b;
+        apply(s, "move the card", "card " + n);
+      }
+    }
   }
 
   if (header("Colours", true)) {

@@ -321,6 +321,7 @@ void StudioApp::set_status(const std::string& text, bool error) {
 void StudioApp::apply(const Scene& s, const std::string& what, const std::string& merge_key) {
   const std::size_t depth = doc_->undo_depth();
   try {
+    if (scene_w_ > 0) check_billboards(s, scene_w_, scene_h_);  // a card pushed out of the cube: refused, as on load
     doc_->edit(s, what, merge_key);
   } catch (const Error& e) {
     set_status(e.what(), true);

@@ -46,7 +46,7 @@ void main() {
 #endif
   vec4 aux, geo;
   decode_sample(e, raw_height, K_BLUE, K_ALPHA != 0 || !on_map(uv), K_DISP, u_flip, u_quality, u_n2min, aux, geo);
-  decoded_on_card(aux, geo, u_card_x, u_card_y, u_card_n);
+  decoded_on_card(aux, u_card_x, u_card_y, u_card_n);
   g_aux = aux;
   g_geo = geo;
 }

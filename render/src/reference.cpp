@@ -242,7 +242,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
             disp ? double(disp_raw.bilinear(float(muv.x * disp_raw.width), float(muv.y * disp_raw.height), 0)) : 0.5;
         vec4 aux, geo;
         glsl::decode_sample(e, raw_height, blue, enc.channels >= 4 || !on, disp, flip, o.quality, o.n2_min, aux, geo);
-        glsl::decoded_on_card(aux, geo, place.ex, place.ey, place.en);
+        glsl::decoded_on_card(aux, place.ex, place.ey, place.en);
         set4(P.aux, u, v, aux);
         set4(P.geo, u, v, geo);
         set4(P.normal, u, v, aux.x > 0 ? vec4(aux.z, aux.w, aux.y, geo.z) : vec4(0, 0, 1, 0));

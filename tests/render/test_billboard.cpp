@@ -3,6 +3,7 @@
 // against closed forms; the GPU against the reference on a tilted card with every effect.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -152,6 +153,32 @@ TEST(BillboardRender, ACardCoversItsRectangleWithTheCardsNormal) {
       ASSERT_NEAR(sh.at(u, v, 0), cD, 2e-6) << "c_D = N . l at " << u << ", " << v;
     }
   EXPECT_EQ(inside, 64 * 32);
+}
+
+TEST(BillboardRender, AFlatTiltedCardCastsNoShadowOnItself) {
+  for (const ShadowMethod method : {ShadowMethod::Lines, ShadowMethod::Rays}) {
+    Light l;
+    l.position = {0.1, 0.9, 0.35};  // low on the left: a tilted plane's own heights would shadow it
+    Scene s = test::one_layer_scene(l);
+    s.layers[0].shadow.enabled = true;
+    s.layers[0].shadow.method = method;
+    s.layers[0].shadow.film = 0.0;
+    Billboard b;
+    b.centre = {0.5, 0.5, 0.5};
+    b.size = {0.6, 0.6};
+    b.normal = glm::normalize(glm::dvec3(0.6, -0.3, 1.0));
+    b.centre_given = b.size_given = true;
+    s.layers[0].billboard = b;
+    SceneAssets a = test::assets_for(s, flat_map(32));
+    a.width = a.height = 96;
+    render::Renderer r(test::gl_context());
+    r.set_scene(s, a);
+    const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+    float lowest = 1.0f;
+    for (int v = 0; v < 96; ++v)
+      for (int u = 0; u < 96; ++u) lowest = std::min(lowest, cs.at(u, v, 0));
+    EXPECT_EQ(lowest, 1.0f) << (method == ShadowMethod::Lines ? "lines" : "rays");
+  }
 }
 
 TEST(BillboardRender, GpuAgreesWithTheReferenceOnATiltedCardWithEveryEffect) {

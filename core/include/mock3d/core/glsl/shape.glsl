@@ -88,16 +88,15 @@ vec3 card_to_scene(vec3 n, vec3 ex, vec3 ey, vec3 en) {
   return n.x * ex + n.y * ey + n.z * en;
 }
 
-// decode_sample's aux and geo with the normal turned from card-local into scene space and the
-// slopes recomputed from it (outside the domain they stay as they are).
-void decoded_on_card(INOUT(vec4) aux, INOUT(vec4) geo, vec3 ex, vec3 ey, vec3 en) {
+// decode_sample's aux with the normal turned from card-local into scene space, for shading.
+// The slopes in geo stay card-local: a card's own shadow march runs over its heights above the
+// card's plane, so that the plane casts no shadow on itself (outside the domain nothing changes).
+void decoded_on_card(INOUT(vec4) aux, vec3 ex, vec3 ey, vec3 en) {
   if (aux.x <= 0.0) {
     return;
   }
   vec3 n = card_to_scene(vec3(aux.z, aux.w, aux.y), ex, ey, en);
-  vec2 g = gradient_from_normal(n);
   aux = vec4(aux.x, n.z, n.x, n.y);
-  geo = vec4(g.x, g.y, geo.z, geo.w);
 }
 
 // Pixel-centre position (u + 0.5, v + 0.5) of a W x H image -> scene (x, y): x right, y up,
