@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "mock3d/core/error.h"
+#include "mock3d/core/glsl_math.h"
 
 namespace mock3d {
 
@@ -27,9 +28,7 @@ std::string Scene::resolve(const std::string& path) const {
   return (std::filesystem::path(base_dir) / p).lexically_normal().string();
 }
 
-double Billboard::depth_at(double x, double y) const {
-  return centre.z - (normal.x * (x - centre.x) + normal.y * (y - centre.y)) / normal.z;
-}
+double Billboard::depth_at(double x, double y) const { return glsl::card_depth(glsl::vec2(x, y), centre, normal); }
 
 Billboard Billboard::resolved(double ex, double ey) const {
   Billboard b = *this;

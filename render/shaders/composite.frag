@@ -26,6 +26,9 @@
 #ifndef K_FRESNEL_CURVES
 #define K_FRESNEL_CURVES 1
 #endif
+#ifndef K_RANKED
+#define K_RANKED 1
+#endif
 #ifndef K_TRANSLUCENT
 #define K_TRANSLUCENT 1
 #endif
@@ -76,12 +79,43 @@ uniform int u_behind_wrap;
 uniform float u_translucency;
 #endif
 #endif
+#if K_RANKED
+// A scene with cards, composited per pixel in depth order: every layer is drawn once for each
+// depth rank it can take, and at a pixel only where its rank (how many layers whose rectangle
+// holds the pixel lie behind it there; ties go by layer order) is u_rank.
+uniform int u_rank;
+uniform int u_self;
+uniform int u_layer_count;
+uniform vec4 u_order_rect[32];   // each layer's maps' rectangle, output pixels (map_uv)
+uniform vec3 u_order_centre[32]; // its card's centre (a backdrop: depth 0)
+uniform vec3 u_order_normal[32]; // its card's normal
+#endif
 layout(location = 0) out vec4 o_colour;
 
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec2 uv = map_uv(gl_FragCoord.xy, u_map_rect);  // the control images (and gloss) lie on the layer's maps
   vec4 behind = texelFetch(t_behind, px, 0);
+#if K_RANKED
+  {
+    vec2 sp = pixel_to_scene(gl_FragCoord.xy, u_size);
+    float mine = card_depth(sp, u_order_centre[u_self], u_order_normal[u_self]);
+    int rank = 0;
+    for (int j = 0; j < u_layer_count; ++j) {
+      if (j == u_self || !on_map(map_uv(gl_FragCoord.xy, u_order_rect[j]))) {
+        continue;
+      }
+      float d = card_depth(sp, u_order_centre[j], u_order_normal[j]);
+      if (d < mine || (d == mine && j < u_self)) {
+        rank += 1;
+      }
+    }
+    if (rank != u_rank) {
+      o_colour = behind;
+      return;
+    }
+  }
+#endif
   vec4 aux = texelFetch(g_aux, px, 0);
   float coverage = aux.x;
   if (coverage <= 0.0) {

@@ -110,6 +110,14 @@ struct PassContext {
   std::map<std::string, std::unique_ptr<Program>> variants_;
 };
 
+/// Every layer's place for compositing a billboard scene in depth order (composite.frag's
+/// u_order_*): its maps' rectangle in output pixels, its card's centre and normal (a backdrop:
+/// depth 0, normal (0, 0, 1)). Packed as the uniform arrays take them.
+struct DepthOrder {
+  int count = 0;
+  std::vector<float> rect, centre, normal;  ///< 4, 3 and 3 floats per layer
+};
+
 /// What a layer pass reads and writes for layer `index`.
 struct LayerPassInput {
   std::size_t index = 0;
@@ -119,6 +127,8 @@ struct LayerPassInput {
   const std::vector<Light>& lights;
   const Texture* behind = nullptr;       ///< composite, behind_mips: what is behind the layer
   const Framebuffer* target = nullptr;   ///< composite: where the layer goes over `behind`
+  const DepthOrder* order = nullptr;     ///< composite in a billboard scene: draw only at depth rank `rank`
+  int rank = -1;
 };
 
 /// One kind of pass the plan lists per layer (plan.h: "decode", "ambient_occlusion", "shadow",

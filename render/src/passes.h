@@ -199,7 +199,11 @@ struct CompositeVariant {
   bool gloss_image = false;     ///< roughness from an image (with reflect)
   bool fresnel_curves = false;  ///< the two artist curves, not a constant (with reflect)
   bool translucent = false;     ///< blur by translucency (with refract)
+  bool ranked = false;          ///< a billboard scene: drawn where the layer's depth rank is u_rank
 };
+
+/// The most layers a billboard scene composites in depth order (composite.frag's u_order_* arrays).
+constexpr int kMaxOrderedLayers = 32;
 
 inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
   const bool r = v.reflect, t = v.refract, gi = r && v.gloss_image, fc = r && v.fresnel_curves, tl = t && v.translucent;
@@ -210,9 +214,14 @@ inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
                       {"t_behind", GL_SAMPLER_2D}},
                      1,
                      {{"K_REFLECT", r}, {"K_REFRACT", t}, {"K_GLOSS_IMAGE", gi}, {"K_FRESNEL_CURVES", fc},
-                      {"K_TRANSLUCENT", tl}}};
+                      {"K_TRANSLUCENT", tl}, {"K_RANKED", v.ranked}}};
   auto& u = p.uniforms;
-  if (r || t) u.insert(u.end(), {{"u_size", GL_FLOAT_VEC2}, {"u_extent", GL_FLOAT_VEC2}});  // the optics' scene positions
+  if (r || t || v.ranked) u.push_back({"u_size", GL_FLOAT_VEC2});  // scene positions of the optics and the depth order
+  if (r || t) u.push_back({"u_extent", GL_FLOAT_VEC2});
+  if (v.ranked)
+    u.insert(u.end(), {{"u_rank", GL_INT}, {"u_self", GL_INT}, {"u_layer_count", GL_INT},
+                       {"u_order_rect", GL_FLOAT_VEC4, kMaxOrderedLayers}, {"u_order_centre", GL_FLOAT_VEC3, kMaxOrderedLayers},
+                       {"u_order_normal", GL_FLOAT_VEC3, kMaxOrderedLayers}});
   if (r) {
     p.samplers.push_back({"t_env", GL_SAMPLER_2D});
     u.insert(u.end(), {{"u_refl_offset", GL_FLOAT}, {"u_follow", GL_FLOAT}, {"u_light_xy", GL_FLOAT_VEC2},
@@ -237,8 +246,8 @@ inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
 /// Every composite variant (for the interface test).
 inline std::vector<ProgramInterface> composite_programs() {
   std::vector<ProgramInterface> out;
-  for (int m = 0; m < 32; ++m) {
-    const CompositeVariant v{bool(m & 1), bool(m & 2), bool(m & 4), bool(m & 8), bool(m & 16)};
+  for (int m = 0; m < 64; ++m) {
+    const CompositeVariant v{bool(m & 1), bool(m & 2), bool(m & 4), bool(m & 8), bool(m & 16), bool(m & 32)};
     if ((!v.reflect && (v.gloss_image || v.fresnel_curves)) || (!v.refract && v.translucent)) continue;  // same as another
     out.push_back(composite_program(v));
   }

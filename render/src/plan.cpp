@@ -71,6 +71,16 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
     }
     plan.passes.push_back({li, "composite", tag + ": control images composited over what is behind" + optics, true});
   }
+  if (scene.has_billboards() && scene.layers.size() > 1) {
+    plan.depth_order = true;
+    plan.passes.push_back({-1, "depth_order",
+                           std::to_string(scene.layers.size()) +
+                               " layers with cards: each composited per pixel in depth order (nearest last), once for each "
+                               "depth rank its rectangle can take",
+                           true});
+  } else if (scene.layers.size() > 1) {
+    plan.skipped.push_back("no depth order between layers: no layer is a card (they are composited in the file's order)");
+  }
   if (plan.environment_mips)
     plan.passes.insert(plan.passes.begin() + 1, {-1, "environment_mips", "a glossy layer reads blurred environment mips (once per scene)", false});
   else

@@ -196,6 +196,8 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
   const int h = options.height > 0 ? options.height : assets.height;
   const std::vector<Light>& lights = options.lights ? *options.lights : scene.lights;
   if (lights.empty() || lights.size() > 4) fail("reference", "1 to 4 lights");
+  if (scene.has_billboards() && scene.layers.size() > 1)
+    fail("reference", "billboard scenes of several layers are composited per pixel in depth order, which the reference does not do");
   const double S = double(std::max(w, h));
   const vec2 size(w, h);
 

@@ -97,6 +97,49 @@ struct Renderer::Impl {
     }
   }
 
+  // A billboard scene: for each depth rank j, each layer that can take rank j somewhere is
+  // composited where it does (composite.frag, K_RANKED), between the ping-pong targets. A layer's
+  // rank can be at most the number of other layers whose rectangles overlap its own.
+  void composite_in_depth_order(int w, int h, const std::vector<Light>& lights, bool& in_ping) {
+    const std::size_t n = layers.size();
+    if (n > std::size_t(kMaxOrderedLayers))
+      fail(scene.source_path, "a billboard scene composites at most " + std::to_string(kMaxOrderedLayers) + " layers in depth order, not " +
+                                  std::to_string(n));
+    DepthOrder order;
+    order.count = int(n);
+    const double S = std::max(scene_w, scene_h);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::array<float, 4> r = layers[i].map_rect_px(w, h);
+      order.rect.insert(order.rect.end(), r.begin(), r.end());
+      const Layer& l = scene.layers[i];
+      const Billboard b = l.billboard ? l.billboard->resolved(scene_w / S, scene_h / S) : Billboard{};
+      const glm::dvec3 c = l.billboard ? b.centre : glm::dvec3(0.5, 0.5, 0.0), nn = l.billboard ? b.normal : glm::dvec3(0, 0, 1);
+      order.centre.insert(order.centre.end(), {float(c.x), float(c.y), float(c.z)});
+      order.normal.insert(order.normal.end(), {float(nn.x), float(nn.y), float(nn.z)});
+    }
+    auto overlaps = [&](std::size_t i, std::size_t j) {
+      const double* a = layers[i].map_rect;
+      const double* b = layers[j].map_rect;
+      return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
+    };
+    std::vector<int> max_rank(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (i != j && overlaps(i, j)) ++max_rank[i];
+    LayerPass* composite = pass("composite");
+    LayerPass* behind_mips = pass("behind_mips");
+    for (int rank = 0; rank < int(n); ++rank)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (rank > max_rank[i]) continue;
+        LayerPassInput in{i, scene.layers[i], layers[i], w, h, lights, in_ping ? &ping : &pong, in_ping ? &fb_pong : &fb_ping};
+        in.order = &order;
+        in.rank = rank;
+        if (plan.has("behind_mips", int(i))) behind_mips->run(ctx, in);
+        composite->run(ctx, in);
+        in_ping = !in_ping;
+      }
+  }
+
   void ensure_targets(int w, int h) {
     if (w == out_w && h == out_h) return;
     pool_targets();
@@ -251,7 +294,8 @@ Image Renderer::render(const RenderOptions& options) {
   // The plan's layer passes in its order (back to front; each layer's composite goes over what
   // the layers behind it made, ping-ponging between two targets).
   for (const PlannedPass& planned : m.plan.passes) {
-    if (planned.layer < 0) continue;  // the background above; environment mips at upload
+    if (planned.layer < 0) continue;  // the background above; environment mips at upload; the depth order below
+    if (m.plan.depth_order && (planned.name == "composite" || planned.name == "behind_mips")) continue;
     LayerPass* pass = m.pass(planned.name);
     if (!pass) fail("render", "the plan names a pass the renderer does not have: " + planned.name);
     const std::size_t i = std::size_t(planned.layer);
@@ -259,30 +303,74 @@ Image Renderer::render(const RenderOptions& options) {
     pass->run(m.ctx, in);
     if (planned.name == "composite") in_ping = !in_ping;
   }
+  if (m.plan.depth_order) m.composite_in_depth_order(w, h, lights, in_ping);
 
   const auto t_read = Clock::now();
-  const LayerGpu& last = m.layers.back();
-  auto need = [&](const Texture& t, const char* what) -> const Texture& {
-    if (!t) fail("--view", std::string(what) + " is not computed for this scene's last layer (enable it in the scene)");
-    return t;
+  // One layer's pass view (not the composite): where the layer lacks the pass, AO 0, c_S 1, heights 0.
+  auto layer_view = [&](const LayerGpu& g) -> Image {
+    switch (options.view) {
+      case View::Shading: return read_texture(g.t_shade, 4, Encoding::Data);
+      case View::Normal: {  // (n, T) from g_aux (coverage, n_z, n_x, n_y) and g_geo (G, T or -1, Z)
+        const Image aux = read_texture(g.g_aux, 4, Encoding::Data), geo = read_texture(g.g_geo, 4, Encoding::Data);
+        Image o(aux.width, aux.height, 4, 0.0f, Encoding::Data);
+        for (std::size_t p = 0; p < o.pixel_count(); ++p) {
+          const float* x = &aux.pixels[p * 4];
+          float* y = &o.pixels[p * 4];
+          y[0] = x[2], y[1] = x[3], y[2] = x[1], y[3] = std::max(geo.pixels[p * 4 + 2], 0.0f);
+        }
+        return o;
+      }
+      case View::Coverage: return read_texture(g.g_aux, 1, Encoding::Data);
+      case View::AmbientOcclusion: return g.t_ao ? read_texture(g.t_ao, 1, Encoding::Data) : Image(w, h, 1, 0.0f, Encoding::Data);
+      case View::Shadow: return g.t_shadow ? read_texture(g.t_shadow, 4, Encoding::Data) : Image(w, h, 4, 1.0f, Encoding::Data);
+      case View::Height: return g.t_detail ? read_texture(g.t_detail, 4, Encoding::Data) : Image(w, h, 4, 0.0f, Encoding::Data);
+      case View::Composite: break;
+    }
+    return Image();
+  };
+  auto check_computed = [&](const std::vector<const LayerGpu*>& of) {
+    auto has = [&](const LayerGpu* g) {
+      return options.view == View::AmbientOcclusion ? bool(g->t_ao)
+             : options.view == View::Shadow || options.view == View::Height ? bool(g->t_shadow) : true;
+    };
+    if (std::none_of(of.begin(), of.end(), has))
+      fail("--view", std::string(options.view == View::AmbientOcclusion ? "ambient occlusion" : "shadow") +
+                         " is not computed for this scene's " + (of.size() > 1 ? "layers" : "last layer") + " (enable it in the scene)");
   };
   Image out;
-  switch (options.view) {
-    case View::Shading: out = read_texture(last.t_shade, 4, Encoding::Data); break;
-    case View::Normal: {  // (n, T) from g_aux (coverage, n_z, n_x, n_y) and g_geo (G, T or -1, Z)
-      const Image aux = read_texture(last.g_aux, 4, Encoding::Data), geo = read_texture(last.g_geo, 4, Encoding::Data);
-      out = Image(aux.width, aux.height, 4, 0.0f, Encoding::Data);
-      for (std::size_t p = 0; p < out.pixel_count(); ++p) {
-        const float* a = &aux.pixels[p * 4];
-        float* o = &out.pixels[p * 4];
-        o[0] = a[2], o[1] = a[3], o[2] = a[1], o[3] = std::max(geo.pixels[p * 4 + 2], 0.0f);
-      }
-      break;
+  if (options.view != View::Composite && m.plan.depth_order) {
+    // At each pixel the front-most layer covering it (nearest depth; ties: the later layer).
+    std::vector<const LayerGpu*> all;
+    for (const LayerGpu& g : m.layers) all.push_back(&g);
+    check_computed(all);
+    const double S = std::max(m.scene_w, m.scene_h);
+    const float none = options.view == View::Shadow ? 1.0f : 0.0f;  // where no layer covers
+    std::vector<double> best(std::size_t(w) * std::size_t(h), -1e300);
+    for (std::size_t i = 0; i < m.layers.size(); ++i) {
+      const Image v = layer_view(m.layers[i]);
+      const Image cov = read_texture(m.layers[i].g_aux, 1, Encoding::Data);
+      if (out.empty()) out = Image(w, h, v.channels, none, Encoding::Data);
+      const Layer& l = m.scene.layers[i];
+      const Billboard b = l.billboard ? l.billboard->resolved(m.scene_w / S, m.scene_h / S) : Billboard{};
+      const double So = std::max(w, h);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const std::size_t p = std::size_t(y) * std::size_t(w) + std::size_t(x);
+          if (cov.pixels[p] <= 0.0f) continue;
+          const double d = l.billboard ? b.depth_at((x + 0.5) / So, (h - y - 0.5) / So) : 0.0;
+          if (d < best[p]) continue;  // equal: the later layer is in front
+          best[p] = d;
+          for (int c = 0; c < v.channels; ++c) out.pixels[p * std::size_t(v.channels) + std::size_t(c)] = v.pixels[p * std::size_t(v.channels) + std::size_t(c)];
+        }
     }
-    case View::Coverage: out = read_texture(last.g_aux, 1, Encoding::Data); break;
-    case View::AmbientOcclusion: out = read_texture(need(last.t_ao, "ambient occlusion"), 1, Encoding::Data); break;
-    case View::Shadow: out = read_texture(need(last.t_shadow, "shadow"), 4, Encoding::Data); break;
-    case View::Height: out = read_texture(need(last.t_detail, "shadow"), 4, Encoding::Data); break;
+  }
+  const LayerGpu& last = m.layers.back();
+  if (options.view != View::Composite && out.empty()) {
+    check_computed({&last});
+    out = layer_view(last);
+  }
+  switch (options.view) {
+    default: break;
     case View::Composite: {
       out = read_texture(in_ping ? m.ping : m.pong, 4, m.scene.blend == BlendSpace::Linear ? Encoding::Linear : Encoding::SRGB);
       for (std::size_t p = 0; p < out.pixel_count(); ++p) {  // premultiplied -> straight alpha

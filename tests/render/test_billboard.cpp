@@ -181,6 +181,92 @@ TEST(BillboardRender, AFlatTiltedCardCastsNoShadowOnItself) {
   }
 }
 
+/// Two opaque flat cards of one colour each, crossing along x = 0.5: the first nearer on the
+/// left (its depth falls to the right), the second nearer on the right.
+Scene crossing_cards(bool swap) {
+  Light l;
+  Scene s = test::one_layer_scene(l);
+  s.background = {"", {0.0, 0.0, 1.0, 1.0}};
+  Layer a = s.layers[0], b = s.layers[0];
+  a.controls.images = {ColourSource{"", {1, 0, 0, 1}}, ColourSource{"", {1, 0, 0, 1}}};
+  b.controls.images = {ColourSource{"", {0, 1, 0, 1}}, ColourSource{"", {0, 1, 0, 1}}};
+  Billboard ca, cb;
+  ca.centre = cb.centre = {0.5, 0.5, 0.5};
+  ca.size = cb.size = {0.6, 0.4};
+  ca.centre_given = cb.centre_given = ca.size_given = cb.size_given = true;
+  ca.normal = glm::normalize(glm::dvec3(0.5, 0, 1));   // d = 0.5 - 0.5 (x - 0.5): nearer on the left
+  cb.normal = glm::normalize(glm::dvec3(-0.5, 0, 1));  // nearer on the right
+  a.billboard = ca;
+  b.billboard = cb;
+  s.layers = swap ? std::vector<Layer>{b, a} : std::vector<Layer>{a, b};
+  return s;
+}
+
+SceneAssets crossing_assets(const Scene& s) {
+  SceneAssets a;
+  for (std::size_t i = 0; i < 2; ++i) {
+    Scene one = s;
+    one.layers = {s.layers[i]};
+    SceneAssets x = test::assets_for(one, flat_map(16));
+    a.layers.push_back(x.layers[0]);
+    a.background = x.background;
+    a.environment = x.environment;
+  }
+  a.width = a.height = 100;
+  return a;
+}
+
+TEST(BillboardRender, CrossingCardsShowTheNearerOneAtEachPixel) {
+  for (bool swap : {false, true}) {
+    const Scene s = crossing_cards(swap);
+    render::Renderer r(test::gl_context());
+    r.set_scene(s, crossing_assets(s));
+    EXPECT_TRUE(r.plan().depth_order);
+    EXPECT_TRUE(r.plan().has("depth_order"));
+    const Image out = r.render();
+    // The cards cover x in [0.2, 0.8] (pixels 20..79), y in [0.3, 0.7] (rows 30..69).
+    for (int v = 0; v < 100; ++v)
+      for (int u = 0; u < 100; ++u) {
+        const bool on = u >= 20 && u < 80 && v >= 30 && v < 70;
+        const double x = (u + 0.5) / 100;
+        const char* want = !on ? "blue" : x < 0.5 ? "red" : "green";
+        const double R = out.at(u, v, 0), G = out.at(u, v, 1), B = out.at(u, v, 2);
+        const char* got = R > 0.99 && G < 0.01 && B < 0.01 ? "red" : G > 0.99 && R < 0.01 && B < 0.01 ? "green"
+                          : B > 0.99 && R < 0.01 && G < 0.01 ? "blue" : "mixed";
+        ASSERT_STREQ(got, want) << "pixel " << u << ", " << v << (swap ? " (layers swapped)" : "");
+      }
+  }
+}
+
+TEST(BillboardRender, ViewsShowTheFrontMostLayerAtEachPixel) {
+  const Scene s = crossing_cards(false);
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, crossing_assets(s));
+  const Image n = r.render({0, 0, std::nullopt, render::View::Normal});
+  const Image cov = r.render({0, 0, std::nullopt, render::View::Coverage});
+  const glm::dvec3 na = s.layers[0].billboard->normal, nb = s.layers[1].billboard->normal;
+  for (int u : {25, 40, 60, 75}) {
+    const glm::dvec3 want = (u + 0.5) / 100 < 0.5 ? na : nb;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(n.at(u, 50, k), want[k], 2e-6) << "pixel " << u << " component " << k;
+    EXPECT_EQ(cov.at(u, 50, 0), 1.0f);
+  }
+  EXPECT_EQ(cov.at(5, 50, 0), 0.0f);  // no layer: data 0 (and c_S would be 1)
+  EXPECT_EQ(n.at(5, 50, 0), 0.0f);
+}
+
+TEST(BillboardRender, OnlyScenesWithCardsPlanADepthOrder) {
+  Scene s = crossing_cards(false);
+  for (Layer& l : s.layers) l.billboard.reset();
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, crossing_assets(s));
+  EXPECT_FALSE(r.plan().depth_order);
+  EXPECT_FALSE(r.plan().has("depth_order"));
+  // Without cards the later layer is on top everywhere: green over the whole image.
+  const Image out = r.render();
+  EXPECT_GT(out.at(20, 50, 1), 0.99f);
+  EXPECT_LT(out.at(20, 50, 0), 0.01f);
+}
+
 TEST(BillboardRender, GpuAgreesWithTheReferenceOnATiltedCardWithEveryEffect) {
   Light l;
   l.position = {0.2, 0.8, 0.7};

@@ -22,6 +22,9 @@ struct Plan {
   std::vector<std::string> skipped;  ///< what is left out and why ("layer 0: no reflection: ...")
   bool environment_mips = false;     ///< any layer reads a glossy (blurred) environment
   bool behind_mips = false;          ///< any layer blurs what is behind (translucency)
+  /// A billboard scene of several layers: every layer is shaded first, then the layers are
+  /// composited per pixel in depth order (the plan's "depth_order" pass) instead of file order.
+  bool depth_order = false;
 
   bool has(const std::string& name, int layer = -2) const;
 };

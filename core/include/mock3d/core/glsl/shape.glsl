@@ -88,6 +88,12 @@ vec3 card_to_scene(vec3 n, vec3 ex, vec3 ey, vec3 en) {
   return n.x * ex + n.y * ey + n.z * en;
 }
 
+// The depth over a card's plane at scene point p (SPEC §2): d = c.z - (n.x (p.x - c.x) + n.y (p.y - c.y)) / n.z,
+// for the card's centre c and unit normal n (n.z >= 0.05). A backdrop is the plane z = 0.
+real card_depth(vec2 p, vec3 c, vec3 n) {
+  return c.z - (n.x * (p.x - c.x) + n.y * (p.y - c.y)) / n.z;
+}
+
 // decode_sample's aux with the normal turned from card-local into scene space, for shading.
 // The slopes in geo stay card-local: a card's own shadow march runs over its heights above the
 // card's plane, so that the plane casts no shadow on itself (outside the domain nothing changes).
