@@ -57,6 +57,12 @@ struct LayerGpu {
   Texture g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;  // g_aux (coverage, n_z, n_x, n_y), g_geo (decode.frag)
   Framebuffer fb_geometry, fb_ao, fb_shadow, fb_shade;
   std::string key_decode, key_ao, key_shadow, key_shade;
+  /// A billboard scene: the ray lengths inside other layers and c_S with them (pass_cast.cpp);
+  /// the shade pass reads t_cast instead of t_shadow when it is there.
+  bool cast = false;  ///< the plan casts other layers' shadows onto this one
+  Texture t_cast_length, t_cast;
+  Framebuffer fb_cast_length, fb_cast;
+  std::string key_cast;
 };
 
 struct PassContext {
@@ -129,6 +135,10 @@ struct LayerPassInput {
   const Framebuffer* target = nullptr;   ///< composite: where the layer goes over `behind`
   const DepthOrder* order = nullptr;     ///< composite in a billboard scene: draw only at depth rank `rank`
   int rank = -1;
+  /// Every layer of the scene (the passes between layers read the others), and the scene's size.
+  const std::vector<Layer>* scene_layers = nullptr;
+  std::vector<LayerGpu>* gpu_layers = nullptr;
+  int scene_w = 0, scene_h = 0;
 };
 
 /// One kind of pass the plan lists per layer (plan.h: "decode", "ambient_occlusion", "shadow",
@@ -148,6 +158,7 @@ class LayerPass {
 std::unique_ptr<LayerPass> make_decode_pass();      // pass_decode.cpp
 std::unique_ptr<LayerPass> make_ao_pass();          // pass_ao.cpp
 std::unique_ptr<LayerPass> make_shadow_pass();      // pass_shadow.cpp
+std::unique_ptr<LayerPass> make_cast_shadow_pass(); // pass_cast.cpp
 std::unique_ptr<LayerPass> make_shade_pass();       // pass_shade.cpp
 std::unique_ptr<LayerPass> make_behind_mips_pass(); // pass_composite.cpp
 std::unique_ptr<LayerPass> make_composite_pass();   // pass_composite.cpp

@@ -20,7 +20,8 @@ class ShadePass final : public LayerPass {
                              double(g.axes)};
     const std::vector<double> lv = light_values(in.lights);
     v.insert(v.end(), lv.begin(), lv.end());
-    const std::string key = g.key_decode + (use_ao ? g.key_ao : "") + (use_shadow ? g.key_shadow : "") + key_of(v);
+    const bool cast = use_shadow && g.cast && g.t_cast;  // c_S with the shadows other layers cast (pass_cast.cpp)
+    const std::string key = g.key_decode + (use_ao ? g.key_ao : "") + (use_shadow ? g.key_shadow : "") + (cast ? g.key_cast : "") + key_of(v);
     if (key == g.key_shade) return ctx.reused(name());
     const int combine = int(layer.combine.mode);
     Program& shade = ctx.program(shade_program({int(in.lights.size()), use_diffuse, use_ao, use_shadow, combine}));
@@ -37,7 +38,7 @@ class ShadePass final : public LayerPass {
         shade.set("u_ao_gain", float(layer.ao.gain));
         shade.texture("t_ao", g.t_ao.id());
       }
-      if (use_shadow) shade.texture("t_shadow", g.t_shadow.id());
+      if (use_shadow) shade.texture("t_shadow", cast ? g.t_cast.id() : g.t_shadow.id());
       if (combine != 0 && (use_diffuse || use_ao || use_shadow))
         shade.set("u_weights", float(layer.combine.weight_diffuse), float(layer.combine.weight_ao),
                   float(layer.combine.weight_shadow));

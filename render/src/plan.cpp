@@ -1,5 +1,7 @@
 #include "mock3d/render/plan.h"
 
+#include <algorithm>
+
 namespace mock3d::render {
 
 bool Plan::has(const std::string& name, int layer) const {
@@ -25,6 +27,7 @@ Plan plan_render(const Scene& scene, const SceneAssets& assets) {
 
 Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
   Plan plan;
+  const bool cards = scene.has_billboards() && scene.layers.size() > 1;  // layers that shadow and hide each other
   plan.passes.push_back({-1, "background", "the background image is resampled to the output size", false});
   for (std::size_t i = 0; i < scene.layers.size(); ++i) {
     const Layer& l = scene.layers[i];
@@ -48,6 +51,13 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
     } else {
       plan.skipped.push_back(tag + ": no shadow march: the layer has no \"shadow\"");
     }
+    if (cards && l.shadow.enabled)
+      plan.passes.push_back({li, "cast_shadow",
+                             tag + ": shadows the other " + std::to_string(scene.layers.size() - 1) +
+                                 " layer(s) cast onto it, marched through their shells toward each light",
+                             true});
+    else if (cards)
+      plan.skipped.push_back(tag + ": receives no shadows from other layers: it has no \"shadow\" (its gain and film)");
     std::string shade = tag + ": shading parameters from ";
     std::string parts;
     if (layer_uses_diffuse(l)) parts += "c_D";
@@ -71,9 +81,15 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
     }
     plan.passes.push_back({li, "composite", tag + ": control images composited over what is behind" + optics, true});
   }
-  if (scene.has_billboards() && scene.layers.size() > 1) {
+  if (cards) {
+    // Every layer's geometry before any pass between layers reads it: the decodes first (the
+    // order of the rest is kept), and the composites after the depth order, which runs them.
+    std::stable_partition(plan.passes.begin(), plan.passes.end(),
+                          [](const PlannedPass& p) { return p.layer < 0 || p.name == "decode"; });
+    const auto composites = std::stable_partition(plan.passes.begin(), plan.passes.end(),
+                                                  [](const PlannedPass& p) { return p.name != "composite" && p.name != "behind_mips"; });
     plan.depth_order = true;
-    plan.passes.push_back({-1, "depth_order",
+    plan.passes.insert(composites, {-1, "depth_order",
                            std::to_string(scene.layers.size()) +
                                " layers with cards: each composited per pixel in depth order (nearest last), once for each "
                                "depth rank its rectangle can take",

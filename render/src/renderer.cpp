@@ -71,6 +71,7 @@ struct Renderer::Impl {
     passes.push_back(make_decode_pass());
     passes.push_back(make_ao_pass());
     passes.push_back(make_shadow_pass());
+    passes.push_back(make_cast_shadow_pass());
     passes.push_back(make_shade_pass());
     passes.push_back(make_behind_mips_pass());
     passes.push_back(make_composite_pass());
@@ -82,7 +83,8 @@ struct Renderer::Impl {
     ctx.pool.give(std::move(pong));
     for (auto& p : passes) p->release_targets(ctx.pool);
     for (LayerGpu& g : layers)
-      for (Texture* t : {&g.g_aux, &g.g_geo, &g.t_shade, &g.t_ao, &g.t_shadow, &g.t_detail}) ctx.pool.give(std::move(*t));
+      for (Texture* t : {&g.g_aux, &g.g_geo, &g.t_shade, &g.t_ao, &g.t_shadow, &g.t_detail, &g.t_cast_length, &g.t_cast})
+        ctx.pool.give(std::move(*t));
   }
 
   // Where each layer's maps lie in the output and how its normals turn: a card's projected
@@ -94,6 +96,7 @@ struct Renderer::Impl {
       for (int k = 0; k < 4; ++k) g.map_rect[k] = p.rect[std::size_t(k)];
       g.card_x = p.ex, g.card_y = p.ey, g.card_n = p.en;
       for (int k = 0; k < 4; ++k) g.box[k] = g.map_rect[k % 2] + g.map_box[k] * g.map_rect[2 + k % 2];
+      g.cast = plan.has("cast_shadow", int(i));
     }
   }
 
@@ -153,7 +156,7 @@ struct Renderer::Impl {
       g.t_shade = ctx.pool.target(w, h, GL_RGBA32F);
       g.fb_geometry = Framebuffer::with({&g.g_aux, &g.g_geo});
       g.fb_shade = Framebuffer::with({&g.t_shade});
-      g.key_decode = g.key_ao = g.key_shadow = g.key_shade = "";
+      g.key_decode = g.key_ao = g.key_shadow = g.key_shade = g.key_cast = "";
     }
     out_w = w;
     out_h = h;
@@ -236,11 +239,11 @@ void Renderer::set_parameters(const Scene& scene) {
   check_billboards(scene, m.scene_w, m.scene_h);
   const bool env_mips = m.plan.environment_mips;
   m.scene = scene;
-  m.place_layers();
   // Re-plan from what the uploaded layers know of their control images.
   std::vector<bool> controls_opaque;
   for (const LayerGpu& g : m.layers) controls_opaque.push_back(g.controls_opaque);
   m.plan = plan_render(scene, controls_opaque);
+  m.place_layers();
   if (m.plan.environment_mips && !env_mips) {
     glBindTexture(GL_TEXTURE_2D, m.ctx.environment.id());
     glGenerateMipmap(GL_TEXTURE_2D);
@@ -300,6 +303,10 @@ Image Renderer::render(const RenderOptions& options) {
     if (!pass) fail("render", "the plan names a pass the renderer does not have: " + planned.name);
     const std::size_t i = std::size_t(planned.layer);
     LayerPassInput in{i, m.scene.layers[i], m.layers[i], w, h, lights, in_ping ? &m.ping : &m.pong, in_ping ? &m.fb_pong : &m.fb_ping};
+    in.scene_layers = &m.scene.layers;
+    in.gpu_layers = &m.layers;
+    in.scene_w = m.scene_w;
+    in.scene_h = m.scene_h;
     pass->run(m.ctx, in);
     if (planned.name == "composite") in_ping = !in_ping;
   }
@@ -322,7 +329,9 @@ Image Renderer::render(const RenderOptions& options) {
       }
       case View::Coverage: return read_texture(g.g_aux, 1, Encoding::Data);
       case View::AmbientOcclusion: return g.t_ao ? read_texture(g.t_ao, 1, Encoding::Data) : Image(w, h, 1, 0.0f, Encoding::Data);
-      case View::Shadow: return g.t_shadow ? read_texture(g.t_shadow, 4, Encoding::Data) : Image(w, h, 4, 1.0f, Encoding::Data);
+      case View::Shadow:  // with the shadows other layers cast onto it, where the plan casts them
+        if (g.cast && g.t_cast) return read_texture(g.t_cast, 4, Encoding::Data);
+        return g.t_shadow ? read_texture(g.t_shadow, 4, Encoding::Data) : Image(w, h, 4, 1.0f, Encoding::Data);
       case View::Height: return g.t_detail ? read_texture(g.t_detail, 4, Encoding::Data) : Image(w, h, 4, 0.0f, Encoding::Data);
       case View::Composite: break;
     }

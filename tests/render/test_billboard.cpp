@@ -267,6 +267,64 @@ TEST(BillboardRender, OnlyScenesWithCardsPlanADepthOrder) {
   EXPECT_LT(out.at(20, 50, 0), 0.01f);
 }
 
+// A small card in front of a backdrop, a directional light toward (0.5, 0, 1): the card's shell
+// (depths 0.65 to 0.7) seen from the backdrop's plane z = 0 along the light lies over
+// x + 0.5 z in [0.3, 0.5], y in [0.4, 0.6]: its shadow on the backdrop covers x in
+// [0.3 - 0.35, 0.5 - 0.325] and y in [0.4, 0.6], and where every depth of the shell is crossed
+// the ray's length inside is 0.05 |d| / d_z.
+TEST(BillboardRender, ACardCastsItsShellsShadowOntoTheBackdrop) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {0.5, 0.0, 1.0};
+  Scene s = test::one_layer_scene(l);
+  Layer backdrop = s.layers[0], card = s.layers[0];
+  backdrop.shadow.enabled = true;
+  backdrop.shadow.film = 0.0;
+  backdrop.shadow.gain = 30.0;
+  backdrop.shadow.step = 1.0 / 512;
+  backdrop.shadow.max_steps = 2048;
+  card.shadow.thickness_scale = 0.1;  // T = 0.5: a shell 0.05 deep
+  Billboard b;
+  b.centre = {0.4, 0.5, 0.7};
+  b.size = {0.2, 0.2};
+  b.centre_given = b.size_given = true;
+  card.billboard = b;
+  s.layers = {backdrop, card};
+  SceneAssets a = crossing_assets(s);
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  EXPECT_TRUE(r.plan().has("cast_shadow", 0));
+  EXPECT_FALSE(r.plan().has("cast_shadow", 1)) << "the card has no shadow block: it receives none";
+  const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+  const double len = 0.05 * std::sqrt(1.25), expect = 1.0 / (1.0 + 30.0 * len);
+  int inter = 0, uni = 0;
+  for (int v = 0; v < 100; ++v)
+    for (int u = 0; u < 100; ++u) {
+      const double x = (u + 0.5) / 100, y = 1.0 - (v + 0.5) / 100;
+      const bool on_card = x > 0.3 && x < 0.5 && y > 0.4 && y < 0.6;
+      if (on_card) continue;  // the front-most layer there is the card
+      const bool truth = x >= -0.05 && x <= 0.175 && y >= 0.4 && y <= 0.6;
+      const bool shadowed = cs.at(u, v, 0) < 0.99f;
+      inter += truth && shadowed;
+      uni += truth || shadowed;
+      const bool full = x > -0.025 + 0.01 && x < 0.15 - 0.01 && y > 0.41 && y < 0.59;
+      if (full) {
+        EXPECT_NEAR(cs.at(u, v, 0), expect, 0.05) << "pixel " << u << ", " << v;
+      }
+    }
+  ASSERT_GT(uni, 0);
+  EXPECT_GE(double(inter) / uni, 0.9) << inter << " of " << uni;
+  std::printf("cast shadow IoU %.3f (%d of %d), c_S %.4f where the whole shell is crossed (closed form %.4f)\n", double(inter) / uni, inter, uni,
+              double(cs.at(8, 50, 0)), expect);
+  // A light move re-runs the casting; the geometry stays cached.
+  r.render({0, 0, std::vector<Light>{l}, render::View::Composite});
+  Light l2 = l;
+  l2.direction = {0.3, 0.0, 1.0};
+  r.render({0, 0, std::vector<Light>{l2}, render::View::Composite});
+  EXPECT_EQ(r.stats().runs("cast_shadow"), 1);
+  EXPECT_EQ(r.stats().runs("decode"), 0);
+}
+
 TEST(BillboardRender, GpuAgreesWithTheReferenceOnATiltedCardWithEveryEffect) {
   Light l;
   l.position = {0.2, 0.8, 0.7};

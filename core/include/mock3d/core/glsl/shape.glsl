@@ -94,6 +94,13 @@ real card_depth(vec2 p, vec3 c, vec3 n) {
   return c.z - (n.x * (p.x - c.x) + n.y * (p.y - c.y)) / n.z;
 }
 
+// The depth of a layer's front surface at a pixel of a billboard scene: its plane's depth there,
+// raised by an absolute displacement Z (disp 2: s1 (Z + 1), the baked front above the back of
+// the cube's Z = -1); other layers are their plane. Its back lies s2 T deeper.
+real layer_front(real plane_depth, real z, int disp, real s1) {
+  return plane_depth + ((disp == 2) ? s1 * (z + 1.0) : 0.0);
+}
+
 // decode_sample's aux with the normal turned from card-local into scene space, for shading.
 // The slopes in geo stay card-local: a card's own shadow march runs over its heights above the
 // card's plane, so that the plane casts no shadow on itself (outside the domain nothing changes).

@@ -1,0 +1,82 @@
+#version 330 core
+#include "mock3d/core/glsl/prelude.glsl"
+#include "mock3d/core/glsl/shape.glsl"
+// Shadows cast between the layers of a billboard scene (SPEC §3), one occluding layer C at a time
+// onto the receiving layer P: from P's front surface at this pixel, a ray toward each light is
+// marched through the cube in steps of u_step (scene units, along the ray); every step whose
+// point lies inside C's shell — on C's domain, between its back (front - s2 T) and its front —
+// adds its length. The lengths of all occluders add up in the target (additive blending), one
+// channel per light; cast_combine.frag turns them into c_S. Every layer keeps its own geometry,
+// so an occluder hidden behind a third layer at a sample still occludes (the label patterns of
+// SPEC §3 are answered from the true shapes). Light-dependent. Interface: cast_march_program().
+uniform sampler2D g_aux_p;   // the receiver's (coverage, ...)
+uniform sampler2D g_geo_p;   // the receiver's (G, T, Z)
+uniform sampler2D g_aux_c;   // the occluder's
+uniform sampler2D g_geo_c;
+uniform vec2 u_size;         // output pixels
+uniform vec3 u_p_centre;     // the receiver's plane (a backdrop: depth 0)
+uniform vec3 u_p_normal;
+uniform int u_p_disp;
+uniform float u_p_s1;
+uniform vec3 u_c_centre;     // the occluder's plane, rectangle (output pixels) and shell
+uniform vec3 u_c_normal;
+uniform vec4 u_c_rect;
+uniform int u_c_disp;
+uniform float u_c_s1;
+uniform float u_c_s2;
+uniform float u_step;
+uniform int u_max_steps;
+uniform int u_light_count;
+uniform int u_light_type[4];   // 0 point, 1 directional
+uniform vec3 u_light_vec[4];   // position, or the direction toward the light
+layout(location = 0) out vec4 o_length;
+
+void main() {
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  o_length = vec4(0.0);
+  if (texelFetch(g_aux_p, px, 0).x <= 0.0) {
+    return;
+  }
+  float S = max(u_size.x, u_size.y);
+  vec2 extent = u_size / S;
+  vec2 xy = pixel_to_scene(gl_FragCoord.xy, u_size);
+  vec4 gp = texelFetch(g_geo_p, px, 0);
+  vec3 X = vec3(xy, layer_front(card_depth(xy, u_p_centre, u_p_normal), gp.w, u_p_disp, u_p_s1));
+  for (int k = 0; k < 4; ++k) {
+    if (k >= u_light_count) {
+      break;
+    }
+    vec3 to_light = (u_light_type[k] == 0) ? u_light_vec[k] - X : u_light_vec[k];
+    float reach = (u_light_type[k] == 0) ? length(to_light) : 1.0e30;
+    if (length(to_light) <= 1.0e-9) {
+      continue;
+    }
+    vec3 d = normalize(to_light);
+    float inside = 0.0;
+    for (int m = 1; m <= u_max_steps; ++m) {
+      float t = float(m) * u_step;
+      if (t >= reach) {
+        break;
+      }
+      vec3 Q = X + t * d;
+      if (Q.x < 0.0 || Q.y < 0.0 || Q.x > extent.x || Q.y > extent.y || Q.z < 0.0 || Q.z > 1.0) {
+        break;
+      }
+      vec2 qpx = vec2(Q.x * S, u_size.y - Q.y * S);  // scene -> output pixels (row 0 on top)
+      if (!on_map(map_uv(qpx, u_c_rect))) {
+        continue;
+      }
+      ivec2 qi = ivec2(floor(qpx));
+      if (texelFetch(g_aux_c, qi, 0).x <= 0.0) {
+        continue;
+      }
+      vec4 gc = texelFetch(g_geo_c, qi, 0);
+      float front = layer_front(card_depth(Q.xy, u_c_centre, u_c_normal), gc.w, u_c_disp, u_c_s1);
+      float back = front - u_c_s2 * max(gc.z, 0.0);
+      if (Q.z <= front && Q.z >= back) {
+        inside += u_step;
+      }
+    }
+    o_length[k] = inside;
+  }
+}

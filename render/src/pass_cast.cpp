@@ -1,0 +1,108 @@
+// Shadows cast between the layers of a billboard scene (SPEC §3, "Cast shadows between layers"):
+// for a receiving layer with a shadow block, each other layer's shell is marched along the rays
+// toward the lights (cast_march.frag, lengths added up by blending), and the receiver's c_S is
+// multiplied by 1 / (1 + g L) (cast_combine.frag). Light-dependent; every layer's geometry is
+// its own decode's, so nothing is lost where layers hide each other.
+#include <algorithm>
+
+#include "pass_context.h"
+
+namespace mock3d::render {
+namespace {
+
+struct Plane {
+  glm::dvec3 centre{0.5, 0.5, 0.0}, normal{0, 0, 1};  ///< a backdrop: the plane z = 0
+};
+
+Plane plane_of(const Layer& l, int scene_w, int scene_h) {
+  Plane p;
+  if (!l.billboard) return p;
+  const double S = std::max(scene_w, scene_h);
+  const Billboard b = l.billboard->resolved(scene_w / S, scene_h / S);
+  p.centre = b.centre;
+  p.normal = b.normal;
+  return p;
+}
+
+class CastShadowPass final : public LayerPass {
+ public:
+  const char* name() const override { return "cast_shadow"; }
+
+  void run(PassContext& ctx, const LayerPassInput& in) override {
+    const std::vector<Layer>& layers = *in.scene_layers;
+    std::vector<LayerGpu>& gpu = *in.gpu_layers;
+    LayerGpu& g = in.gpu;
+    const Shadow& s = in.layer.shadow;
+    // The key: this layer's own shadow, every layer's geometry and shell, the lights.
+    std::vector<double> v = {s.step, double(s.max_steps), s.gain};
+    std::string key = g.key_shadow;
+    for (std::size_t j = 0; j < layers.size(); ++j) {
+      const Plane pl = plane_of(layers[j], in.scene_w, in.scene_h);
+      key += gpu[j].key_decode;
+      v.insert(v.end(), {pl.centre.x, pl.centre.y, pl.centre.z, pl.normal.x, pl.normal.y, pl.normal.z,
+                         layers[j].shadow.displacement_scale, layers[j].shadow.thickness_scale, double(int(layers[j].displacement_mode))});
+    }
+    const std::vector<double> lv = light_values(in.lights);
+    v.insert(v.end(), lv.begin(), lv.end());
+    key += key_of(v);
+    if (key == g.key_cast) return ctx.reused(name());
+    if (!g.t_cast) {
+      g.t_cast_length = ctx.pool.target(in.w, in.h, GL_RGBA32F);
+      g.t_cast = ctx.pool.target(in.w, in.h, GL_RGBA32F);
+      g.fb_cast_length = Framebuffer::with({&g.t_cast_length});
+      g.fb_cast = Framebuffer::with({&g.t_cast});
+    }
+    Program& march = ctx.program(cast_march_program());
+    Program& combine = ctx.program(cast_combine_program());
+    const Plane mine = plane_of(in.layer, in.scene_w, in.scene_h);
+    const int my_disp = displacement_code(in.layer, bool(g.displacement));
+    ctx.timed(name(), [&] {
+      g.fb_cast_length.bind();
+      const float zero[4] = {0, 0, 0, 0};
+      glClearBufferfv(GL_COLOR, 0, zero);
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_ONE, GL_ONE);
+      for (std::size_t j = 0; j < layers.size(); ++j) {
+        if (j == in.index) continue;
+        const LayerGpu& c = gpu[j];
+        const Plane pl = plane_of(layers[j], in.scene_w, in.scene_h);
+        const std::array<float, 4> rect = c.map_rect_px(in.w, in.h);
+        march.set("u_size", float(in.w), float(in.h));
+        march.set("u_p_centre", float(mine.centre.x), float(mine.centre.y), float(mine.centre.z));
+        march.set("u_p_normal", float(mine.normal.x), float(mine.normal.y), float(mine.normal.z));
+        march.set("u_p_disp", my_disp);
+        march.set("u_p_s1", float(s.displacement_scale));
+        march.set("u_c_centre", float(pl.centre.x), float(pl.centre.y), float(pl.centre.z));
+        march.set("u_c_normal", float(pl.normal.x), float(pl.normal.y), float(pl.normal.z));
+        march.set("u_c_rect", rect[0], rect[1], rect[2], rect[3]);
+        march.set("u_c_disp", displacement_code(layers[j], bool(c.displacement)));
+        march.set("u_c_s1", float(layers[j].shadow.displacement_scale));
+        march.set("u_c_s2", float(layers[j].shadow.thickness_scale));
+        march.set("u_step", float(s.step));
+        march.set("u_max_steps", s.max_steps);
+        PassContext::light_uniforms(march, in.lights, false);
+        march.texture("g_aux_p", g.g_aux.id());
+        march.texture("g_geo_p", g.g_geo.id());
+        march.texture("g_aux_c", c.g_aux.id());
+        march.texture("g_geo_c", c.g_geo.id());
+        march.draw();
+      }
+      glDisable(GL_BLEND);
+      g.fb_cast.bind();
+      combine.set("u_gain", float(s.gain));
+      combine.texture("t_own", g.t_shadow.id());
+      combine.texture("t_length", g.t_cast_length.id());
+      combine.draw();
+    });
+    g.key_cast = key;
+    g.key_shade = "";
+  }
+
+  void release_targets(TexturePool&) override {}
+};
+
+}  // namespace
+
+std::unique_ptr<LayerPass> make_cast_shadow_pass() { return std::make_unique<CastShadowPass>(); }
+
+}  // namespace mock3d::render
