@@ -202,7 +202,7 @@ Scene crossing_cards(bool swap) {
   return s;
 }
 
-SceneAssets crossing_assets(const Scene& s) {
+SceneAssets crossing_assets(const Scene& s, int size = 100) {
   SceneAssets a;
   for (std::size_t i = 0; i < 2; ++i) {
     Scene one = s;
@@ -212,7 +212,7 @@ SceneAssets crossing_assets(const Scene& s) {
     a.background = x.background;
     a.environment = x.environment;
   }
-  a.width = a.height = 100;
+  a.width = a.height = size;
   return a;
 }
 
@@ -323,6 +323,96 @@ TEST(BillboardRender, ACardCastsItsShellsShadowOntoTheBackdrop) {
   r.render({0, 0, std::vector<Light>{l2}, render::View::Composite});
   EXPECT_EQ(r.stats().runs("cast_shadow"), 1);
   EXPECT_EQ(r.stats().runs("decode"), 0);
+}
+
+// A thin upright card standing on a tilted floor card, a directional light from the left at
+// elevation e above the floor: the floor's shadowed pixels against the card's outline projected
+// along the light onto the floor plane (computed here: each floor point's ray toward the light
+// meets the card's plane inside its rectangle).
+struct FloorShadow {
+  double iou = 0, length = 0;  ///< IoU with the projection; the shadow's extent in x (scene units)
+};
+
+FloorShadow floor_shadow(const Light& light) {
+  Scene s = test::one_layer_scene(light);
+  Layer floor = s.layers[0], card = s.layers[0];
+  floor.shadow.enabled = true;
+  floor.shadow.film = 0.0;
+  floor.shadow.gain = 30.0;
+  floor.shadow.step = 1.0 / 512;
+  floor.shadow.max_steps = 2048;
+  card.shadow.thickness_scale = 0.02;  // T = 0.5: a shell 0.01 deep
+  Billboard f, c;
+  f.centre = {0.5, 0.3, 0.5};
+  f.size = {1.0, 0.6};
+  f.normal = glm::normalize(glm::dvec3(0.0, 1.5, 1.0));  // d = 0.5 - 1.5 (y - 0.3): the floor recedes upward
+  c.centre = {0.45, 0.425, 0.5};                          // its foot on the floor at y = 0.3, depth 0.5
+  c.size = {0.1, 0.25};
+  f.centre_given = f.size_given = c.centre_given = c.size_given = true;
+  floor.billboard = f;
+  card.billboard = c;
+  s.layers = {floor, card};
+  constexpr int N = 200;
+  const SceneAssets a = crossing_assets(s, N);
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+  FloorShadow out;
+  int inter = 0, uni = 0;
+  double x_min = 1e9, x_max = -1e9;
+  const glm::dvec3 l = light.type == LightType::Directional ? glm::normalize(light.direction) : glm::dvec3(0);
+  for (int v = 0; v < N; ++v)
+    for (int u = 0; u < N; ++u) {
+      const double x = (u + 0.5) / N, y = 1.0 - (v + 0.5) / N;
+      if (y > 0.6) continue;                                       // above the floor card
+      if (x > 0.4 && x < 0.5 && y > 0.3 && y < 0.55) continue;     // the card is in front there
+      const glm::dvec3 X(x, y, f.depth_at(x, y));
+      const glm::dvec3 d = light.type == LightType::Directional ? l : glm::normalize(light.position - X);
+      bool truth = false;  // the ray crosses the card's shell, depths 0.49 to 0.5, inside its rectangle
+      for (int k = 0; k <= 8 && d.z > 1e-9 && !truth; ++k) {
+        const double t = (c.centre.z - 0.01 * k / 8 - X.z) / d.z;
+        const glm::dvec3 H = X + t * d;
+        const bool before_light = light.type == LightType::Directional || t < glm::length(light.position - X);
+        truth = t > 0 && before_light && H.x > 0.4 && H.x < 0.5 && H.y > 0.3 && H.y < 0.55;
+      }
+      const bool shadowed = cs.at(u, v, 0) < 0.99f;
+      inter += truth && shadowed;
+      uni += truth || shadowed;
+      if (shadowed) x_min = std::min(x_min, x), x_max = std::max(x_max, x);
+    }
+  out.iou = uni > 0 ? double(inter) / uni : 0.0;
+  out.length = x_max - x_min;
+  return out;
+}
+
+TEST(BillboardRender, AnUprightCardsShadowOnATiltedFloorIsItsOutlineProjectedAlongTheLight) {
+  const glm::dvec3 along(-1, 0, 0), up = glm::normalize(glm::dvec3(0.0, 1.5, 1.0));  // the floor's in-plane x and its normal
+  double last = 1e9;
+  for (double e_deg : {30.0, 45.0, 60.0}) {
+    const double e = e_deg * 3.14159265358979323846 / 180;
+    Light l;
+    l.type = LightType::Directional;
+    l.direction = std::cos(e) * along + std::sin(e) * up;  // from the left, e above the floor
+    const FloorShadow fs = floor_shadow(l);
+    std::printf("elevation %2.0f deg: IoU %.3f, shadow length %.3f\n", e_deg, fs.iou, fs.length);
+    EXPECT_GE(fs.iou, 0.9) << "elevation " << e_deg;
+    EXPECT_LT(fs.length, last) << "the shadow shortens as the light rises (" << e_deg << " deg)";
+    last = fs.length;
+  }
+}
+
+TEST(BillboardRender, APointLightsShadowGrowsAsTheLightComesCloser) {
+  double last = 0;
+  for (double dist : {1.6, 1.0, 0.7}) {
+    Light l;
+    const glm::dvec3 foot(0.45, 0.3, 0.5), dir = glm::normalize(glm::dvec3(-1.0, 0.9, 0.6));
+    l.position = foot + dist * dir;
+    const FloorShadow fs = floor_shadow(l);
+    std::printf("point light %.1f from the foot: IoU %.3f, shadow length %.3f\n", dist, fs.iou, fs.length);
+    EXPECT_GE(fs.iou, 0.9) << "distance " << dist;
+    EXPECT_GT(fs.length, last) << "the shadow grows as the light comes closer (" << dist << ")";
+    last = fs.length;
+  }
 }
 
 TEST(BillboardRender, GpuAgreesWithTheReferenceOnATiltedCardWithEveryEffect) {
