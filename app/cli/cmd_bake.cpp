@@ -128,6 +128,16 @@ modeling::BakedLayer bake_layer(render::MeshBaker& baker, const Mesh& mesh, cons
   o.displacement = !a.displacement.empty() ? a.displacement : sibling(o.shape, "displacement", ext);
   o.front_z = mesh_bounds(mesh).max.z;
   const BakedMaps maps = baker.bake(mesh, opt);
+  // The foot: the lowest covered pixel (the last row with coverage), its front depth z_f.
+  const double S = std::max(opt.width, opt.height);
+  for (int v = maps.coverage.height - 1, found = 0; v >= 0 && !found; --v)
+    for (int u = 0; u < maps.coverage.width; ++u)
+      if (maps.coverage.at(u, v) > 0.5f) {
+        o.foot_y = (maps.coverage.height - v - 0.5) / S;
+        o.foot_z = double(maps.displacement.at(u, v));
+        found = 1;
+        break;
+      }
   write_data_map(o.shape, maps.shape);
   write_data_map(o.displacement, maps.displacement);
   if (a.print_files) std::printf("%s\n%s\n", o.shape.c_str(), o.displacement.c_str());
@@ -154,7 +164,20 @@ std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* 
   std::vector<modeling::BakedLayer> outputs;
   for (std::size_t i = 0; i < meshes.size(); ++i) outputs.push_back(bake_layer(baker, meshes[i], opt, a, i));
   const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
-  save_scene(modeling::baked_scene(outputs, scene_path), scene_path);
+  modeling::BakedSceneOptions so;
+  so.width = opt.width;
+  so.height = opt.height;
+  if (a.floor) {  // a flat sheet's map: the floor card's shape
+    so.floor_shape = sibling(a.output, "floor", ".png");
+    Image flat(64, 64, 4, 0.0f, Encoding::Data);
+    for (std::size_t p = 0; p < flat.pixel_count(); ++p) {
+      flat.pixels[p * 4 + 0] = flat.pixels[p * 4 + 1] = 0.5f;
+      flat.pixels[p * 4 + 3] = 1.0f;
+    }
+    write_data_map(so.floor_shape, flat);
+    if (a.print_files) std::printf("%s\n", so.floor_shape.c_str());
+  }
+  save_scene(modeling::baked_scene(outputs, scene_path, so), scene_path);
   return scene_path;
 }
 
@@ -202,6 +225,8 @@ void register_bake(CLI::App& app) {
   cmd->add_option("--displacement", a->displacement, "Displacement map to write (default: <output>-displacement)");
   cmd->add_option("--scene", a->scene, "Scene file to write (default: <output>-scene.json)");
   cmd->add_option("--render", a->render, "Also render the scene with its default colours to this image");
+  cmd->add_flag("--floor", a->floor,
+                "Add a floor card under the meshes that receives their shadows (a billboard scene; docs/baking.md)");
   cmd->add_flag("--stats", a->stats, "Print the device and timings");
   cmd->callback([a] { run_bake(*a); });
 }

@@ -37,6 +37,7 @@ struct BakeArgs {
   int supersample = 2;
   double margin = 0.05, thickness_scale = 1.0, crease = 60.0;
   bool stats = false;
+  bool floor = false;       ///< add a floor card under the meshes (a billboard scene)
   bool print_files = true;  ///< print each map written on stdout (the command does; the studio does not)
 };
 

@@ -81,14 +81,13 @@ uniform float u_translucency;
 #endif
 #if K_RANKED
 // A scene with cards, composited per pixel in depth order: every layer is drawn once for each
-// depth rank it can take, and at a pixel only where its rank (how many layers whose rectangle
-// holds the pixel lie behind it there; ties go by layer order) is u_rank.
+// depth rank it can take, and at a pixel only where its rank (how many layers covering the pixel
+// lie behind its front surface there; ties go by layer order) is u_rank. t_depths holds each
+// layer's front depth, -1 where it does not cover (layer_depth.frag).
 uniform int u_rank;
 uniform int u_self;
 uniform int u_layer_count;
-uniform vec4 u_order_rect[32];   // each layer's maps' rectangle, output pixels (map_uv)
-uniform vec3 u_order_centre[32]; // its card's centre (a backdrop: depth 0)
-uniform vec3 u_order_normal[32]; // its card's normal
+uniform sampler2DArray t_depths;
 #endif
 layout(location = 0) out vec4 o_colour;
 
@@ -98,15 +97,11 @@ void main() {
   vec4 behind = texelFetch(t_behind, px, 0);
 #if K_RANKED
   {
-    vec2 sp = pixel_to_scene(gl_FragCoord.xy, u_size);
-    float mine = card_depth(sp, u_order_centre[u_self], u_order_normal[u_self]);
+    float mine = texelFetch(t_depths, ivec3(px, u_self), 0).r;
     int rank = 0;
     for (int j = 0; j < u_layer_count; ++j) {
-      if (j == u_self || !on_map(map_uv(gl_FragCoord.xy, u_order_rect[j]))) {
-        continue;
-      }
-      float d = card_depth(sp, u_order_centre[j], u_order_normal[j]);
-      if (d < mine || (d == mine && j < u_self)) {
+      float d = texelFetch(t_depths, ivec3(px, j), 0).r;
+      if (j != u_self && d >= 0.0 && (d < mine || (d == mine && j < u_self))) {
         rank += 1;
       }
     }

@@ -69,13 +69,10 @@ class CompositePass final : public LayerPass {
       composite.set("u_lod", controls_lod);
       composite.set("u_map_rect", rect[0], rect[1], rect[2], rect[3]);
       if (variant.ranked) {
-        composite.set("u_size", float(w), float(h));
         composite.set("u_rank", in.rank);
         composite.set("u_self", int(in.index));
         composite.set("u_layer_count", in.order->count);
-        composite.set_array_vec4("u_order_rect", in.order->rect);
-        composite.set_array_vec3("u_order_centre", in.order->centre);
-        composite.set_array_vec3("u_order_normal", in.order->normal);
+        composite.texture("t_depths", in.order->depths->id());
       }
       if (reflect || refract) {
         composite.set("u_size", float(w), float(h));

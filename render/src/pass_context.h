@@ -116,12 +116,12 @@ struct PassContext {
   std::map<std::string, std::unique_ptr<Program>> variants_;
 };
 
-/// Every layer's place for compositing a billboard scene in depth order (composite.frag's
-/// u_order_*): its maps' rectangle in output pixels, its card's centre and normal (a backdrop:
-/// depth 0, normal (0, 0, 1)). Packed as the uniform arrays take them.
+/// A billboard scene's depth description for compositing in depth order (composite.frag's
+/// K_RANKED): a target array with each layer's front depth at each pixel, -1 where it does not
+/// cover (layer_depth.frag).
 struct DepthOrder {
   int count = 0;
-  std::vector<float> rect, centre, normal;  ///< 4, 3 and 3 floats per layer
+  const Texture* depths = nullptr;
 };
 
 /// What a layer pass reads and writes for layer `index`.

@@ -216,12 +216,12 @@ inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
                      {{"K_REFLECT", r}, {"K_REFRACT", t}, {"K_GLOSS_IMAGE", gi}, {"K_FRESNEL_CURVES", fc},
                       {"K_TRANSLUCENT", tl}, {"K_RANKED", v.ranked}}};
   auto& u = p.uniforms;
-  if (r || t || v.ranked) u.push_back({"u_size", GL_FLOAT_VEC2});  // scene positions of the optics and the depth order
+  if (r || t) u.push_back({"u_size", GL_FLOAT_VEC2});  // the optics' scene positions
   if (r || t) u.push_back({"u_extent", GL_FLOAT_VEC2});
-  if (v.ranked)
-    u.insert(u.end(), {{"u_rank", GL_INT}, {"u_self", GL_INT}, {"u_layer_count", GL_INT},
-                       {"u_order_rect", GL_FLOAT_VEC4, kMaxOrderedLayers}, {"u_order_centre", GL_FLOAT_VEC3, kMaxOrderedLayers},
-                       {"u_order_normal", GL_FLOAT_VEC3, kMaxOrderedLayers}});
+  if (v.ranked) {
+    u.insert(u.end(), {{"u_rank", GL_INT}, {"u_self", GL_INT}, {"u_layer_count", GL_INT}});
+    p.samplers.push_back({"t_depths", GL_SAMPLER_2D_ARRAY});
+  }
   if (r) {
     p.samplers.push_back({"t_env", GL_SAMPLER_2D});
     u.insert(u.end(), {{"u_refl_offset", GL_FLOAT}, {"u_follow", GL_FLOAT}, {"u_light_xy", GL_FLOAT_VEC2},
@@ -271,6 +271,14 @@ inline ProgramInterface cast_combine_program() {
   return {"cast_combine", "fullscreen.vert", "cast_combine.frag",
           {{"u_gain", GL_FLOAT}},
           {{"t_own", GL_SAMPLER_2D}, {"t_length", GL_SAMPLER_2D}},
+          1,
+          {}};
+}
+
+inline ProgramInterface layer_depth_program() {
+  return {"layer_depth", "fullscreen.vert", "layer_depth.frag",
+          {{"u_size", GL_FLOAT_VEC2}, {"u_centre", GL_FLOAT_VEC3}, {"u_normal", GL_FLOAT_VEC3}, {"u_disp", GL_INT}, {"u_s1", GL_FLOAT}},
+          {{"g_aux", GL_SAMPLER_2D}, {"g_geo", GL_SAMPLER_2D}},
           1,
           {}};
 }

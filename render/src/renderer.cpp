@@ -12,6 +12,7 @@
 
 #include "mock3d/core/colour.h"
 #include "mock3d/core/error.h"
+#include "mock3d/core/glsl_math.h"
 #include "pass_context.h"
 #include "passes.h"
 #include "texture.h"
@@ -66,6 +67,7 @@ struct Renderer::Impl {
   int out_w = 0, out_h = 0;
   Texture ping, pong;
   Framebuffer fb_ping, fb_pong;
+  Texture depths;  ///< a billboard scene's depth description (composite_in_depth_order)
 
   explicit Impl(GLContext& c) : ctx(c) {
     passes.push_back(make_decode_pass());
@@ -108,18 +110,30 @@ struct Renderer::Impl {
     if (n > std::size_t(kMaxOrderedLayers))
       fail(scene.source_path, "a billboard scene composites at most " + std::to_string(kMaxOrderedLayers) + " layers in depth order, not " +
                                   std::to_string(n));
+    // Each layer's front depth at each pixel (the plan's depth_order pass).
+    if (!depths.matches(w, h, GL_R32F, int(n))) depths = Texture::target_array(w, h, int(n), GL_R32F);
+    Program& depth = ctx.program(layer_depth_program());
+    ctx.timed("depth_order", [&] {
+      const double S = std::max(scene_w, scene_h);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Layer& l = scene.layers[i];
+        const Billboard b = l.billboard ? l.billboard->resolved(scene_w / S, scene_h / S) : Billboard{};
+        const glm::dvec3 c = l.billboard ? b.centre : glm::dvec3(0.5, 0.5, 0.0), nn = l.billboard ? b.normal : glm::dvec3(0, 0, 1);
+        Framebuffer fb = Framebuffer::with_layer(depths, int(i));
+        fb.bind();
+        depth.set("u_size", float(w), float(h));
+        depth.set("u_centre", float(c.x), float(c.y), float(c.z));
+        depth.set("u_normal", float(nn.x), float(nn.y), float(nn.z));
+        depth.set("u_disp", displacement_code(l, bool(layers[i].displacement)));
+        depth.set("u_s1", float(l.shadow.displacement_scale));
+        depth.texture("g_aux", layers[i].g_aux.id());
+        depth.texture("g_geo", layers[i].g_geo.id());
+        depth.draw();
+      }
+    });
     DepthOrder order;
     order.count = int(n);
-    const double S = std::max(scene_w, scene_h);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::array<float, 4> r = layers[i].map_rect_px(w, h);
-      order.rect.insert(order.rect.end(), r.begin(), r.end());
-      const Layer& l = scene.layers[i];
-      const Billboard b = l.billboard ? l.billboard->resolved(scene_w / S, scene_h / S) : Billboard{};
-      const glm::dvec3 c = l.billboard ? b.centre : glm::dvec3(0.5, 0.5, 0.0), nn = l.billboard ? b.normal : glm::dvec3(0, 0, 1);
-      order.centre.insert(order.centre.end(), {float(c.x), float(c.y), float(c.z)});
-      order.normal.insert(order.normal.end(), {float(nn.x), float(nn.y), float(nn.z)});
-    }
+    order.depths = &depths;
     auto overlaps = [&](std::size_t i, std::size_t j) {
       const double* a = layers[i].map_rect;
       const double* b = layers[j].map_rect;
@@ -358,6 +372,8 @@ Image Renderer::render(const RenderOptions& options) {
     for (std::size_t i = 0; i < m.layers.size(); ++i) {
       const Image v = layer_view(m.layers[i]);
       const Image cov = read_texture(m.layers[i].g_aux, 1, Encoding::Data);
+      const Image geo = read_texture(m.layers[i].g_geo, 4, Encoding::Data);
+      const int disp = displacement_code(m.scene.layers[i], bool(m.layers[i].displacement));
       if (out.empty()) out = Image(w, h, v.channels, none, Encoding::Data);
       const Layer& l = m.scene.layers[i];
       const Billboard b = l.billboard ? l.billboard->resolved(m.scene_w / S, m.scene_h / S) : Billboard{};
@@ -366,7 +382,9 @@ Image Renderer::render(const RenderOptions& options) {
         for (int x = 0; x < w; ++x) {
           const std::size_t p = std::size_t(y) * std::size_t(w) + std::size_t(x);
           if (cov.pixels[p] <= 0.0f) continue;
-          const double d = l.billboard ? b.depth_at((x + 0.5) / So, (h - y - 0.5) / So) : 0.0;
+          // The front surface's depth, as the depth order ranks it (layer_depth.frag).
+          const double plane = l.billboard ? b.depth_at((x + 0.5) / So, (h - y - 0.5) / So) : 0.0;
+          const double d = glsl::layer_front(plane, geo.pixels[p * 4 + 3], disp, l.shadow.displacement_scale);
           if (d < best[p]) continue;  // equal: the later layer is in front
           best[p] = d;
           for (int c = 0; c < v.channels; ++c) out.pixels[p * std::size_t(v.channels) + std::size_t(c)] = v.pixels[p * std::size_t(v.channels) + std::size_t(c)];

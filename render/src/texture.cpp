@@ -79,6 +79,25 @@ Texture Texture::from_image(const Image& image, bool mipmaps) {
   return t;
 }
 
+Texture Texture::target_array(int width, int height, int layers, GLenum internal_format) {
+  check_size(width, height);
+  Texture t;
+  t.width_ = width;
+  t.height_ = height;
+  t.format_ = internal_format;
+  t.layers_ = layers;
+  t.target_ = GL_TEXTURE_2D_ARRAY;
+  glGenTextures(1, &t.id_);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, t.id_);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GLint(internal_format), width, height, layers, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  check_gl("creating a render target array");
+  return t;
+}
+
 Texture Texture::target(int width, int height, GLenum internal_format, bool levels) {
   check_size(width, height);
   Texture t;
@@ -235,6 +254,21 @@ Framebuffer Framebuffer::with(const std::vector<const Texture*>& attachments, co
   f.width_ = attachments[0]->width();
   f.height_ = attachments[0]->height();
   check_gl("creating a framebuffer");
+  return f;
+}
+
+Framebuffer Framebuffer::with_layer(const Texture& array, int layer) {
+  Framebuffer f;
+  glGenFramebuffers(1, &f.id_);
+  glBindFramebuffer(GL_FRAMEBUFFER, f.id_);
+  glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, array.id(), 0, layer);
+  const GLenum draw = GL_COLOR_ATTACHMENT0;
+  glDrawBuffers(1, &draw);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    fail("OpenGL", "float render target arrays are not supported by this GPU/driver");
+  f.width_ = array.width();
+  f.height_ = array.height();
+  check_gl("creating a framebuffer on a texture layer");
   return f;
 }
 

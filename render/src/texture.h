@@ -25,6 +25,8 @@ class Texture {
   /// allocated with it (immutable storage where the driver has it), so that ensure_mipmaps or
   /// glGenerateMipmap fills levels instead of reallocating the texture and copying level 0.
   static Texture target(int width, int height, GLenum internal_format, bool levels = false);
+  /// An empty float render target array of `layers` layers (GL_R32F, ...), nearest filtering.
+  static Texture target_array(int width, int height, int layers, GLenum internal_format);
   /// An RGBA32F 2D array, one layer per image (all of one size); bilinear, or with `mipmaps`
   /// trilinear.
   static Texture array_from_images(const std::vector<Image>& images, bool mipmaps);
@@ -94,6 +96,8 @@ class Framebuffer {
   Framebuffer& operator=(const Framebuffer&) = delete;
 
   static Framebuffer with(const std::vector<const Texture*>& attachments, const Texture* depth = nullptr);
+  /// A framebuffer drawing into one layer of a target array.
+  static Framebuffer with_layer(const Texture& array, int layer);
   void bind() const;  ///< binds it and sets the viewport to its size
   GLuint id() const { return id_; }
 

@@ -114,6 +114,41 @@ TEST(BakeCli, RotateUpAxisAndSeveralMeshesFollowTheDocumentedConventions) {
   EXPECT_EQ(load_scene_assets(scene).layers.size(), 2u);  // loadable as the renderer loads it
 }
 
+TEST(BakeCli, SeveralMeshesAndAFloorMakeABillboardScene) {
+  const std::string dir = test::temp_dir();
+  write_text_file(dir + "/box.obj", mesh_to_obj(data::example_mesh("box")));
+  write_text_file(dir + "/front.obj", "v -0.2 -0.2 2\nv 0.2 -0.2 2\nv 0 0.2 2\nf 1 2 3\n");
+  const std::string both = "'" + dir + "/front.obj' '" + dir + "/box.obj' --size 64 --supersample 1";
+  const auto plain = test::run_cli("bake " + both + " -o '" + dir + "/a.png' --render '" + dir + "/a-lit.png'");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const auto floored = test::run_cli("bake " + both + " --floor -o '" + dir + "/b.png' --render '" + dir + "/b-lit.png'");
+  ASSERT_EQ(floored.status, 0) << floored.err;
+  const Scene scene = load_scene(dir + "/b-scene.json");
+  ASSERT_EQ(scene.layers.size(), 3u);
+  ASSERT_TRUE(scene.has_billboards());
+  // The floor first (the back), tilted back from the viewer, receiving shadows; the meshes as
+  // cards facing the viewer at depth 0, their absolute displacement giving their depth.
+  const Layer& floor = scene.layers[0];
+  EXPECT_EQ(floor.name, "floor");
+  ASSERT_TRUE(floor.billboard);
+  EXPECT_GT(floor.billboard->normal.y, 0.3);
+  EXPECT_TRUE(floor.shadow.enabled);
+  for (std::size_t i = 1; i < 3; ++i) {
+    ASSERT_TRUE(scene.layers[i].billboard);
+    EXPECT_EQ(scene.layers[i].billboard->normal, glm::dvec3(0, 0, 1));
+    EXPECT_EQ(scene.layers[i].billboard->centre.z, 0.0);
+    EXPECT_EQ(scene.layers[i].displacement_mode, DisplacementMode::Absolute);
+  }
+  ASSERT_TRUE(scene.size);
+  EXPECT_EQ((*scene.size)[0], 64);
+  // The floor lies under the meshes' lowest foot: its plane's depth there is the foot's depth.
+  // In front of it the triangle (at the centre, the nearest thing) looks as it does without the floor.
+  const Image a = read_image(dir + "/a-lit.png"), b = read_image(dir + "/b-lit.png");
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.at(32, 30, c), b.at(32, 30, c), 1.5 / 255) << "channel " << c;
+  // Low in the image, left of the box, the floor shows where the background was.
+  EXPECT_GT(std::fabs(a.at(2, 62, 0) - b.at(2, 62, 0)) + std::fabs(a.at(2, 62, 2) - b.at(2, 62, 2)), 0.05);
+}
+
 TEST(BakeCli, BadInputExitsWithOneLineNamingTheCause) {
   const std::string dir = test::temp_dir();
   write_text_file(dir + "/empty.obj", "");
