@@ -423,6 +423,86 @@ void write_effect_examples(const std::string& dir, std::vector<std::string>& out
 
 std::string demo_scene_path(const std::string& dir) { return (fs::path(dir) / "demo" / "scene.json").string(); }
 
+/// A flat sheet's shape map (normal (0, 0, 1), no thickness, opaque): a floor card's.
+Image flat_sheet(int w, int h) {
+  Image m(w, h, 4, 0.0f, Encoding::Data);
+  for (std::size_t p = 0; p < m.pixel_count(); ++p) {
+    m.pixels[p * 4 + 0] = m.pixels[p * 4 + 1] = 0.5f;
+    m.pixels[p * 4 + 3] = 1.0f;
+  }
+  return m;
+}
+
+// Billboard scenes (docs/scene-format.md, "billboard"): cards standing on a tilted floor card,
+// casting their shadows onto it and onto each other.
+void write_billboard_examples(const std::string& dir, std::vector<std::string>& out) {
+  const int w = 512, h = 384;  // scene space x in [0, 1], y in [0, 0.75]
+  const float fd[3] = {0.22f, 0.18f, 0.16f}, fd2[3] = {0.28f, 0.22f, 0.18f};
+  const float fl[3] = {0.86f, 0.78f, 0.66f}, fl2[3] = {0.92f, 0.85f, 0.72f};
+  // The floor: depth d = 0.5 - 1.2 (y - 0.22) (0.76 at the image's bottom, 0.24 at its far edge).
+  const std::string floor = R"({"name": "floor", "shape": "floor_shape.png", "dark": "floor_dark.png", "light": "floor_light.png",
+     "billboard": {"centre": [0.5, 0.22, 0.5], "size": [1.0, 0.44], "normal": [0, 1.2, 1]},
+     "shadow": {"film": 0, "gain": 25, "step": 0.002, "max_steps": 1200, "thickness_scale": 0}})";
+  auto write_floor = [&](const fs::path& d) {
+    write_image((d / "floor_shape.png").string(), flat_sheet(256, 128));
+    write_image((d / "floor_dark.png").string(), painted_image(256, 128, fd, fd2, 101));
+    write_image((d / "floor_light.png").string(), painted_image(256, 128, fl, fl2, 102));
+  };
+  {  // A table-top: a ball in front of a ring, both standing on the floor; the ball's shadow falls on the ring.
+    const fs::path d = scene_folder(dir, "table_top", w, h);
+    write_floor(d);
+    write_image((d / "ball_shape.png").string(), rasterise_shape(sphere(0.46), 128, 128, {0.5, 0.5}));
+    write_image((d / "ring_shape.png").string(), rasterise_shape(torus(0.32, 0.15), 128, 128, {0.5, 0.5}));
+    const float bd[3] = {0.30f, 0.06f, 0.10f}, bd2[3] = {0.40f, 0.10f, 0.16f};
+    const float bl[3] = {0.98f, 0.62f, 0.38f}, bl2[3] = {1.00f, 0.78f, 0.52f};
+    const float rd[3] = {0.06f, 0.14f, 0.16f}, rd2[3] = {0.10f, 0.20f, 0.22f};
+    const float rl[3] = {0.55f, 0.90f, 0.80f}, rl2[3] = {0.70f, 0.96f, 0.88f};
+    write_image((d / "ball_dark.png").string(), painted_image(128, 128, bd, bd2, 103));
+    write_image((d / "ball_light.png").string(), painted_image(128, 128, bl, bl2, 104));
+    write_image((d / "ring_dark.png").string(), painted_image(128, 128, rd, rd2, 105));
+    write_image((d / "ring_light.png").string(), painted_image(128, 128, rl, rl2, 106));
+    // Feet on the floor: the ball's card at depth 0.55 meets it at y = 0.178, the ring's at 0.42 at y = 0.287.
+    write_scene_json(d, R"({
+  "format": "mock3d-scene/1",
+  "size": [512, 384],
+  "background": "background.png",
+  "environment": "environment.png",
+  "light": {"type": "point", "position": [0.08, 0.72, 0.9]},
+  "layers": [
+    )" + floor + R"(,
+    {"name": "ring", "shape": "ring_shape.png", "dark": "ring_dark.png", "light": "ring_light.png",
+     "billboard": {"centre": [0.66, 0.417, 0.42], "size": [0.26, 0.26]},
+     "ambient_occlusion": {}, "shadow": {"thickness_scale": 0.08, "film": 0, "gain": 25, "step": 0.002, "max_steps": 1200}},
+    {"name": "ball", "shape": "ball_shape.png", "dark": "ball_dark.png", "light": "ball_light.png",
+     "billboard": {"centre": [0.4, 0.318, 0.55], "size": [0.28, 0.28]},
+     "shadow": {"thickness_scale": 0.25}}
+  ]
+})", out);
+  }
+  {  // An impossible ring standing on the floor: its impossible shading casts an ordinary shadow.
+    const fs::path d = scene_folder(dir, "impossible_floor", w, h);
+    write_floor(d);
+    write_image((d / "ring_shape.png").string(), rasterise_shape(impossible_ring(0.32, 0.14, 0.45), 160, 160, {0.5, 0.5}));
+    const float id[3] = {0.12f, 0.06f, 0.18f}, id2[3] = {0.18f, 0.08f, 0.24f};
+    const float il[3] = {0.80f, 0.62f, 0.95f}, il2[3] = {0.90f, 0.76f, 1.00f};
+    write_image((d / "ring_dark.png").string(), painted_image(160, 160, id, id2, 107));
+    write_image((d / "ring_light.png").string(), painted_image(160, 160, il, il2, 108));
+    write_scene_json(d, R"({
+  "format": "mock3d-scene/1",
+  "size": [512, 384],
+  "background": "background.png",
+  "environment": "environment.png",
+  "light": {"type": "directional", "direction": [-0.5, 0.6, 0.62]},
+  "layers": [
+    )" + floor + R"(,
+    {"name": "impossible ring", "shape": "ring_shape.png", "dark": "ring_dark.png", "light": "ring_light.png",
+     "billboard": {"centre": [0.5, 0.386, 0.5], "size": [0.36, 0.36]},
+     "shadow": {"thickness_scale": 0.1}}
+  ]
+})", out);
+  }
+}
+
 std::vector<std::string> write_examples(const std::string& dir) {
   std::vector<std::string> out;
   // The demo: three layers on a 640x480 canvas — a rounded box behind, a sphere and a torus.
@@ -466,6 +546,7 @@ std::vector<std::string> write_examples(const std::string& dir) {
   write_single(dir, "impossible_ring", impossible_ring(0.28, 0.12, 0.45), {{0.12f, 0.06f, 0.18f}, {0.18f, 0.08f, 0.24f}, {0.80f, 0.62f, 0.95f}, {0.90f, 0.76f, 1.00f}}, 51,
                R"({"type": "directional", "direction": [-0.5, 0.6, 0.62]})", out);
   write_effect_examples(dir, out);
+  write_billboard_examples(dir, out);
   return out;
 }
 

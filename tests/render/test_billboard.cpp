@@ -415,6 +415,29 @@ TEST(BillboardRender, APointLightsShadowGrowsAsTheLightComesCloser) {
   }
 }
 
+// The bundled billboard examples render, plan what their cards need, and their shadows fall on
+// the floor: beside the ball, away from the light, the floor is darker than far from it.
+TEST(BillboardExamples, TheTableTopAndTheImpossibleRingCastOntoTheFloor) {
+  const std::string dir = test::temp_dir();
+  data::write_examples(dir);
+  auto luminance = [](const Image& im, int u, int v) { return 0.3 * double(im.at(u, v, 0)) + 0.59 * double(im.at(u, v, 1)) + 0.11 * double(im.at(u, v, 2)); };
+  struct Case {
+    const char* name;
+    int shadow_u, shadow_v, lit_u, lit_v;
+  };
+  for (const Case& c : {Case{"table_top", 300, 262, 30, 262}, Case{"impossible_floor", 330, 205, 60, 205}}) {
+    const Scene scene = load_scene(dir + "/" + c.name + "/scene.json");
+    render::Renderer r(test::gl_context());
+    r.set_scene(scene, load_scene_assets(scene));
+    EXPECT_TRUE(r.plan().depth_order) << c.name;
+    EXPECT_TRUE(r.plan().has("cast_shadow", 0)) << c.name << ": the floor receives";
+    const Image out = r.render();
+    const double in_shadow = luminance(out, c.shadow_u, c.shadow_v), lit = luminance(out, c.lit_u, c.lit_v);
+    std::printf("%s: floor in the shadow %.3f, lit %.3f\n", c.name, in_shadow, lit);
+    EXPECT_LT(in_shadow, lit - 0.15) << c.name;
+  }
+}
+
 TEST(BillboardRender, GpuAgreesWithTheReferenceOnATiltedCardWithEveryEffect) {
   Light l;
   l.position = {0.2, 0.8, 0.7};
