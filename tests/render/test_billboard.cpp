@@ -415,6 +415,111 @@ TEST(BillboardRender, APointLightsShadowGrowsAsTheLightComesCloser) {
   }
 }
 
+// SPEC §3's label patterns with p the receiving pixel's layer, C the layer checked and S the layer
+// front-most at the march's sample. Every layer keeps its own geometry here, so each pattern has
+// the answer of the true shapes: these scenes pin it.
+struct Patterns {
+  Scene scene;
+  SceneAssets assets;
+};
+
+/// A backdrop receiving shadows, plus flat cards (centre, size, shell depth) of one colour each.
+Patterns pattern_scene(const Light& light, const std::vector<std::array<double, 6>>& cards) {
+  Patterns p;
+  p.scene = test::one_layer_scene(light);
+  Layer backdrop = p.scene.layers[0];
+  backdrop.shadow.enabled = true;
+  backdrop.shadow.film = 0.0;
+  backdrop.shadow.gain = 30.0;
+  backdrop.shadow.step = 1.0 / 512;
+  backdrop.shadow.max_steps = 2048;
+  std::vector<Layer> layers = {backdrop};
+  for (const auto& c : cards) {
+    Layer l = p.scene.layers[0];
+    l.shadow.thickness_scale = 2.0 * c[5];  // T = 0.5
+    Billboard b;
+    b.centre = {c[0], c[1], c[2]};
+    b.size = {c[3], c[4]};
+    b.centre_given = b.size_given = true;
+    l.billboard = b;
+    layers.push_back(l);
+  }
+  p.scene.layers = layers;
+  p.assets.width = p.assets.height = 100;
+  for (const Layer& l : layers) {
+    Scene one = p.scene;
+    one.layers = {l};
+    const SceneAssets x = test::assets_for(one, flat_map(16));
+    p.assets.layers.push_back(x.layers[0]);
+    p.assets.background = x.background;
+    p.assets.environment = x.environment;
+  }
+  return p;
+}
+
+Image shadow_view(const Patterns& p) {
+  render::Renderer r(test::gl_context());
+  r.set_scene(p.scene, p.assets);
+  return r.render({0, 0, std::nullopt, render::View::Shadow});
+}
+
+TEST(BillboardPatterns, AnOccluderHiddenBehindAThirdLayerStillCasts) {
+  // p = backdrop, C = a card at depth 0.5, S = a thin card at depth 0.95 in front of C where the
+  // backdrop's rays cross C (all three labels different): C's shadow on the backdrop is the same
+  // with S as without it, where S itself does not cover the backdrop's pixel.
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {0.6, 0.0, 1.0};
+  // Along the light x = x0 + 0.6 z: the backdrop's rays cross C's shell (z 0.45 to 0.5) over C's
+  // rectangle x in [0.45, 0.65] for x0 in [0.15, 0.38], where S covers them in the image; they
+  // meet S's own shell (z 0.94 to 0.95) only for x0 below 0.086. So from x0 = 0.1 to the cards
+  // S changes nothing that is true, though it hides C at every sample.
+  const std::array<double, 6> C = {0.55, 0.5, 0.5, 0.2, 0.2, 0.05}, S = {0.55, 0.5, 0.95, 0.2, 0.2, 0.01};
+  const Image without = shadow_view(pattern_scene(l, {C})), with = shadow_view(pattern_scene(l, {C, S}));
+  int shadowed = 0;
+  for (int v = 40; v < 60; ++v)
+    for (int u = 10; u < 40; ++u) {  // left of both cards: the backdrop is front-most
+      shadowed += without.at(u, v, 0) < 0.9f;
+      EXPECT_EQ(with.at(u, v, 0), without.at(u, v, 0)) << u << ", " << v;
+    }
+  EXPECT_GT(shadowed, 100) << "C casts a shadow there";
+}
+
+TEST(BillboardPatterns, ALayerBehindTheReceiverCastsNothingOntoIt) {
+  // p = S: the receiving card is front-most along its rays toward a light in front; C lies
+  // behind it: nothing is cast (the seed: hold the height, add nothing).
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {0.3, 0.2, 1.0};
+  Patterns p = pattern_scene(l, {{0.5, 0.5, 0.3, 0.5, 0.5, 0.2}, {0.5, 0.5, 0.7, 0.4, 0.4, 0.05}});
+  // Make the front card the receiver too.
+  p.scene.layers[2].shadow.enabled = true;
+  p.scene.layers[2].shadow.film = 0.0;
+  p.scene.layers[2].shadow.gain = 30.0;
+  const Image cs = shadow_view(p);
+  for (int v = 31; v < 69; ++v)
+    for (int u = 31; u < 69; ++u) EXPECT_EQ(cs.at(u, v, 0), 1.0f) << "the front card at " << u << ", " << v;
+}
+
+TEST(BillboardPatterns, ACardInFrontOfAnotherShadowsIt) {
+  // C = S != p: the receiving card behind, the occluder in front and front-most at the samples.
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {-0.5, 0.0, 1.0};
+  Patterns p = pattern_scene(l, {{0.5, 0.5, 0.3, 0.6, 0.6, 0.02}, {0.45, 0.5, 0.6, 0.1, 0.3, 0.05}});
+  p.scene.layers[1].shadow = p.scene.layers[0].shadow;  // the back card receives
+  const Image cs = shadow_view(p);
+  // The occluder's shell (0.55 to 0.6 deep) seen from the back card's plane (0.3) along the
+  // light, x - 0.5 (z - 0.3) in [0.4, 0.5]: its shadow lies at x in [0.525, 0.65], y in [0.35, 0.65].
+  int in = 0, out = 0;
+  for (int v = 38; v < 62; ++v) {
+    for (int u = 54; u < 63; ++u) in += cs.at(u, v, 0) < 0.9f;
+    for (int u = 22; u < 38; ++u) out += cs.at(u, v, 0) < 0.99f;
+  }
+  EXPECT_GT(in, 24 * 9 * 9 / 10) << "shadowed where the occluder's shell projects";
+  EXPECT_EQ(out, 0) << "lit elsewhere on the card";
+}
+
 // The bundled billboard examples render, plan what their cards need, and their shadows fall on
 // the floor: beside the ball, away from the light, the floor is darker than far from it.
 TEST(BillboardExamples, TheTableTopAndTheImpossibleRingCastOntoTheFloor) {
