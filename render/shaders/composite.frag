@@ -45,6 +45,9 @@ uniform float u_lod;              // mip level of the control images
 uniform vec4 u_map_rect;          // where the layer's maps lie, output pixels (map_uv)
 #if K_REFLECT || K_REFRACT
 uniform vec2 u_extent;            // (W/S, H/S)
+uniform int u_card;               // 1: the layer is a card, whose depth scales its optics (optics_depth)
+uniform vec3 u_card_centre;
+uniform vec3 u_card_normal;
 #endif
 #if K_REFLECT
 uniform sampler2D t_env;          // premultiplied; mipmapped when the layer is glossy
@@ -130,7 +133,7 @@ void main() {
   vec4 refracted = behind;
 #if K_REFRACT
   float T = texelFetch(g_geo, px, 0).z;
-  float t = u_depth * T;
+  float t = u_depth * T * refraction_depth_scale(p, u_card, u_card_centre, u_card_normal);  // a d t on a card
   vec2 q = refraction_position(p, n_xy, u_a, t);
 #if K_TRANSLUCENT
   float S = max(u_size.x, u_size.y);
@@ -143,7 +146,8 @@ void main() {
   float f = 0.0;
   vec4 reflected = vec4(0.0);
 #if K_REFLECT
-  vec2 r = reflection_position(p, n_xy, 0.0, u_refl_offset, u_follow, u_light_xy, 0.5 * u_extent);
+  vec2 r = reflection_position(p, n_xy, optics_depth(p, u_card, u_card_centre, u_card_normal), u_refl_offset, u_follow,
+                               u_light_xy, 0.5 * u_extent);
 #if K_GLOSS_IMAGE
   float rough = texture(t_gloss, uv).r;
 #else

@@ -217,7 +217,7 @@ inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
                       {"K_TRANSLUCENT", tl}, {"K_RANKED", v.ranked}}};
   auto& u = p.uniforms;
   if (r || t) u.push_back({"u_size", GL_FLOAT_VEC2});  // the optics' scene positions
-  if (r || t) u.push_back({"u_extent", GL_FLOAT_VEC2});
+  if (r || t) u.insert(u.end(), {{"u_extent", GL_FLOAT_VEC2}, {"u_card", GL_INT}, {"u_card_centre", GL_FLOAT_VEC3}, {"u_card_normal", GL_FLOAT_VEC3}});
   if (v.ranked) {
     u.insert(u.end(), {{"u_rank", GL_INT}, {"u_self", GL_INT}, {"u_layer_count", GL_INT}});
     p.samplers.push_back({"t_depths", GL_SAMPLER_2D_ARRAY});

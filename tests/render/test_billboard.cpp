@@ -415,6 +415,89 @@ TEST(BillboardRender, APointLightsShadowGrowsAsTheLightComesCloser) {
   }
 }
 
+// A mirror card (clear controls, Fresnel 1) with a constant tilt n_x = 0.4 in front of an
+// environment that is a ramp in x: it shows the environment at p - k (1 - d) n_xy, so the ramp
+// is shifted by 0.3 (1 - d) 0.4 — half as much at depth 0.6 as at 0.2.
+double mirror_shift(double depth) {
+  Light l;
+  Scene s = test::one_layer_scene(l);
+  Layer& L = s.layers[0];
+  L.controls.images = {ColourSource{"", {0, 0, 0, 0}}, ColourSource{"", {0, 0, 0, 0}}};
+  L.reflection.enabled = true;
+  L.reflection.offset = 0.3;
+  L.reflection.light_follow = 0.0;
+  L.reflection.gloss = 0.0;
+  L.reflection.wrap = Wrap::Clamp;
+  L.fresnel.constant = 1.0;
+  Billboard b;
+  b.centre = {0.5, 0.5, depth};
+  b.size = {0.5, 0.5};
+  b.centre_given = b.size_given = true;
+  L.billboard = b;
+  Image map = flat_map(16);
+  for (std::size_t p = 0; p < map.pixel_count(); ++p) map.pixels[p * 4] = 0.7f;  // n_x = 0.4
+  SceneAssets a = test::assets_for(s, map);
+  a.width = a.height = 100;
+  a.environment = Image(100, 100, 4, 1.0f, Encoding::SRGB);
+  for (int v = 0; v < 100; ++v)
+    for (int u = 0; u < 100; ++u) {
+      a.environment.at(u, v, 0) = float((u + 0.5) / 100);
+      a.environment.at(u, v, 1) = a.environment.at(u, v, 2) = 0.0f;
+    }
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  const Image out = r.render();
+  return (50 + 0.5) / 100 - double(out.at(50, 50, 0));  // at the card's centre
+}
+
+// The same card as clear glass (Fresnel 0, ior 2: a = 1) over a background that is a ramp in x:
+// it shows the background at p - a d t n_xy, t = depth T = 0.5: shifted by d 0.5 0.4.
+double glass_shift(double depth) {
+  Light l;
+  Scene s = test::one_layer_scene(l);
+  Layer& L = s.layers[0];
+  L.controls.images = {ColourSource{"", {0, 0, 0, 0}}, ColourSource{"", {0, 0, 0, 0}}};
+  L.refraction.enabled = true;
+  L.refraction.ior = 2.0;
+  L.refraction.depth = 1.0;
+  L.refraction.wrap = Wrap::Clamp;
+  L.fresnel.constant = 0.0;
+  Billboard b;
+  b.centre = {0.5, 0.5, depth};
+  b.size = {0.5, 0.5};
+  b.centre_given = b.size_given = true;
+  L.billboard = b;
+  Image map = flat_map(16);
+  for (std::size_t p = 0; p < map.pixel_count(); ++p) map.pixels[p * 4] = 0.7f;  // n_x = 0.4, T = 0.5
+  SceneAssets a = test::assets_for(s, map);
+  a.width = a.height = 100;
+  a.background = Image(100, 100, 4, 1.0f, Encoding::SRGB);
+  for (int v = 0; v < 100; ++v)
+    for (int u = 0; u < 100; ++u) {
+      a.background.at(u, v, 0) = float((u + 0.5) / 100);
+      a.background.at(u, v, 1) = a.background.at(u, v, 2) = 0.0f;
+    }
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  const Image out = r.render();
+  return (50 + 0.5) / 100 - double(out.at(50, 50, 0));
+}
+
+TEST(BillboardOptics, AGlassCardsRefractionScalesWithItsDepth) {
+  const double back = glass_shift(0.2), front = glass_shift(0.6);
+  std::printf("refraction shift at depth 0.2: %.4f, at 0.6: %.4f\n", back, front);
+  EXPECT_NEAR(back, 0.2 * 0.5 * 0.4, 0.005);
+  EXPECT_NEAR(front, 0.6 * 0.5 * 0.4, 0.005);
+}
+
+TEST(BillboardOptics, AMirrorCardsReflectionOffsetShrinksWithOneMinusItsDepth) {
+  const double near_back = mirror_shift(0.2), nearer = mirror_shift(0.6);
+  std::printf("reflection shift at depth 0.2: %.4f, at 0.6: %.4f\n", near_back, nearer);
+  EXPECT_NEAR(near_back, 0.3 * 0.8 * 0.4, 0.005);
+  EXPECT_NEAR(nearer, 0.3 * 0.4 * 0.4, 0.005);
+  EXPECT_NEAR(near_back / nearer, 0.8 / 0.4, 0.1);
+}
+
 // SPEC §3's label patterns with p the receiving pixel's layer, C the layer checked and S the layer
 // front-most at the march's sample. Every layer keeps its own geometry here, so each pattern has
 // the answer of the true shapes: these scenes pin it.

@@ -22,6 +22,16 @@ vec2 reflection_position(vec2 p, vec2 n_xy, real d, real k, real follow, vec2 li
   return p - k * (1.0 - d) * n_xy + follow * (light_xy - centre);
 }
 
+// The depth that scales a layer's optics in a billboard scene (SPEC §4, "Billboards"): its card's
+// depth at p (reflection offsets shrink by 1 - d, refraction scales by d); a simple layer has none
+// (reflection by the full offset, refraction by a t unscaled). `card` is 0 or 1.
+real optics_depth(vec2 p, int card, vec3 centre, vec3 normal) {
+  return (card != 0) ? card_depth(p, centre, normal) : 0.0;
+}
+real refraction_depth_scale(vec2 p, int card, vec3 centre, vec3 normal) {
+  return (card != 0) ? card_depth(p, centre, normal) : 1.0;
+}
+
 // a = log2(eta), eta clamped to [1/2, 2], so a in [-1, 1].
 real refraction_a(real eta) { return log2(clamp(eta, 0.5, 2.0)); }
 
