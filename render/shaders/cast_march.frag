@@ -53,7 +53,28 @@ void main() {
     }
     vec3 d = normalize(to_light);
     float inside = 0.0;
-    for (int m = 1; m <= u_max_steps; ++m) {
+    // Only the stretch of the ray over the occluder's rectangle can meet its shell: march from
+    // the step where the ray enters it to the one where it leaves (the same samples as a march
+    // from the start, without the ones that cannot count).
+    vec2 r0 = vec2(u_c_rect.x / S, (u_size.y - u_c_rect.y - u_c_rect.w) / S);  // the rectangle, scene units
+    vec2 r1 = r0 + u_c_rect.zw / S;
+    float t_in = 0.0, t_out = 1.0e30;
+    for (int a = 0; a < 2; ++a) {
+      float o = (a == 0) ? X.x : X.y, v = (a == 0) ? d.x : d.y;
+      float lo = (a == 0) ? r0.x : r0.y, hi = (a == 0) ? r1.x : r1.y;
+      if (abs(v) < 1.0e-9) {
+        if (o < lo || o > hi) {
+          t_out = -1.0;
+        }
+      } else {
+        float t0 = (lo - o) / v, t1 = (hi - o) / v;
+        t_in = max(t_in, min(t0, t1));
+        t_out = min(t_out, max(t0, t1));
+      }
+    }
+    int m_first = max(1, int(floor(t_in / u_step)));
+    int m_last = min(u_max_steps, int(ceil(t_out / u_step)));
+    for (int m = m_first; m <= m_last; ++m) {
       float t = float(m) * u_step;
       if (t >= reach) {
         break;
