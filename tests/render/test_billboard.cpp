@@ -603,6 +603,77 @@ TEST(BillboardPatterns, ACardInFrontOfAnotherShadowsIt) {
   EXPECT_EQ(out, 0) << "lit elsewhere on the card";
 }
 
+/// Finite and in [0, 1] (in [-1, 1] with `signed_values`: normals).
+bool finite_and_bounded(const Image& im, bool signed_values = false) {
+  const float lo = signed_values ? -1.0f - 1e-6f : -1e-6f;
+  for (float x : im.pixels)
+    if (!std::isfinite(x) || x < lo || x > 1.0f + 1e-6f) return false;
+  return true;
+}
+
+TEST(BillboardHardCases, ACardAtTheEdgeOnLimitRendersFiniteWithEveryEffect) {
+  Light l;
+  l.position = {0.2, 0.8, 0.7};
+  Scene s = test::one_layer_scene(l);
+  Layer& L = s.layers[0];
+  L.ao.enabled = L.shadow.enabled = L.reflection.enabled = L.refraction.enabled = true;
+  L.alpha = 0.6;
+  Billboard b;
+  b.centre = {0.5, 0.5, 0.5};
+  b.size = {0.02, 0.5};  // narrow: at n_z = 0.05 its depth changes by 20 per unit of x
+  b.normal = {std::sqrt(1.0 - 0.05 * 0.05), 0.0, 0.05};
+  b.centre_given = b.size_given = true;
+  L.billboard = b;
+  Scene two = s;
+  two.layers.insert(two.layers.begin(), test::one_layer_scene(l).layers[0]);  // and a backdrop behind it
+  two.layers[0].shadow.enabled = true;
+  for (const Scene& sc : {s, two}) {
+    check_billboards(sc, 100, 100);
+    SceneAssets a;
+    for (const Layer& layer : sc.layers) {
+      Scene one = sc;
+      one.layers = {layer};
+      const SceneAssets x = test::assets_for(one, data::rasterise_shape(data::sphere(0.45), 32, 32, {0.5, 0.5}, 1));
+      a.layers.push_back(x.layers[0]);
+      a.background = x.background;
+      a.environment = x.environment;
+    }
+    a.width = a.height = 100;
+    render::Renderer r(test::gl_context());
+    r.set_scene(sc, a);
+    for (const render::View v : {render::View::Composite, render::View::Shadow, render::View::Normal, render::View::Shading})
+      EXPECT_TRUE(finite_and_bounded(r.render({0, 0, std::nullopt, v}), v == render::View::Normal))
+          << sc.layers.size() << " layers, view " << int(v);
+  }
+}
+
+TEST(BillboardHardCases, CoplanarCardsGoByTheFileOrder) {
+  Scene s = crossing_cards(false);
+  for (Layer& l : s.layers) l.billboard->normal = {0, 0, 1};  // one plane, depth 0.5
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, crossing_assets(s));
+  const Image out = r.render();
+  for (int u : {25, 50, 75}) {  // the later (green) card in front everywhere they overlap
+    EXPECT_GT(out.at(u, 50, 1), 0.99f) << u;
+    EXPECT_LT(out.at(u, 50, 0), 0.01f) << u;
+  }
+}
+
+TEST(BillboardHardCases, ALightBetweenTwoCardsLetsNeitherShadowTheOther) {
+  // A point light at depth 0.5 between a card at 0.2 and one at 0.8 that overlap in the image:
+  // every ray toward it ends at the light before it reaches the other card.
+  Light l;
+  l.position = {0.5, 0.5, 0.5};
+  Patterns p = pattern_scene(l, {{0.5, 0.5, 0.2, 0.5, 0.5, 0.05}, {0.5, 0.5, 0.8, 0.3, 0.3, 0.05}});
+  for (std::size_t i = 1; i < 3; ++i) p.scene.layers[i].shadow = p.scene.layers[0].shadow;
+  const Image cs = shadow_view(p);
+  for (int v = 26; v < 74; ++v)
+    for (int u = 26; u < 74; ++u) ASSERT_EQ(cs.at(u, v, 0), 1.0f) << u << ", " << v;
+  // Behind both, the backdrop is shadowed by the back card, which is between it and the light:
+  // from (0.155, 0.845, 0) the ray crosses the back card's shell over (0.28, 0.72).
+  EXPECT_LT(cs.at(15, 15, 0), 0.99f);
+}
+
 // The bundled billboard examples render, plan what their cards need, and their shadows fall on
 // the floor: beside the ball, away from the light, the floor is darker than far from it.
 TEST(BillboardExamples, TheTableTopAndTheImpossibleRingCastOntoTheFloor) {
