@@ -674,6 +674,26 @@ TEST(BillboardHardCases, ALightBetweenTwoCardsLetsNeitherShadowTheOther) {
   EXPECT_LT(cs.at(15, 15, 0), 0.99f);
 }
 
+TEST(BillboardHardCases, AnEmptyShellShadowsNothingAsTheFullMarchAgrees) {
+  // No thickness and no film: the renderer skips the march (c_S is 1 by the inside test); the
+  // reference marches every step of a bumpy sphere under a low light and finds the same.
+  Light l;
+  l.position = {0.05, 0.5, 0.15};
+  Scene s = test::one_layer_scene(l);
+  s.layers[0].shadow.enabled = true;
+  s.layers[0].shadow.thickness_scale = 0.0;
+  s.layers[0].shadow.film = 0.0;
+  s.layers[0].shadow.method = ShadowMethod::Rays;
+  const SceneAssets a = test::assets_for(s, data::rasterise_shape(data::torus(0.3, 0.15), 48, 48, {0.5, 0.5}, 1));
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  const Image gpu = r.render({0, 0, std::nullopt, render::View::Shadow});
+  std::vector<render::ReferencePasses> ref;
+  render::reference_render(s, a, {}, &ref, 2);
+  EXPECT_EQ(test::max_abs_diff(gpu, ref[0].shadow), 0.0);
+  for (float x : ref[0].shadow.pixels) ASSERT_EQ(x, 1.0f);
+}
+
 // The bundled billboard examples render, plan what their cards need, and their shadows fall on
 // the floor: beside the ball, away from the light, the floor is darker than far from it.
 TEST(BillboardExamples, TheTableTopAndTheImpossibleRingCastOntoTheFloor) {
