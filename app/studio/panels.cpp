@@ -111,6 +111,9 @@ void StudioApp::draw_scene_panel() {
     colour_source_editor("environment", s, s.environment, -3, -1);
     help("The environment is what reflections show; the background is what is behind every layer (and what refraction bends).");
     edited(s, enum_combo("blend", s.blend, "encoded (as painted)\0linear light\0"), "blend", "");
+    edited(s, slider_int("optics iterations", s.optics_iterations, R::optics_iterations), "optics iterations", "oi");
+    help("With reflective cards: how many times the composite runs on its own last picture, so that mirrors show the "
+         "other cards (1: the environment only).");
     ImGui::PopID();
   }
   if (header("Lights", true)) draw_lights_panel(s);

@@ -333,6 +333,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     s.size = std::array<int, 2>{int(sz[0]), int(sz[1])};
   }
   s.blend = r.choice("blend", "encoded", {"encoded", "linear"}) == "linear" ? BlendSpace::Linear : BlendSpace::Encoded;
+  s.optics_iterations = r.integer("optics_iterations", 2, int(R::optics_iterations.lo), int(R::optics_iterations.hi));
   s.background = parse_colour(r, "background", s.background);
   s.environment = parse_colour(r, "environment", s.environment);
 
@@ -369,6 +370,7 @@ std::string scene_to_json(const Scene& s) {
   j["format"] = kSceneFormat;
   if (s.size) j["size"] = {(*s.size)[0], (*s.size)[1]};
   j["blend"] = s.blend == BlendSpace::Linear ? "linear" : "encoded";
+  if (s.optics_iterations != 2) j["optics_iterations"] = s.optics_iterations;
   j["background"] = colour_json(s.background);
   j["environment"] = colour_json(s.environment);
   json lights = json::array();

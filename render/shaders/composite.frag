@@ -91,6 +91,14 @@ uniform int u_rank;
 uniform int u_self;
 uniform int u_layer_count;
 uniform sampler2DArray t_depths;
+#if K_REFLECT
+// From the second iteration: the last picture. The view ray reflected about the normal,
+// r = v - 2 (v . n) n with v = (0, 0, -1), is marched through the cube; where it meets another
+// layer's front surface (within 0.03 behind it) the mirror shows that picture there, else the
+// environment lookup.
+uniform sampler2D t_frame;
+uniform int u_frame_valid;
+#endif
 #endif
 layout(location = 0) out vec4 o_colour;
 
@@ -98,9 +106,10 @@ void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
   vec2 uv = map_uv(gl_FragCoord.xy, u_map_rect);  // the control images (and gloss) lie on the layer's maps
   vec4 behind = texelFetch(t_behind, px, 0);
+  float mine = 0.0;  // the layer's front depth here (a billboard scene)
 #if K_RANKED
   {
-    float mine = texelFetch(t_depths, ivec3(px, u_self), 0).r;
+    mine = texelFetch(t_depths, ivec3(px, u_self), 0).r;
     int rank = 0;
     for (int j = 0; j < u_layer_count; ++j) {
       float d = texelFetch(t_depths, ivec3(px, j), 0).r;
@@ -154,6 +163,31 @@ void main() {
   float rough = u_gloss;
 #endif
   reflected = textureLod(t_env, wrap_uv(r, u_extent, u_env_wrap), clamp(rough, 0.0, 1.0) * u_env_levels);
+#if K_RANKED
+  if (u_frame_valid != 0) {
+    vec3 n = vec3(aux.z, aux.w, aux.y);
+    vec3 rd = normalize(vec3(2.0 * n.z * n.x, 2.0 * n.z * n.y, -1.0 + 2.0 * n.z * n.z));
+    vec3 X = vec3(p, mine);
+    float Sp = max(u_size.x, u_size.y);
+    bool hit = false;
+    for (int m = 1; m <= 512 && !hit; ++m) {
+      vec3 Q = X + float(m) * (1.0 / 256.0) * rd;
+      if (Q.x < 0.0 || Q.y < 0.0 || Q.x > u_extent.x || Q.y > u_extent.y || Q.z < 0.0 || Q.z > 1.0) {
+        break;
+      }
+      ivec2 q = ivec2(floor(vec2(Q.x * Sp, u_size.y - Q.y * Sp)));
+      for (int j = 0; j < u_layer_count; ++j) {
+        float d = texelFetch(t_depths, ivec3(q, j), 0).r;
+        if (j != u_self && d >= 0.0 && Q.z <= d && Q.z >= d - 0.03) {
+          hit = true;
+        }
+      }
+      if (hit) {
+        reflected = texelFetch(t_frame, q, 0);
+      }
+    }
+  }
+#endif
 #if K_FRESNEL_CURVES
   float tf = fresnel_t(n_xy, u_fresnel_s);
   float fm = piecewise_linear(u_fresnel_minus[0], u_fresnel_minus[1], u_fresnel_minus[2], u_fresnel_minus[3],

@@ -73,6 +73,10 @@ class CompositePass final : public LayerPass {
         composite.set("u_self", int(in.index));
         composite.set("u_layer_count", in.order->count);
         composite.texture("t_depths", in.order->depths->id());
+        if (reflect) {
+          composite.set("u_frame_valid", in.order->frame ? 1 : 0);
+          composite.texture("t_frame", in.order->frame ? in.order->frame->id() : ctx.dummy.id());
+        }
       }
       if (reflect || refract) {
         composite.set("u_size", float(w), float(h));

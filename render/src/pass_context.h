@@ -122,6 +122,9 @@ struct PassContext {
 struct DepthOrder {
   int count = 0;
   const Texture* depths = nullptr;
+  /// From the second iteration of a scene with reflective cards: the last picture, which
+  /// reflected rays that meet another layer show (composite.frag).
+  const Texture* frame = nullptr;
 };
 
 /// What a layer pass reads and writes for layer `index`.

@@ -221,6 +221,10 @@ inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
   if (v.ranked) {
     u.insert(u.end(), {{"u_rank", GL_INT}, {"u_self", GL_INT}, {"u_layer_count", GL_INT}});
     p.samplers.push_back({"t_depths", GL_SAMPLER_2D_ARRAY});
+    if (r) {
+      p.samplers.push_back({"t_frame", GL_SAMPLER_2D});
+      u.push_back({"u_frame_valid", GL_INT});
+    }
   }
   if (r) {
     p.samplers.push_back({"t_env", GL_SAMPLER_2D});

@@ -89,10 +89,18 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
     const auto composites = std::stable_partition(plan.passes.begin(), plan.passes.end(),
                                                   [](const PlannedPass& p) { return p.name != "composite" && p.name != "behind_mips"; });
     plan.depth_order = true;
+    for (std::size_t i = 0; i < scene.layers.size(); ++i) {
+      const Layer& l = scene.layers[i];
+      const bool opaque = i < controls_opaque.size() && layer_is_opaque(l, controls_opaque[i]);
+      if (l.billboard && l.reflection.enabled && !opaque) plan.optics_iterations = scene.optics_iterations;
+    }
     plan.passes.insert(composites, {-1, "depth_order",
                            std::to_string(scene.layers.size()) +
                                " layers with cards: each composited per pixel in depth order (nearest last), once for each "
-                               "depth rank its rectangle can take",
+                               "depth rank its rectangle can take" +
+                               (plan.optics_iterations > 1 ? ", " + std::to_string(plan.optics_iterations) +
+                                                                 " times: reflections between cards see the last picture"
+                                                           : std::string()),
                            true});
   } else if (scene.layers.size() > 1) {
     plan.skipped.push_back("no depth order between layers: no layer is a card (they are composited in the file's order)");

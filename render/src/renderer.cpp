@@ -68,6 +68,8 @@ struct Renderer::Impl {
   Texture ping, pong;
   Framebuffer fb_ping, fb_pong;
   Texture depths;  ///< a billboard scene's depth description (composite_in_depth_order)
+  Texture frame;   ///< the last iteration's picture, for reflections between cards
+  Framebuffer fb_frame;
 
   explicit Impl(GLContext& c) : ctx(c) {
     passes.push_back(make_decode_pass());
@@ -145,16 +147,49 @@ struct Renderer::Impl {
         if (i != j && overlaps(i, j)) ++max_rank[i];
     LayerPass* composite = pass("composite");
     LayerPass* behind_mips = pass("behind_mips");
-    for (int rank = 0; rank < int(n); ++rank)
-      for (std::size_t i = 0; i < n; ++i) {
-        if (rank > max_rank[i]) continue;
-        LayerPassInput in{i, scene.layers[i], layers[i], w, h, lights, in_ping ? &ping : &pong, in_ping ? &fb_pong : &fb_ping};
-        in.order = &order;
-        in.rank = rank;
-        if (plan.has("behind_mips", int(i))) behind_mips->run(ctx, in);
-        composite->run(ctx, in);
-        in_ping = !in_ping;
+    // With reflective cards the composite runs again on its own last picture (SPEC §4,
+    // "Billboards"): what a reflected ray meets on another card shows in it, and so on.
+    const int iterations = plan.optics_iterations;
+    if (iterations > 1 && !frame.matches(w, h, GL_RGBA32F, 0)) {
+      frame = Texture::target(w, h, GL_RGBA32F);
+      fb_frame = Framebuffer::with({&frame});
+    }
+    for (int it = 0; it < iterations; ++it) {
+      if (it > 0) {
+        // The last picture becomes what reflections see; the composite starts again from the background.
+        const Framebuffer& last = in_ping ? fb_ping : fb_pong;
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, last.id());
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fb_frame.id());
+        glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        draw_background(w, h, fb_ping);
+        in_ping = true;
       }
+      order.frame = it > 0 ? &frame : nullptr;
+      for (int rank = 0; rank < int(n); ++rank)
+        for (std::size_t i = 0; i < n; ++i) {
+          if (rank > max_rank[i]) continue;
+          LayerPassInput in{i, scene.layers[i], layers[i], w, h, lights, in_ping ? &ping : &pong, in_ping ? &fb_pong : &fb_ping};
+          in.order = &order;
+          in.rank = rank;
+          in.scene_w = scene_w;
+          in.scene_h = scene_h;
+          if (plan.has("behind_mips", int(i))) behind_mips->run(ctx, in);
+          composite->run(ctx, in);
+          in_ping = !in_ping;
+        }
+    }
+  }
+
+  void draw_background(int w, int h, const Framebuffer& target) {
+    const float background_lod = ctx.lod_with_mips(ctx.background, w, h);
+    ctx.timed("background", [&] {
+      target.bind();
+      blit.set("u_size", float(w), float(h));
+      blit.set("u_lod", background_lod);
+      blit.texture("t_source", ctx.background.id());
+      blit.draw();
+    });
   }
 
   void ensure_targets(int w, int h) {
@@ -294,14 +329,7 @@ Image Renderer::render(const RenderOptions& options) {
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
 
-  const float background_lod = m.ctx.lod_with_mips(m.ctx.background, w, h);
-  m.ctx.timed("background", [&] {
-    m.fb_ping.bind();
-    m.blit.set("u_size", float(w), float(h));
-    m.blit.set("u_lod", background_lod);
-    m.blit.texture("t_source", m.ctx.background.id());
-    m.blit.draw();
-  });
+  m.draw_background(w, h, m.fb_ping);
   bool in_ping = true;
 
   for (std::size_t i = 0; i < m.layers.size(); ++i)

@@ -490,6 +490,74 @@ TEST(BillboardOptics, AGlassCardsRefractionScalesWithItsDepth) {
   EXPECT_NEAR(front, 0.6 * 0.5 * 0.4, 0.005);
 }
 
+// A mirror floor card (clear, Fresnel 1, no offset) under an upright red card, a blue
+// environment: from the second iteration the floor shows the card where the view ray reflected
+// about the floor's normal meets it — below its foot, flipped (a point farther below the foot sees
+// a point higher up the card) — and the environment elsewhere. Computed here: the ray
+// r = v - 2 (v . n) n from the floor point meets the card's plane z = 0.5 inside its rectangle.
+TEST(BillboardOptics, AMirrorFloorShowsTheCardBelowItsFootFlipped) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {0, 0, 1};
+  Scene s = test::one_layer_scene(l);
+  s.background = {"", {0.5, 0.5, 0.5, 1.0}};
+  s.environment = {"", {0.0, 0.0, 1.0, 1.0}};
+  Layer floor = s.layers[0], card = s.layers[0];
+  floor.controls.images = {ColourSource{"", {0, 0, 0, 0}}, ColourSource{"", {0, 0, 0, 0}}};
+  floor.reflection.enabled = true;
+  floor.reflection.offset = 0.0;
+  floor.reflection.light_follow = 0.0;
+  floor.fresnel.constant = 1.0;
+  card.controls.images = {ColourSource{"", {1, 0, 0, 1}}, ColourSource{"", {1, 0, 0, 1}}};
+  Billboard f, c;
+  f.centre = {0.5, 0.3, 0.5};
+  f.size = {1.0, 0.6};
+  f.normal = glm::normalize(glm::dvec3(0.0, 1.5, 1.0));
+  c.centre = {0.45, 0.425, 0.5};
+  c.size = {0.1, 0.25};
+  f.centre_given = f.size_given = c.centre_given = c.size_given = true;
+  floor.billboard = f;
+  card.billboard = c;
+  s.layers = {floor, card};
+  constexpr int N = 200;
+  const SceneAssets a = crossing_assets(s, N);
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  EXPECT_EQ(r.plan().optics_iterations, 2);
+  const Image out = r.render();
+  const glm::dvec3 n = f.normal, rd = glm::dvec3(0, 0, -1) + 2.0 * n.z * n;  // v - 2 (v . n) n
+  int inter = 0, uni = 0, red_rows_low = N, red_rows_high = 0;
+  for (int v = 0; v < N; ++v)
+    for (int u = 0; u < N; ++u) {
+      const double x = (u + 0.5) / N, y = 1.0 - (v + 0.5) / N;
+      if (y > 0.6 || (x > 0.4 && x < 0.5 && y > 0.3 && y < 0.55)) continue;  // off the floor, or the card itself
+      const glm::dvec3 X(x, y, f.depth_at(x, y));
+      bool truth = false;
+      for (int k = 0; k <= 6 && !truth; ++k) {  // the card's front and the 0.03 behind it the mirror counts
+        const double t = (c.centre.z - 0.03 * k / 6 - X.z) / rd.z;
+        const glm::dvec3 H = X + t * rd;
+        truth = t > 0 && H.x > 0.4 && H.x < 0.5 && H.y > 0.3 && H.y < 0.55;
+      }
+      const bool red = out.at(u, v, 0) > 0.5f && out.at(u, v, 2) < 0.5f;
+      inter += truth && red;
+      uni += truth || red;
+      if (red) red_rows_low = std::min(red_rows_low, v), red_rows_high = std::max(red_rows_high, v);
+    }
+  std::printf("mirror floor: IoU %.3f (%d of %d), reflection rows %d to %d\n", uni ? double(inter) / uni : 0.0, inter, uni,
+              red_rows_low, red_rows_high);
+  ASSERT_GT(uni, 50);
+  EXPECT_GE(double(inter) / uni, 0.85);
+  EXPECT_GT(red_rows_low, int((1.0 - 0.3) * N) - 2) << "the reflection lies below the card's foot";
+  // With one iteration the mirror shows the environment only.
+  s.optics_iterations = 1;
+  r.set_scene(s, a);
+  const Image once = r.render();
+  int red_once = 0;
+  for (int v = 0; v < N; ++v)
+    for (int u = 0; u < N; ++u) red_once += once.at(u, v, 0) > 0.5f && once.at(u, v, 2) < 0.5f && !(u >= 80 && u < 100 && v >= 90 && v < 140);
+  EXPECT_EQ(red_once, 0);
+}
+
 TEST(BillboardOptics, AMirrorCardsReflectionOffsetShrinksWithOneMinusItsDepth) {
   const double near_back = mirror_shift(0.2), nearer = mirror_shift(0.6);
   std::printf("reflection shift at depth 0.2: %.4f, at 0.6: %.4f\n", near_back, nearer);

@@ -171,6 +171,10 @@ struct Scene {
   ColourSource background{"", {1.0, 1.0, 1.0, 1.0}};
   ColourSource environment{"", {0.5, 0.5, 0.5, 1.0}};
   BlendSpace blend = BlendSpace::Encoded;
+  /// A billboard scene with reflective cards: how many times the composite runs, each on the last
+  /// one's picture, so that reflections show the other cards (and reflections of refractions);
+  /// 1 reflects the environment only (SPEC §4, "Billboards").
+  int optics_iterations = 2;
   std::vector<Light> lights{Light{}};
   std::vector<Layer> layers;
 

@@ -12,6 +12,7 @@ struct Range {
 // scene
 inline constexpr Range size{1, 16384};
 inline constexpr int max_lights = 4;
+inline constexpr Range optics_iterations{1, 8};
 // lights[]
 inline constexpr Range light_coordinate{-1e6, 1e6};
 inline constexpr Range falloff_distance{0.0, 1e6};

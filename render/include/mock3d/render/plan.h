@@ -25,6 +25,9 @@ struct Plan {
   /// A billboard scene of several layers: every layer is shaded first, then the layers are
   /// composited per pixel in depth order (the plan's "depth_order" pass) instead of file order.
   bool depth_order = false;
+  /// How many times the depth-order composite runs: the scene's optics_iterations when a card
+  /// reflects (its reflections then show the other cards), else 1.
+  int optics_iterations = 1;
 
   bool has(const std::string& name, int layer = -2) const;
 };
