@@ -4,11 +4,15 @@
 // DIR/performance.md.
 //
 //   mock3d-bench-billboard [--out DIR] [--quick]
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "bench_support.h"
 #include "mock3d/core/error.h"
@@ -129,6 +133,49 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%d^2 %s: cold %.0f ms, light move %.0f ms\n", n, cards ? "cards" : "simple", mc, mm);
       }
     }
+    // Reflections between cards: a mirror floor under a mirror ball and a matte ring; the change
+    // of the picture from one iteration of the composite to the next, and the render's time.
+    std::vector<std::vector<std::string>> iter_rows;
+    {
+      const int n = 512;
+      Bench b = five_layers(n, true);
+      b.scene.layers.resize(3);
+      b.assets.layers.resize(3);
+      Layer& floor = b.scene.layers[0];
+      Billboard f;
+      f.centre = {0.5, 0.3, 0.5};
+      f.size = {1.0, 0.6};
+      f.normal = glm::normalize(glm::dvec3(0.0, 1.5, 1.0));
+      f.centre_given = f.size_given = true;
+      floor.billboard = f;
+      for (int i : {0, 1}) {  // the floor and the ball mirror, clear
+        Layer& l = b.scene.layers[std::size_t(i)];
+        l.controls.images = {ColourSource{"", {0.1, 0.1, 0.12, 0.15}}, ColourSource{"", {0.9, 0.9, 0.95, 0.15}}};
+        l.reflection.enabled = true;
+        l.reflection.offset = 0.1;
+        l.fresnel.constant = 0.85;
+        for (Image& c : b.assets.layers[std::size_t(i)].controls)
+          for (std::size_t p = 0; p < c.pixel_count(); ++p) c.pixels[p * 4 + 3] = 0.15f;
+      }
+      b.scene.layers[1].billboard->centre = {0.35, 0.33, 0.55};
+      b.scene.layers[2].billboard->centre = {0.65, 0.38, 0.42};
+      Image last;
+      for (int k = 1; k <= 5; ++k) {
+        b.scene.optics_iterations = k;
+        r.set_scene(b.scene, b.assets);
+        r.render();  // warm
+        const auto t0 = Clock::now();
+        const Image img = r.render();
+        const double ms = ms_since(t0);
+        double change = 0;
+        if (!last.empty()) {
+          for (std::size_t p = 0; p < img.pixels.size(); ++p) change = std::max(change, double(std::fabs(img.pixels[p] - last.pixels[p])));
+        }
+        iter_rows.push_back({std::to_string(k), k == 1 ? "-" : fmt("%.4f", change), fmt("%.0f", ms)});
+        std::fprintf(stderr, "optics iterations %d: max change %.4f, %.0f ms\n", k, change, ms);
+        last = img;
+      }
+    }
     std::string md = "## Billboard scenes: what cards cost\n\n";
     md += fmt("Measured on %s, Mesa llvmpipe, with `build/bench/mock3d-bench-billboard` (medians of %d after a warm-up). Five "
               "layers (tori and spheres) with ambient occlusion and shadows (step 1/512, at most 768 steps), as simple layers "
@@ -140,6 +187,10 @@ int main(int argc, char** argv) {
                                 rows);
     md += "\n- The casting marches every receiving pixel's ray through each other layer's shell: it grows with the layers "
           "squared and with the march's length, and re-runs with every light move.\n";
+    md += "\n### Reflections between cards: how many iterations\n\nA mirror floor card under a mirror ball card and a ring "
+          "card at 512^2 (`optics_iterations` 1 to 5): the largest change of any channel from the iteration before, and the "
+          "render's time. The second iteration brings the cards into the mirrors; the third their reflections in each other.\n\n";
+    md += bench::markdown_table({"optics_iterations", "max change from the one before", "render ms (light-independent passes cached)"}, iter_rows);
     bench::write_section((fs::path(out) / "performance.md").string(), "billboard", md);
     std::printf("%s\n", (fs::path(out) / "performance.md").string().c_str());
     return 0;
