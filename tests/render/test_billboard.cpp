@@ -204,7 +204,7 @@ Scene crossing_cards(bool swap) {
 
 SceneAssets crossing_assets(const Scene& s, int size = 100) {
   SceneAssets a;
-  for (std::size_t i = 0; i < 2; ++i) {
+  for (std::size_t i = 0; i < s.layers.size(); ++i) {
     Scene one = s;
     one.layers = {s.layers[i]};
     SceneAssets x = test::assets_for(one, flat_map(16));
@@ -556,6 +556,53 @@ TEST(BillboardOptics, AMirrorFloorShowsTheCardBelowItsFootFlipped) {
   for (int v = 0; v < N; ++v)
     for (int u = 0; u < N; ++u) red_once += once.at(u, v, 0) > 0.5f && once.at(u, v, 2) < 0.5f && !(u >= 80 && u < 100 && v >= 90 && v < 140);
   EXPECT_EQ(red_once, 0);
+}
+
+TEST(BillboardOptics, TheMirrorFloorsReflectionIsUpsideDown) {
+  // The upright card as two: red below (y 0.3 to 0.425), green above (0.425 to 0.55). Just below
+  // the foot the mirror shows red, farther below green: the reflection is flipped.
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {0, 0, 1};
+  Scene s = test::one_layer_scene(l);
+  s.background = {"", {0.5, 0.5, 0.5, 1.0}};
+  s.environment = {"", {0.0, 0.0, 1.0, 1.0}};
+  Layer floor = s.layers[0], low = s.layers[0], high = s.layers[0];
+  floor.controls.images = {ColourSource{"", {0, 0, 0, 0}}, ColourSource{"", {0, 0, 0, 0}}};
+  floor.reflection.enabled = true;
+  floor.reflection.offset = 0.0;
+  floor.reflection.light_follow = 0.0;
+  floor.fresnel.constant = 1.0;
+  low.controls.images = {ColourSource{"", {1, 0, 0, 1}}, ColourSource{"", {1, 0, 0, 1}}};
+  high.controls.images = {ColourSource{"", {0, 1, 0, 1}}, ColourSource{"", {0, 1, 0, 1}}};
+  Billboard f, a, b;
+  f.centre = {0.5, 0.3, 0.5};
+  f.size = {1.0, 0.6};
+  f.normal = glm::normalize(glm::dvec3(0.0, 1.5, 1.0));
+  a.centre = {0.45, 0.3625, 0.5};
+  a.size = {0.1, 0.125};
+  b.centre = {0.45, 0.4875, 0.5};
+  b.size = {0.1, 0.125};
+  f.centre_given = f.size_given = a.centre_given = a.size_given = b.centre_given = b.size_given = true;
+  floor.billboard = f;
+  low.billboard = a;
+  high.billboard = b;
+  s.layers = {floor, low, high};
+  constexpr int N = 200;
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, crossing_assets(s, N));
+  const Image out = r.render();
+  // Down the column at x = 0.45 below the foot (row 140): red first, then green.
+  int first_red = -1, first_green = -1;
+  for (int v = 141; v < 180; ++v) {
+    const bool red = out.at(90, v, 0) > 0.5f && out.at(90, v, 1) < 0.5f, green = out.at(90, v, 1) > 0.5f && out.at(90, v, 0) < 0.5f;
+    if (red && first_red < 0) first_red = v;
+    if (green && first_green < 0) first_green = v;
+  }
+  std::printf("mirror column: red from row %d, green from row %d\n", first_red, first_green);
+  ASSERT_GE(first_red, 0);
+  ASSERT_GE(first_green, 0);
+  EXPECT_LT(first_red, first_green) << "the card's foot is reflected nearest to it";
 }
 
 TEST(BillboardOptics, AMirrorCardsReflectionOffsetShrinksWithOneMinusItsDepth) {
