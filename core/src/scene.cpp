@@ -58,6 +58,8 @@ LayerPlacement layer_placement(const Layer& layer, int width, int height) {
   p.rect = {r[0] / width, r[1] / height, r[2] / width, r[3] / height};
   b.frame(p.ex, p.ey);
   p.en = b.normal;
+  p.centre = b.centre;
+  p.card = true;
   return p;
 }
 

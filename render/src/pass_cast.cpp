@@ -10,20 +10,6 @@
 namespace mock3d::render {
 namespace {
 
-struct Plane {
-  glm::dvec3 centre{0.5, 0.5, 0.0}, normal{0, 0, 1};  ///< a backdrop: the plane z = 0
-};
-
-Plane plane_of(const Layer& l, int scene_w, int scene_h) {
-  Plane p;
-  if (!l.billboard) return p;
-  const double S = std::max(scene_w, scene_h);
-  const Billboard b = l.billboard->resolved(scene_w / S, scene_h / S);
-  p.centre = b.centre;
-  p.normal = b.normal;
-  return p;
-}
-
 class CastShadowPass final : public LayerPass {
  public:
   const char* name() const override { return "cast_shadow"; }
@@ -37,9 +23,9 @@ class CastShadowPass final : public LayerPass {
     std::vector<double> v = {s.step, double(s.max_steps), s.gain};
     std::string key = g.key_shadow;
     for (std::size_t j = 0; j < layers.size(); ++j) {
-      const Plane pl = plane_of(layers[j], in.scene_w, in.scene_h);
-      key += gpu[j].key_decode;
-      v.insert(v.end(), {pl.centre.x, pl.centre.y, pl.centre.z, pl.normal.x, pl.normal.y, pl.normal.z,
+      const LayerGpu& c = gpu[j];
+      key += c.key_decode;
+      v.insert(v.end(), {c.card_c.x, c.card_c.y, c.card_c.z, c.card_n.x, c.card_n.y, c.card_n.z,
                          layers[j].shadow.displacement_scale, layers[j].shadow.thickness_scale, double(int(layers[j].displacement_mode))});
     }
     const std::vector<double> lv = light_values(in.lights);
@@ -54,7 +40,6 @@ class CastShadowPass final : public LayerPass {
     }
     Program& march = ctx.program(cast_march_program());
     Program& combine = ctx.program(cast_combine_program());
-    const Plane mine = plane_of(in.layer, in.scene_w, in.scene_h);
     const int my_disp = displacement_code(in.layer, bool(g.displacement));
     ctx.timed(name(), [&] {
       g.fb_cast_length.bind();
@@ -65,15 +50,14 @@ class CastShadowPass final : public LayerPass {
       for (std::size_t j = 0; j < layers.size(); ++j) {
         if (j == in.index) continue;
         const LayerGpu& c = gpu[j];
-        const Plane pl = plane_of(layers[j], in.scene_w, in.scene_h);
         const std::array<float, 4> rect = c.map_rect_px(in.w, in.h);
         march.set("u_size", float(in.w), float(in.h));
-        march.set("u_p_centre", float(mine.centre.x), float(mine.centre.y), float(mine.centre.z));
-        march.set("u_p_normal", float(mine.normal.x), float(mine.normal.y), float(mine.normal.z));
+        march.set("u_p_centre", float(g.card_c.x), float(g.card_c.y), float(g.card_c.z));
+        march.set("u_p_normal", float(g.card_n.x), float(g.card_n.y), float(g.card_n.z));
         march.set("u_p_disp", my_disp);
         march.set("u_p_s1", float(s.displacement_scale));
-        march.set("u_c_centre", float(pl.centre.x), float(pl.centre.y), float(pl.centre.z));
-        march.set("u_c_normal", float(pl.normal.x), float(pl.normal.y), float(pl.normal.z));
+        march.set("u_c_centre", float(c.card_c.x), float(c.card_c.y), float(c.card_c.z));
+        march.set("u_c_normal", float(c.card_n.x), float(c.card_n.y), float(c.card_n.z));
         march.set("u_c_rect", rect[0], rect[1], rect[2], rect[3]);
         march.set("u_c_disp", displacement_code(layers[j], bool(c.displacement)));
         march.set("u_c_s1", float(layers[j].shadow.displacement_scale));
@@ -97,8 +81,6 @@ class CastShadowPass final : public LayerPass {
     g.key_cast = key;
     g.key_shade = "";
   }
-
-  void release_targets(TexturePool&) override {}
 };
 
 }  // namespace

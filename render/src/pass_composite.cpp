@@ -81,14 +81,9 @@ class CompositePass final : public LayerPass {
       if (reflect || refract) {
         composite.set("u_size", float(w), float(h));
         // A card's depth scales its optics (SPEC §4, "Billboards").
-        Billboard card;
-        if (layer.billboard) {
-          const double Ss = std::max(in.scene_w, in.scene_h);
-          card = layer.billboard->resolved(in.scene_w / Ss, in.scene_h / Ss);
-        }
-        composite.set("u_card", layer.billboard ? 1 : 0);
-        composite.set("u_card_centre", float(card.centre.x), float(card.centre.y), float(card.centre.z));
-        composite.set("u_card_normal", float(card.normal.x), float(card.normal.y), float(card.normal.z));
+        composite.set("u_card", g.card ? 1 : 0);
+        composite.set("u_card_centre", float(g.card_c.x), float(g.card_c.y), float(g.card_c.z));
+        composite.set("u_card_normal", float(g.card_n.x), float(g.card_n.y), float(g.card_n.z));
         const float S = float(std::max(w, h));
         composite.set("u_extent", float(w) / S, float(h) / S);
       }

@@ -47,8 +47,10 @@ struct LayerGpu {
   /// Where the maps lie, as fractions of the output (x0, y0, width, height; y down): the whole
   /// output for a simple layer, the card's projected rectangle in a billboard scene.
   double map_rect[4] = {0, 0, 1, 1};
-  /// The card's frame (Billboard::frame): the identity for a simple layer.
-  glm::dvec3 card_x{1, 0, 0}, card_y{0, 1, 0}, card_n{0, 0, 1};
+  /// The card's frame (Billboard::frame): the identity for a simple layer; and a point of its
+  /// plane (LayerPlacement::centre), so that card_depth(p, card_c, card_n) is its depth at p.
+  glm::dvec3 card_x{1, 0, 0}, card_y{0, 1, 0}, card_n{0, 0, 1}, card_c{0.5, 0.5, 0.0};
+  bool card = false;
   /// The maps' rectangle in pixels of a w x h output (u_map_rect).
   std::array<float, 4> map_rect_px(int w, int h) const {
     return {float(map_rect[0] * w), float(map_rect[1] * h), float(map_rect[2] * w), float(map_rect[3] * h)};
@@ -138,10 +140,9 @@ struct LayerPassInput {
   const Framebuffer* target = nullptr;   ///< composite: where the layer goes over `behind`
   const DepthOrder* order = nullptr;     ///< composite in a billboard scene: draw only at depth rank `rank`
   int rank = -1;
-  /// Every layer of the scene (the passes between layers read the others), and the scene's size.
+  /// Every layer of the scene (the passes between layers read the others).
   const std::vector<Layer>* scene_layers = nullptr;
   std::vector<LayerGpu>* gpu_layers = nullptr;
-  int scene_w = 0, scene_h = 0;
 };
 
 /// One kind of pass the plan lists per layer (plan.h: "decode", "ambient_occlusion", "shadow",

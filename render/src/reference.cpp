@@ -361,11 +361,9 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
           const double T = P.geo.at(u, v, 2);
           const vec2 p = glsl::pixel_to_scene(vec2(u + 0.5, v + 0.5), size);
           vec4 refracted = here;
-          const double Sd = std::max(assets.width, assets.height);
-          const Billboard card = L.billboard ? L.billboard->resolved(assets.width / Sd, assets.height / Sd) : Billboard{};
-          const int is_card = L.billboard ? 1 : 0;
+          const int is_card = place.card ? 1 : 0;
           if (refract) {
-            const double t = L.refraction.depth * T * glsl::refraction_depth_scale(p, is_card, card.centre, card.normal);
+            const double t = L.refraction.depth * T * glsl::refraction_depth_scale(p, is_card, place.centre, place.en);
             const vec2 q = glsl::refraction_position(p, nxy, a, t);
             const double blur_px = L.refraction.translucency * std::fabs(a) * t * glm::length(nxy) * S;
             refracted = sample_lod(behind_chain, glsl::wrap_uv(q, extent, wrap_code(L.refraction.wrap)), std::log2(1.0 + blur_px));
@@ -373,7 +371,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
           double f = 0.0;
           vec4 reflected(0.0);
           if (reflect) {
-            const vec2 r = glsl::reflection_position(p, nxy, glsl::optics_depth(p, is_card, card.centre, card.normal),
+            const vec2 r = glsl::reflection_position(p, nxy, glsl::optics_depth(p, is_card, place.centre, place.en),
                                                      L.reflection.offset, L.reflection.light_follow,
                                                      vec2(lv.x, lv.y), 0.5 * extent);
             const double rough = !A.gloss.empty() ? double(A.gloss.bilinear(float(uv.x * A.gloss.width), float(uv.y * A.gloss.height), 0))

@@ -98,7 +98,8 @@ struct Renderer::Impl {
       LayerGpu& g = layers[i];
       const LayerPlacement p = layer_placement(scene.layers[i], scene_w, scene_h);
       for (int k = 0; k < 4; ++k) g.map_rect[k] = p.rect[std::size_t(k)];
-      g.card_x = p.ex, g.card_y = p.ey, g.card_n = p.en;
+      g.card_x = p.ex, g.card_y = p.ey, g.card_n = p.en, g.card_c = p.centre;
+      g.card = p.card;
       for (int k = 0; k < 4; ++k) g.box[k] = g.map_rect[k % 2] + g.map_box[k] * g.map_rect[2 + k % 2];
       g.cast = plan.has("cast_shadow", int(i));
     }
@@ -116,11 +117,9 @@ struct Renderer::Impl {
     if (!depths.matches(w, h, GL_R32F, int(n))) depths = Texture::target_array(w, h, int(n), GL_R32F);
     Program& depth = ctx.program(layer_depth_program());
     ctx.timed("depth_order", [&] {
-      const double S = std::max(scene_w, scene_h);
       for (std::size_t i = 0; i < n; ++i) {
         const Layer& l = scene.layers[i];
-        const Billboard b = l.billboard ? l.billboard->resolved(scene_w / S, scene_h / S) : Billboard{};
-        const glm::dvec3 c = l.billboard ? b.centre : glm::dvec3(0.5, 0.5, 0.0), nn = l.billboard ? b.normal : glm::dvec3(0, 0, 1);
+        const glm::dvec3 c = layers[i].card_c, nn = layers[i].card_n;
         Framebuffer fb = Framebuffer::with_layer(depths, int(i));
         fb.bind();
         depth.set("u_size", float(w), float(h));
@@ -172,8 +171,6 @@ struct Renderer::Impl {
           LayerPassInput in{i, scene.layers[i], layers[i], w, h, lights, in_ping ? &ping : &pong, in_ping ? &fb_pong : &fb_ping};
           in.order = &order;
           in.rank = rank;
-          in.scene_w = scene_w;
-          in.scene_h = scene_h;
           if (plan.has("behind_mips", int(i))) behind_mips->run(ctx, in);
           composite->run(ctx, in);
           in_ping = !in_ping;
@@ -347,8 +344,6 @@ Image Renderer::render(const RenderOptions& options) {
     LayerPassInput in{i, m.scene.layers[i], m.layers[i], w, h, lights, in_ping ? &m.ping : &m.pong, in_ping ? &m.fb_pong : &m.fb_ping};
     in.scene_layers = &m.scene.layers;
     in.gpu_layers = &m.layers;
-    in.scene_w = m.scene_w;
-    in.scene_h = m.scene_h;
     pass->run(m.ctx, in);
     if (planned.name == "composite") in_ping = !in_ping;
   }
@@ -394,7 +389,6 @@ Image Renderer::render(const RenderOptions& options) {
     std::vector<const LayerGpu*> all;
     for (const LayerGpu& g : m.layers) all.push_back(&g);
     check_computed(all);
-    const double S = std::max(m.scene_w, m.scene_h);
     const float none = options.view == View::Shadow ? 1.0f : 0.0f;  // where no layer covers
     std::vector<double> best(std::size_t(w) * std::size_t(h), -1e300);
     for (std::size_t i = 0; i < m.layers.size(); ++i) {
@@ -404,14 +398,14 @@ Image Renderer::render(const RenderOptions& options) {
       const int disp = displacement_code(m.scene.layers[i], bool(m.layers[i].displacement));
       if (out.empty()) out = Image(w, h, v.channels, none, Encoding::Data);
       const Layer& l = m.scene.layers[i];
-      const Billboard b = l.billboard ? l.billboard->resolved(m.scene_w / S, m.scene_h / S) : Billboard{};
+      const LayerGpu& g = m.layers[i];
       const double So = std::max(w, h);
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
           const std::size_t p = std::size_t(y) * std::size_t(w) + std::size_t(x);
           if (cov.pixels[p] <= 0.0f) continue;
           // The front surface's depth, as the depth order ranks it (layer_depth.frag).
-          const double plane = l.billboard ? b.depth_at((x + 0.5) / So, (h - y - 0.5) / So) : 0.0;
+          const double plane = glsl::card_depth(glsl::vec2((x + 0.5) / So, (h - y - 0.5) / So), g.card_c, g.card_n);
           const double d = glsl::layer_front(plane, geo.pixels[p * 4 + 3], disp, l.shadow.displacement_scale);
           if (d < best[p]) continue;  // equal: the later layer is in front
           best[p] = d;

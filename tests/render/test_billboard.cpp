@@ -85,6 +85,18 @@ TEST(BillboardFormat, EdgeOnCardsAreRefused) {
   EXPECT_NO_THROW(parse(scene_with_card(R"({"normal": [0.99874921777190895, 0, 0.05], "size": [0.01, 0.01]})")));
 }
 
+TEST(BillboardFormat, OpticsIterationsOutsideOneToEightAreRefused) {
+  for (const char* bad : {"0", "9", "2.5"}) {
+    try {
+      parse(std::string(R"({"format": "mock3d-scene/1", "optics_iterations": )") + bad + R"(, "layers": [{"shape": "s.png"}]})");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("optics_iterations"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse(R"({"format": "mock3d-scene/1", "optics_iterations": 4, "layers": [{"shape": "s.png"}]})").optics_iterations, 4);
+}
+
 TEST(BillboardFormat, CornersOutsideTheImageOrTheCubeAreRefusedByName) {
   // The top right corner at x = 0.8 + 0.25 = 1.05.
   const std::string right = refusal(scene_with_card(R"({"centre": [0.8, 0.5, 0.5], "size": [0.5, 0.5]})"));
@@ -415,20 +427,19 @@ TEST(BillboardRender, APointLightsShadowGrowsAsTheLightComesCloser) {
   }
 }
 
-// A mirror card (clear controls, Fresnel 1) with a constant tilt n_x = 0.4 in front of an
-// environment that is a ramp in x: it shows the environment at p - k (1 - d) n_xy, so the ramp
-// is shifted by 0.3 (1 - d) 0.4 — half as much at depth 0.6 as at 0.2.
-double mirror_shift(double depth) {
+/// A clear card (controls of alpha 0) at `depth` with a constant tilt n_x = 0.4 and thickness
+/// 0.5, 0.5 wide about the centre of a 100 x 100 output.
+struct ClearCard {
+  Scene scene;
+  SceneAssets assets;
+};
+
+ClearCard clear_tilted_card(double depth) {
   Light l;
-  Scene s = test::one_layer_scene(l);
-  Layer& L = s.layers[0];
+  ClearCard c;
+  c.scene = test::one_layer_scene(l);
+  Layer& L = c.scene.layers[0];
   L.controls.images = {ColourSource{"", {0, 0, 0, 0}}, ColourSource{"", {0, 0, 0, 0}}};
-  L.reflection.enabled = true;
-  L.reflection.offset = 0.3;
-  L.reflection.light_follow = 0.0;
-  L.reflection.gloss = 0.0;
-  L.reflection.wrap = Wrap::Clamp;
-  L.fresnel.constant = 1.0;
   Billboard b;
   b.centre = {0.5, 0.5, depth};
   b.size = {0.5, 0.5};
@@ -436,51 +447,58 @@ double mirror_shift(double depth) {
   L.billboard = b;
   Image map = flat_map(16);
   for (std::size_t p = 0; p < map.pixel_count(); ++p) map.pixels[p * 4] = 0.7f;  // n_x = 0.4
-  SceneAssets a = test::assets_for(s, map);
-  a.width = a.height = 100;
-  a.environment = Image(100, 100, 4, 1.0f, Encoding::SRGB);
-  for (int v = 0; v < 100; ++v)
-    for (int u = 0; u < 100; ++u) {
-      a.environment.at(u, v, 0) = float((u + 0.5) / 100);
-      a.environment.at(u, v, 1) = a.environment.at(u, v, 2) = 0.0f;
-    }
-  render::Renderer r(test::gl_context());
-  r.set_scene(s, a);
-  const Image out = r.render();
-  return (50 + 0.5) / 100 - double(out.at(50, 50, 0));  // at the card's centre
+  c.assets = test::assets_for(c.scene, map);
+  c.assets.width = c.assets.height = 100;
+  return c;
 }
 
-// The same card as clear glass (Fresnel 0, ior 2: a = 1) over a background that is a ramp in x:
-// it shows the background at p - a d t n_xy, t = depth T = 0.5: shifted by d 0.5 0.4.
+/// A 100 x 100 image whose red is the scene's x at each pixel centre.
+Image red_ramp() {
+  Image img(100, 100, 4, 1.0f, Encoding::SRGB);
+  for (int v = 0; v < 100; ++v)
+    for (int u = 0; u < 100; ++u) {
+      img.at(u, v, 0) = float((u + 0.5) / 100);
+      img.at(u, v, 1) = img.at(u, v, 2) = 0.0f;
+    }
+  return img;
+}
+
+/// How far left of the pixel the card at the output's centre shows the ramp.
+double shift_at_centre(const ClearCard& c) {
+  render::Renderer r(test::gl_context());
+  r.set_scene(c.scene, c.assets);
+  const Image out = r.render();
+  return (50 + 0.5) / 100 - double(out.at(50, 50, 0));
+}
+
+// As a mirror (Fresnel 1) in front of an environment that is the ramp: it shows the environment
+// at p - k (1 - d) n_xy, so the ramp is shifted by 0.3 (1 - d) 0.4 — half as much at depth 0.6
+// as at 0.2.
+double mirror_shift(double depth) {
+  ClearCard c = clear_tilted_card(depth);
+  Layer& L = c.scene.layers[0];
+  L.reflection.enabled = true;
+  L.reflection.offset = 0.3;
+  L.reflection.light_follow = 0.0;
+  L.reflection.gloss = 0.0;
+  L.reflection.wrap = Wrap::Clamp;
+  L.fresnel.constant = 1.0;
+  c.assets.environment = red_ramp();
+  return shift_at_centre(c);
+}
+
+// As clear glass (Fresnel 0, ior 2: a = 1) over a background that is the ramp: it shows the
+// background at p - a d t n_xy, t = depth T = 0.5: shifted by d 0.5 0.4.
 double glass_shift(double depth) {
-  Light l;
-  Scene s = test::one_layer_scene(l);
-  Layer& L = s.layers[0];
-  L.controls.images = {ColourSource{"", {0, 0, 0, 0}}, ColourSource{"", {0, 0, 0, 0}}};
+  ClearCard c = clear_tilted_card(depth);
+  Layer& L = c.scene.layers[0];
   L.refraction.enabled = true;
   L.refraction.ior = 2.0;
   L.refraction.depth = 1.0;
   L.refraction.wrap = Wrap::Clamp;
   L.fresnel.constant = 0.0;
-  Billboard b;
-  b.centre = {0.5, 0.5, depth};
-  b.size = {0.5, 0.5};
-  b.centre_given = b.size_given = true;
-  L.billboard = b;
-  Image map = flat_map(16);
-  for (std::size_t p = 0; p < map.pixel_count(); ++p) map.pixels[p * 4] = 0.7f;  // n_x = 0.4, T = 0.5
-  SceneAssets a = test::assets_for(s, map);
-  a.width = a.height = 100;
-  a.background = Image(100, 100, 4, 1.0f, Encoding::SRGB);
-  for (int v = 0; v < 100; ++v)
-    for (int u = 0; u < 100; ++u) {
-      a.background.at(u, v, 0) = float((u + 0.5) / 100);
-      a.background.at(u, v, 1) = a.background.at(u, v, 2) = 0.0f;
-    }
-  render::Renderer r(test::gl_context());
-  r.set_scene(s, a);
-  const Image out = r.render();
-  return (50 + 0.5) / 100 - double(out.at(50, 50, 0));
+  c.assets.background = red_ramp();
+  return shift_at_centre(c);
 }
 
 TEST(BillboardOptics, AGlassCardsRefractionScalesWithItsDepth) {

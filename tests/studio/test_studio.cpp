@@ -268,6 +268,13 @@ TEST(Studio, BadOptionsAreRefused) {
   const CommandResult shot = run_cli("studio --screenshot /no/such/folder/x.png");
   EXPECT_EQ(shot.status, 2);
   EXPECT_NE(shot.err.find("--screenshot"), std::string::npos) << shot.err;
+  const CommandResult preview = run_cli("studio --preview 40");
+  EXPECT_EQ(preview.status, 2);
+  EXPECT_NE(preview.err.find("--preview"), std::string::npos) << preview.err;
+  const CommandResult inspect = run_cli("studio --inspect shininess");
+  EXPECT_EQ(inspect.status, 2);
+  EXPECT_NE(inspect.err.find("--inspect"), std::string::npos) << inspect.err;
+  EXPECT_NE(inspect.err.find("c_D"), std::string::npos) << "it lists the views: " << inspect.err;
 }
 
 TEST(Studio, DraggingTheLightMatchesRenderLight) {

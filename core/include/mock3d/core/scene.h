@@ -192,6 +192,10 @@ struct Scene {
 struct LayerPlacement {
   std::array<double, 4> rect{0.0, 0.0, 1.0, 1.0};
   glm::dvec3 ex{1, 0, 0}, ey{0, 1, 0}, en{0, 0, 1};
+  /// A point of the layer's plane, for card_depth: the card's centre; for a simple layer a point
+  /// of the plane z = 0 (a backdrop in a scene with cards).
+  glm::dvec3 centre{0.5, 0.5, 0.0};
+  bool card = false;  ///< the layer has a billboard block
 };
 LayerPlacement layer_placement(const Layer& layer, int width, int height);
 
