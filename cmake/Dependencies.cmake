@@ -49,6 +49,11 @@ mock3d_require(assimp_FOUND "assimp (mesh import for baking)" "libassimp-dev")
 find_package(pugixml QUIET CONFIG)
 mock3d_require(pugixml_FOUND "pugixml (SVG drawings for sketching)" "libpugixml-dev")
 
+# Through pkg-config: Debian 12's libzip CMake package names tools (zipcmp) that libzip-dev does
+# not install, which fails the configure.
+pkg_check_modules(LIBZIP QUIET IMPORTED_TARGET libzip)
+mock3d_require(LIBZIP_FOUND "libzip (OpenRaster layered files)" "libzip-dev")
+
 find_program(MOCK3D_GLSLANG glslangValidator)
 mock3d_require(MOCK3D_GLSLANG "glslangValidator (build-time shader validation)" "glslang-tools")
 

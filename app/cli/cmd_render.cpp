@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "mock3d/data/layered_examples.h"
 #include "progress.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/image_io.h"
@@ -279,6 +280,14 @@ std::vector<std::string> write_all_examples(const std::string& dir) {
       if (f.size() > 5 && f.compare(f.size() - 5, 5, ".json") == 0) scenes.push_back(f);
   }
   for (const data::CaptureExample& e : data::write_capture_examples(dir)) scenes.push_back(capture_example(e));
+  // The layered examples, imported as an artist would: the painted files and the scenes they give.
+  const data::LayeredExample layered = data::write_layered_examples(dir);
+  for (const std::string& file : {layered.ora, layered.psd}) {
+    const std::filesystem::path p(file);
+    const std::string scene = (p.parent_path() / (p.stem().string() + "_" + p.extension().string().substr(1)) / "scene.json").string();
+    import_layered_file(file, scene);
+    scenes.push_back(scene);
+  }
   return scenes;
 }
 

@@ -29,6 +29,7 @@ void register_diagnose(CLI::App& app);
 void register_sketch(CLI::App& app);
 void register_capture(CLI::App& app);
 void register_studio(CLI::App& app);
+void register_layered(CLI::App& app);  ///< import-ora, export-ora, import-psd
 
 /// Writes a solved sketch's maps beside `shape_path` and the scene that renders them (scene_path,
 /// or "" for <shape>-scene.json), optionally a render and the sketch itself as JSON ("" for none),
@@ -71,6 +72,10 @@ std::vector<std::string> run_lights(const CaptureArgs& args);
 /// Captures a bundled capture example (calibrated from its spheres) into shape.png and its scene
 /// in its folder; returns the scene file.
 std::string capture_example(const data::CaptureExample& example);
+
+/// `import-ora` or `import-psd` (by the extension) of `input` into `scene_path`, without progress
+/// or warnings (the bundled layered examples).
+void import_layered_file(const std::string& input, const std::string& scene_path);
 
 /// Writes every example into `dir`: the scenes of data::write_examples, the bundled sketches (each
 /// sketched into its maps and scene) and the capture examples (each captured). Returns the scene files, the demo first.

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   mock3d::app::register_diagnose(app);
   mock3d::app::register_sketch(app);
   mock3d::app::register_capture(app);
+  mock3d::app::register_layered(app);
   mock3d::app::register_studio(app);
   try {
     app.parse(argc, argv);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "mock3d/core/error.h"
@@ -22,15 +23,22 @@ std::string one_line(std::string s) {
   return s.empty() ? "unknown error" : s;
 }
 
-std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
+// `proxy`, when given, holds the file's bytes and `path` only names it (its extension picks the
+// reader).
+std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, OIIO::Filesystem::IOProxy* proxy = nullptr) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) fail(path, "no such file");
-  if (fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
+  if (!proxy && !fs::exists(path, ec)) fail(path, "no such file");
+  if (!proxy && fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
   // Deliver alpha as the file stores it: without this hint OpenImageIO premultiplies the colour
   // of unassociated-alpha files (PNG, TIFF, TGA) by alpha on read.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
+  // A reader opened with a configuration takes its proxy from the configuration, not the argument.
+  if (proxy) config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  // From memory OpenImageIO is given a plain name with the extension only: it refuses some names
+  // (with spaces or a colon) even when it reads through the proxy.
+  const std::string ext = fs::path(path).extension().string();
+  auto in = OIIO::ImageInput::open(proxy ? "memory" + ext : path, &config, proxy);
   if (!in) fail(path, "cannot read image: " + one_line(OIIO::geterror()));
   return in;
 }
@@ -94,9 +102,11 @@ ImageHeader probe_image(const std::string& path) {
   return h;
 }
 
-Image read_image(const std::string& path, const ReadOptions& options) {
-  auto in = open_input(path);
-  const ImageHeader h = header_of(*in);
+namespace {
+
+// Reads the current subimage of `in` (named `path` in errors) under the options' limits.
+Image read_open_input(OIIO::ImageInput& in, const std::string& path, const ReadOptions& options, int subimage = 0) {
+  const ImageHeader h = header_of(in);
   check_limits(path, h, options.limits);  // before any allocation of pixels
 
   Image image;
@@ -104,12 +114,11 @@ Image read_image(const std::string& path, const ReadOptions& options) {
   image.height = h.height;
   image.channels = h.channels;
   image.pixels.resize(std::size_t(h.width) * std::size_t(h.height) * std::size_t(h.channels));
-  if (!in->read_image(0, 0, 0, h.channels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
-    const std::string why = one_line(in->geterror());
+  if (!in.read_image(subimage, 0, 0, h.channels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
+    const std::string why = one_line(in.geterror());
     fail(path, "cannot read pixels (truncated or corrupt file?): " + why);
   }
-  const bool associated = stores_associated_alpha(*in);
-  in->close();
+  const bool associated = stores_associated_alpha(in);
   // In memory alpha is straight (docs/conventions.md); data maps stay exactly as stored.
   if (associated && options.role == ImageRole::Colour) multiply_alpha(image, true);
 
@@ -123,6 +132,71 @@ Image read_image(const std::string& path, const ReadOptions& options) {
     image.encoding = linear ? Encoding::Linear : Encoding::SRGB;
   }
   return image;
+}
+
+}  // namespace
+
+Image read_image(const std::string& path, const ReadOptions& options) {
+  auto in = open_input(path);
+  Image image = read_open_input(*in, path, options);
+  in->close();
+  return image;
+}
+
+Image read_image_memory(const std::vector<std::uint8_t>& bytes, const std::string& name, const ReadOptions& options,
+                        ImageHeader* header) {
+  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  auto in = open_input(name, &proxy);
+  if (header) *header = header_of(*in);
+  Image image = read_open_input(*in, name, options);
+  in->close();
+  return image;
+}
+
+std::vector<ImageLayer> read_image_layers(const std::string& path, const ReadOptions& options, ImageHeader* canvas) {
+  auto in = open_input(path);
+  const ImageHeader merged = header_of(*in);
+  check_limits(path, merged, options.limits);
+  if (canvas) *canvas = merged;
+  std::vector<ImageLayer> layers;
+  for (int s = 1; in->seek_subimage(s, 0); ++s) {
+    const OIIO::ImageSpec& spec = in->spec();
+    if (s > 1024) fail(path, "more than 1024 layers");
+    if (spec.width <= 0 || spec.height <= 0) continue;  // group markers and empty layers hold no pixels
+    ImageLayer layer;
+    layer.name = spec.get_string_attribute("oiio:subimagename");
+    layer.x = spec.x;
+    layer.y = spec.y;
+    layer.bits = int(spec.format.size() * 8);
+    const std::string where = path + " (layer " + std::to_string(s) + (layer.name.empty() ? "" : " \"" + layer.name + "\"") + ")";
+    layer.image = read_open_input(*in, where, options, s);
+    layers.push_back(std::move(layer));
+  }
+  in->close();
+  return layers;
+}
+
+std::vector<std::uint8_t> encode_png(const Image& image, int bits) {
+  if (image.empty()) fail("", "refusing to encode an empty image");
+  if (bits != 8 && bits != 16) fail("", "PNG samples are 8 or 16 bits, not " + std::to_string(bits));
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create("image.png");
+  if (!out) fail("", "no PNG writer: " + one_line(OIIO::geterror()));
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16);
+  if (image.channels == 4 || image.channels == 2) {
+    spec.alpha_channel = image.channels - 1;
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+  }
+  if (image.encoding == Encoding::Data) spec.erase_attribute("oiio:ColorSpace");
+  else spec.attribute("oiio:ColorSpace", image.encoding == Encoding::Linear ? "Linear" : "sRGB");
+  spec.attribute("png:compressionLevel", 6);
+  std::vector<float> samples = image.pixels;
+  for (float& x : samples) x = std::isfinite(x) ? std::clamp(x, 0.0f, 1.0f) : 0.0f;
+  out->set_ioproxy(&proxy);
+  if (!out->open("image.png", spec) || !out->write_image(OIIO::TypeDesc::FLOAT, samples.data()) || !out->close())
+    fail("", "PNG encoding failed: " + one_line(out->geterror()));
+  return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
 }
 
 void write_image(const std::string& path, const Image& image, const WriteOptions& options) {

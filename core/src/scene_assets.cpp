@@ -53,19 +53,26 @@ Image load_colour(const Scene& scene, const ColourSource& src, const std::string
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::string>> scene_image_paths(const Scene& scene) {
-  std::vector<std::pair<std::string, std::string>> out;
-  if (scene.background.is_image()) out.push_back({"background", scene.background.path});
-  if (scene.environment.is_image()) out.push_back({"environment", scene.environment.path});
+std::vector<std::pair<std::string, std::string*>> scene_image_refs(Scene& scene) {
+  std::vector<std::pair<std::string, std::string*>> out;
+  if (scene.background.is_image()) out.push_back({"background", &scene.background.path});
+  if (scene.environment.is_image()) out.push_back({"environment", &scene.environment.path});
   for (std::size_t i = 0; i < scene.layers.size(); ++i) {
-    const Layer& l = scene.layers[i];
+    Layer& l = scene.layers[i];
     const std::string key = "layers[" + std::to_string(i) + "]";
-    out.push_back({key + ".shape", l.shape});
-    if (!l.displacement.empty()) out.push_back({key + ".displacement", l.displacement});
-    if (!l.reflection.gloss_image.empty()) out.push_back({key + ".reflection.gloss", l.reflection.gloss_image});
+    out.push_back({key + ".shape", &l.shape});
+    if (!l.displacement.empty()) out.push_back({key + ".displacement", &l.displacement});
+    if (!l.reflection.gloss_image.empty()) out.push_back({key + ".reflection.gloss", &l.reflection.gloss_image});
     for (std::size_t k = 0; k < l.controls.images.size(); ++k)
-      if (l.controls.images[k].is_image()) out.push_back({key + "." + control_key(l.controls, k), l.controls.images[k].path});
+      if (l.controls.images[k].is_image()) out.push_back({key + "." + control_key(l.controls, k), &l.controls.images[k].path});
   }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> scene_image_paths(const Scene& scene) {
+  Scene copy = scene;
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [key, path] : scene_image_refs(copy)) out.push_back({key, *path});
   return out;
 }
 

@@ -16,6 +16,7 @@
 // Every failure is a mock3d::Error naming the file.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mock3d/core/image.h"
 
@@ -49,6 +50,28 @@ struct ReadOptions {
 /// Reads the whole image (first subimage; for PSD the merged composite).
 Image read_image(const std::string& path, const ReadOptions& options = {});
 
+/// Reads an image held in memory (a member of a layered file): `name` names it in errors and its
+/// extension picks the reader; the same limits and roles as read_image. `header`, when given,
+/// receives the header as stored (its bits per sample).
+Image read_image_memory(const std::vector<std::uint8_t>& bytes, const std::string& name, const ReadOptions& options = {},
+                        ImageHeader* header = nullptr);
+
+/// One layer of a layered image file: its name, its offset on the canvas (pixels, y down) and its
+/// pixels as stored.
+struct ImageLayer {
+  std::string name;
+  int x = 0, y = 0;
+  int bits = 8;  ///< bits per sample as stored
+  Image image;
+};
+
+/// The layers of a layered file that OpenImageIO gives as subimages after the merged image (PSD,
+/// bottom layer first), each under `options`' limits; none when the file holds the merged image
+/// only (as OpenImageIO 2.4 gives 16- and 32-bit PSDs). `canvas`, when given, receives the merged
+/// image's header (the canvas size).
+std::vector<ImageLayer> read_image_layers(const std::string& path, const ReadOptions& options = {},
+                                          ImageHeader* canvas = nullptr);
+
 enum class SampleFormat { Auto, U8, U16, Half, Float };
 
 struct WriteOptions {
@@ -59,5 +82,9 @@ struct WriteOptions {
 /// Writes `image` (its encoding decides the colour metadata) via a temporary file + rename.
 /// Samples are clamped to [0, 1] for integer formats; non-finite samples are written as 0.
 void write_image(const std::string& path, const Image& image, const WriteOptions& options = {});
+
+/// The bytes of a PNG file of `image` with 8 or 16 bits per sample, samples clamped to [0, 1] and
+/// the colour metadata as write_image writes it.
+std::vector<std::uint8_t> encode_png(const Image& image, int bits);
 
 }  // namespace mock3d

@@ -31,6 +31,9 @@ SceneAssets load_scene_assets(const Scene& scene);
 /// Every image file the scene names, as (key, path as written): "background", "environment",
 /// "layers[i].shape", ".displacement", ".dark"/".light" or ".controls.images[k]", ".reflection.gloss".
 std::vector<std::pair<std::string, std::string>> scene_image_paths(const Scene& scene);
+/// The same keys with the scene's own path strings, to rewrite them (export and import of layered
+/// files). The pointers stay valid while the scene's layers are not added or removed.
+std::vector<std::pair<std::string, std::string*>> scene_image_refs(Scene& scene);
 
 /// For scenes from elsewhere (`mock3d render --restrict-paths`): an error naming the key, the path
 /// and where it leads unless every image the scene names lies inside the scene file's folder once
