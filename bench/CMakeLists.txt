@@ -24,3 +24,6 @@ if(TARGET mock3d-bench-studio)
   target_compile_definitions(mock3d-bench-studio PRIVATE MOCK3D_CLI="$<TARGET_FILE:mock3d>")
   add_dependencies(mock3d-bench-studio mock3d)
 endif()
+# The pipeline bench times the layered-file commands as an artist runs them: through the program.
+target_compile_definitions(mock3d-bench-pipeline PRIVATE MOCK3D_CLI="$<TARGET_FILE:mock3d>")
+add_dependencies(mock3d-bench-pipeline mock3d)

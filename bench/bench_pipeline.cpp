@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "mock3d/core/scene_assets.h"
 #include "mock3d/core/scene_file.h"
 #include "mock3d/data/examples.h"
+#include "mock3d/data/layered_examples.h"
 #include "mock3d/render/context.h"
 #include "mock3d/render/renderer.h"
 
@@ -42,6 +44,51 @@ LightPath orbit(int frames) {
 }
 
 }  // namespace
+
+// The command `args` through the program, in ms (the process's start included, as an artist or a
+// farm pays it); fails when it fails.
+double command_ms(const std::string& args) {
+  const auto t0 = Clock::now();
+  const std::string cmd = std::string(MOCK3D_CLI) + " " + args + " > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) fail(args, "the command failed");
+  return ms_since(t0);
+}
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+
+// Layered files: export, import with the stored scene, import by names (.ora and .psd), and the
+// Krita round trip with --settings; medians of `runs`.
+std::string layered_section(const std::string& dir, int runs) {
+  const data::LayeredExample still = data::write_layered_examples(dir);
+  const std::string demo = dir + "/demo/scene.json", ora = dir + "/demo.ora";
+  struct Job {
+    std::string what, args;
+  };
+  const std::vector<Job> jobs = {
+      {"`export-ora` the demo (its render included)", "export-ora " + q(demo) + " " + q(ora)},
+      {"`import-ora` the demo's export (the stored scene, members copied)", "import-ora " + q(ora) + " -o " + q(dir + "/i1/scene.json")},
+      {"`import-ora --by-names` the demo's export (14 layers decoded and re-encoded)",
+       "import-ora " + q(ora) + " --by-names -o " + q(dir + "/i2/scene.json")},
+      {"`import-ora --settings` the demo's export", "import-ora " + q(ora) + " --settings " + q(demo) + " -o " + q(dir + "/i3/scene.json")},
+      {"`import-ora` the still life (Krita's layout, 8 cropped layers)", "import-ora " + q(still.ora) + " -o " + q(dir + "/i4/scene.json")},
+      {"`import-psd` the still life (8 layers)", "import-psd " + q(still.psd) + " -o " + q(dir + "/i5/scene.json")},
+      {"`render` the demo, for scale", "render " + q(demo) + " -o " + q(dir + "/demo.png") + " --quiet"},
+  };
+  std::vector<std::vector<std::string>> rows;
+  for (const Job& j : jobs) {
+    std::vector<double> t;
+    for (int k = 0; k < runs; ++k) t.push_back(command_ms(j.args));
+    std::printf("%s: %.0f ms\n", j.what.c_str(), bench::median(t));
+    rows.push_back({j.what, fmt("%.0f", bench::median(t))});
+  }
+  return "## Layered files\n\nMeasured on " + bench::machine_description() +
+         ", Mesa llvmpipe, with `build/bench/mock3d-bench-pipeline`: each command run as a program (its start included), "
+         "medians of " + std::to_string(runs) + ". The demo is 640x480 with 14 images (docs/layered-files.md).\n\n" +
+         bench::markdown_table({"command", "ms"}, rows) +
+         "\n- `export-ora` renders the scene for the merged image and the thumbnail: most of its time is that render.\n"
+         "- The stored scene's import copies the members without re-encoding them (each is decoded once, to check it); "
+         "by names every layer is placed on the canvas and encoded again as PNG, which is what it costs more.\n";
+}
 
 int main(int argc, char** argv) {
   try {
@@ -118,6 +165,7 @@ int main(int argc, char** argv) {
         "where a scene's cost is mostly light-dependent (the demo's shadows cast between its cards and its composites) "
         "a frame still costs most of a cold render.\n";
     bench::write_section((fs::path(out) / "performance.md").string(), "pipeline", body);
+    bench::write_section((fs::path(out) / "performance.md").string(), "layered", layered_section(dir, quick ? 2 : 5));
     std::printf("%s\n", (fs::path(out) / "performance.md").string().c_str());
     return 0;
   } catch (const std::exception& e) {

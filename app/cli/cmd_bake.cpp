@@ -2,11 +2,13 @@
 // (SPEC §9, docs/baking.md); `mock3d make-mesh`: the generated example meshes as OBJ files.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "commands.h"
+#include "mock3d/core/memory.h"
 #include "progress.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/image_io.h"
@@ -96,6 +98,29 @@ BakeOptions bake_options(const BakeArgs& a) {
   return opt;
 }
 
+/// Refuses, before any mesh is read, a bake that needs more memory than the machine has
+/// (docs/conventions.md, "Sizes and limits"), naming the size that would fit.
+void check_bake_memory(const BakeArgs& a, const BakeOptions& opt) {
+  const unsigned long long available = available_memory_bytes();
+  if (available == 0) return;
+  unsigned long long file_bytes = 0;
+  std::error_code ec;
+  for (const std::string& m : a.meshes) {
+    const auto n = fs::file_size(m, ec);
+    if (!ec) file_bytes += n;
+  }
+  const unsigned long long need = estimate_bake_bytes(opt, file_bytes);
+  if (need <= available) return;
+  BakeOptions unit = opt;
+  unit.width = unit.height = 1;
+  const unsigned long long fixed = estimate_bake_bytes(unit, file_bytes);
+  const double scale = available > fixed ? std::sqrt(double(available - fixed) / double(need - fixed)) : 0.0;
+  const int fw = int(opt.width * scale), fh = int(opt.height * scale);
+  fail("--size", std::to_string(opt.width) + "x" + std::to_string(opt.height) + " needs about " + format_gigabytes(need) +
+                     " of memory and " + format_gigabytes(available) + " are available" +
+                     (fw >= 1 && fh >= 1 ? "; at most about " + std::to_string(fw) + "x" + std::to_string(fh) + " would fit" : ""));
+}
+
 /// Imports and orients every mesh and fits them all with one fit, so they keep their places.
 std::vector<Mesh> load_meshes(const BakeArgs& a, const BakeOptions& opt, MeshFit& fit) {
   if (a.up != "y" && a.up != "z") fail("--up", "\"" + a.up + "\" is not y or z");
@@ -157,6 +182,7 @@ std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* 
   if (a.meshes.size() > 1 && !a.displacement.empty())
     fail("--displacement", "with several meshes each layer's displacement map is named after its shape map");
   const BakeOptions opt = bake_options(a);
+  check_bake_memory(a, opt);
   MeshFit fit;
   const std::vector<Mesh> meshes = load_meshes(a, opt, fit);
   if (fit_out) *fit_out = fit;

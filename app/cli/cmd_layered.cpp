@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "commands.h"
@@ -29,6 +30,7 @@ constexpr std::uint64_t kMaxSceneJsonBytes = 16u << 20;
 
 struct ImportArgs {
   std::string input, output;
+  std::string settings;  ///< --settings: a scene whose parameters the layers of the same names take
   bool by_names = false, quiet = false;
   bool warn = true;  ///< say which layers were left out
 };
@@ -121,18 +123,96 @@ struct NamedSource {
   std::function<ImageLayer(std::size_t)> load;  ///< the layer's pixels as stored, its offset and bits
 };
 
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+// The settings scene's layer named `name` (case aside), or -1.
+int settings_index(const Scene& settings, const std::string& name) {
+  for (std::size_t i = 0; i < settings.layers.size(); ++i) {
+    const std::string n = settings.layers[i].name.empty() ? "layer" + std::to_string(i) : settings.layers[i].name;
+    if (lower(n) == lower(name)) return int(i);
+  }
+  return -1;
+}
+
+// `settings` with its image paths made to work from `folder` (relative where they can be).
+Scene relocated(Scene settings, const fs::path& folder) {
+  std::error_code ec;
+  const fs::path to = fs::absolute(folder.empty() ? fs::path(".") : folder, ec);
+  for (auto& [key, path] : scene_image_refs(settings)) {
+    const fs::path abs = fs::absolute(settings.resolve(*path), ec);
+    const fs::path rel = fs::relative(abs, to, ec);
+    *path = ec || rel.empty() ? abs.string() : rel.string();
+  }
+  return settings;
+}
+
+// The imported scene with every parameter the settings scene gives for layers of the same name
+// (and its lights and scene-wide keys); the images stay the layered file's where it has them.
+Scene with_settings(const std::string& file, const Scene& imported, const Scene& settings, const fs::path& folder, bool warn) {
+  const Scene base = relocated(settings, folder);
+  Scene out = base;
+  out.size = imported.size;
+  out.layers.clear();
+  std::vector<bool> used(base.layers.size(), false);
+  for (const Layer& l : imported.layers) {
+    const int i = settings_index(base, l.name);
+    if (i < 0) {
+      out.layers.push_back(l);
+      continue;
+    }
+    used[std::size_t(i)] = true;
+    Layer m = base.layers[std::size_t(i)];
+    m.name = l.name;
+    m.shape = l.shape;
+    if (!l.displacement.empty()) m.displacement = l.displacement;
+    if (!l.reflection.gloss_image.empty()) m.reflection.gloss_image = l.reflection.gloss_image;
+    for (int k = 0; k < 2; ++k) {
+      if (!l.controls.images[std::size_t(k)].is_image()) continue;
+      if (m.controls.axes != 1 || m.controls.images.size() != 2)
+        fail(file, "layer \"" + l.name + (k ? ".light" : ".dark") + "\": the settings' layer \"" + l.name + "\" has " +
+                       std::to_string(m.controls.images.size()) + " control images, which a dark or light layer cannot replace");
+      m.controls.images[std::size_t(k)] = l.controls.images[std::size_t(k)];
+    }
+    out.layers.push_back(m);
+  }
+  if (imported.background.is_image()) out.background = imported.background;
+  if (imported.environment.is_image()) out.environment = imported.environment;
+  if (warn)
+    for (std::size_t i = 0; i < used.size(); ++i)
+      if (!used[i])
+        std::fprintf(stderr, "mock3d: warning: %s: the settings' layer \"%s\" has no layers in the file and was left out\n",
+                     file.c_str(), base.layers[i].name.c_str());
+  return out;
+}
+
 void import_by_names(const std::string& file, int width, int height, const NamedSource& source,
-                     const std::string& scene_path, Progress& progress, bool warn) {
+                     const std::string& scene_path, const std::string& settings_path, Progress& progress, bool warn) {
   const NamingPlan plan = plan_by_names(file, source.names);
+  std::optional<Scene> settings;
+  if (!settings_path.empty()) settings = load_scene(settings_path);
+  // A layer's images keep the size of its shape map in the settings (a card's maps, which
+  // export-ora writes at their own size in the canvas's top-left corner).
+  auto size_for = [&](const RoleOf& r) -> std::array<int, 2> {
+    if (!settings || r.layer.empty()) return {width, height};
+    const int i = settings_index(*settings, r.layer);
+    if (i < 0) return {width, height};
+    const ImageHeader h = probe_image(settings->resolve(settings->layers[std::size_t(i)].shape));
+    return {std::min(h.width, width), std::min(h.height, height)};
+  };
   std::vector<FileOut> files;
   for (const RoleOf& r : plan.roles) {
     progress.show("import: " + source.names[r.source].name);
     const ImageLayer layer = source.load(r.source);
-    const Image placed = place_on_canvas(layer.image, layer.x, layer.y, width, height);
+    const std::array<int, 2> size = size_for(r);
+    const Image placed = place_on_canvas(layer.image, layer.x, layer.y, size[0], size[1]);
     files.push_back({r.file, encode_png(placed, layer.bits > 8 ? 16 : 8)});
   }
   progress.clear();
-  const Scene scene = scene_from_plan(plan, width, height);
+  Scene scene = scene_from_plan(plan, width, height);
+  if (settings) scene = with_settings(file, scene, *settings, fs::path(scene_path).parent_path(), warn);
   write_import(scene_path, scene, files);
   if (warn && !plan.ignored.empty()) {
     std::string list;
@@ -146,7 +226,7 @@ void run_import_ora(const ImportArgs& a) {
   check_scene_output(a.output);
   Progress progress(a.quiet);
   OraReader ora(a.input);
-  if (ora.has_member(kOraSceneMember) && !a.by_names) return import_with_scene(ora, a.output, progress);
+  if (ora.has_member(kOraSceneMember) && !a.by_names && a.settings.empty()) return import_with_scene(ora, a.output, progress);
   NamedSource source;
   for (const OraLayer& l : ora.document().layers) source.names.push_back({l.name, l.group});
   source.load = [&](std::size_t i) {
@@ -158,7 +238,7 @@ void run_import_ora(const ImportArgs& a) {
     out.image = ora.image(l.src, &out.bits);
     return out;
   };
-  import_by_names(a.input, ora.document().width, ora.document().height, source, a.output, progress, a.warn);
+  import_by_names(a.input, ora.document().width, ora.document().height, source, a.output, a.settings, progress, a.warn);
 }
 
 void run_import_psd(const ImportArgs& a) {
@@ -178,7 +258,7 @@ void run_import_psd(const ImportArgs& a) {
   NamedSource source;
   for (const ImageLayer& l : layers) source.names.push_back({l.name, ""});
   source.load = [&](std::size_t i) { return layers[i]; };
-  import_by_names(a.input, canvas.width, canvas.height, source, a.output, progress, a.warn);
+  import_by_names(a.input, canvas.width, canvas.height, source, a.output, a.settings, progress, a.warn);
 }
 
 // --- export ---
@@ -306,6 +386,9 @@ void add_import_options(CLI::App* cmd, ImportArgs& a, const char* what) {
   cmd->add_option("-o,--output", a.output, "The scene file to write; its folder is created and the images are written beside it")
       ->required();
   cmd->add_flag("--quiet", a.quiet, "No progress line (there is none anyway when stderr is not a terminal)");
+  cmd->add_option("--settings", a.settings,
+                  "A scene file (the one exported, say) whose parameters, lights and cards the layers of the same names take; "
+                  "the images come from the layered file");
 }
 
 const char* kNamingFooter =

@@ -22,14 +22,6 @@
 #include "mock3d/render/renderer.h"
 
 namespace mock3d::app {
-namespace {
-std::string fmt_gb(unsigned long long bytes) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f GB", double(bytes) / 1e9);
-  return b;
-}
-}  // namespace
-
 void parse_vec3(const std::string& text, const std::string& option, double out[3]) {
   std::stringstream s(text);
   std::string part;
@@ -117,7 +109,7 @@ void check_memory(const Scene& scene, const render::RenderOptions& opt, const st
   const double scale = available > maps ? std::sqrt(double(available - maps) / double(need - maps)) : 0.0;
   const int fw = int(w * scale), fh = int(h * scale);
   fail(option.empty() ? scene.source_path : option,
-       std::to_string(w) + "x" + std::to_string(h) + " needs about " + fmt_gb(need) + " of memory and " + fmt_gb(available) +
+       std::to_string(w) + "x" + std::to_string(h) + " needs about " + format_gigabytes(need) + " of memory and " + format_gigabytes(available) +
            " are available" + (fw >= 1 && fh >= 1 ? "; at most about " + std::to_string(fw) + "x" + std::to_string(fh) + " would fit" : ""));
 }
 

@@ -35,4 +35,10 @@ unsigned long long available_memory_bytes() {
   return kb * 1024ull;
 }
 
+std::string format_gigabytes(unsigned long long bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f GB", double(bytes) / 1e9);
+  return b;
+}
+
 }  // namespace mock3d

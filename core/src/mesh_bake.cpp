@@ -17,6 +17,11 @@ void check_bake_options(const BakeOptions& o) {
   if (!(o.peel_epsilon >= 0.0 && o.peel_epsilon <= 0.01)) fail("bake peel epsilon", "must be in [0, 0.01] scene units");
 }
 
+unsigned long long estimate_bake_bytes(const BakeOptions& o, unsigned long long mesh_file_bytes) {
+  const unsigned long long pixels = (unsigned long long)(o.width) * (unsigned long long)(o.height);
+  return pixels * 160ull + mesh_file_bytes * 12ull + (64ull << 20);
+}
+
 double bake_sample_offset(int i, int K) { return (i + 0.5) / K - 0.5; }
 
 BakedMaps finish_bake(const BakeAccumulation& acc, const BakeOptions& options) {

@@ -112,17 +112,17 @@ SceneAssets load_scene_assets(const Scene& scene) {
     } catch (const Error& e) {
       fail(scene.source_path, key + ".shape: " + e.what());
     }
-    // Non-finite pixels are outside D (ShapeMap::nonfinite_pixels says how many): clear them in the
-    // encoded copy too, so the GPU decode sees the same domain.
-    if (la.shape.nonfinite_pixels > 0) {
+    // Outside D (non-finite pixels among it: ShapeMap::nonfinite_pixels says how many) the GPU
+    // decode must see the same domain and no stray values. Outside D the encoded map holds one value, (0.5, 0.5, 0, 0) — what the decode pass reads off
+    // a card — whatever was stored there: non-finite samples, and the colour a paint program
+    // keeps (or drops) under zero alpha, which the filtered reads at D's edge would otherwise
+    // pull in.
+    {
       const int c = la.shape_encoded.channels;
       for (int v = 0; v < la.shape.height; ++v)
         for (int u = 0; u < la.shape.width; ++u)
           if (la.shape.coverage.at(u, v) == 0.0f)
-            for (int k = 0; k < c; ++k) {
-              float& x = la.shape_encoded.at(u, v, k);
-              if (!std::isfinite(x) || k == 2 || k == 3) x = (k == 0 || k == 1) ? 0.5f : 0.0f;
-            }
+            for (int k = 0; k < c; ++k) la.shape_encoded.at(u, v, k) = (k == 0 || k == 1) ? 0.5f : 0.0f;
     }
     const int w = la.shape.width, h = la.shape.height;
     if (!layer.displacement.empty()) {

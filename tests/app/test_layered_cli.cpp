@@ -106,6 +106,66 @@ TEST(LayeredCli, ExportImportRenderReproducesTheRender) {
   EXPECT_EQ(bits, 16);
 }
 
+// What Krita does to an exported file when the artist saves it: every layer cropped to what it
+// covers (alpha > 0) at its offset, members renamed data/layerN.png, and mock3d/scene.json gone.
+std::string resave_like_krita(const std::string& ora_path, const std::string& out) {
+  OraReader in(ora_path);
+  std::vector<test::RawMember> members{{"mimetype", test::bytes_of(kOraMimetype)}};
+  std::string xml = "<?xml version='1.0' encoding='UTF-8'?>\n<image w=\"" + std::to_string(in.document().width) + "\" h=\"" +
+                    std::to_string(in.document().height) + "\" version=\"0.0.5\"><stack>\n";
+  std::vector<test::RawMember> pngs;
+  const auto& layers = in.document().layers;
+  for (std::size_t k = layers.size(); k-- > 0;) {  // top first
+    int bits = 8;
+    const Image img = in.image(layers[k].src, &bits);
+    int x0 = 0, y0 = 0, x1 = img.width - 1, y1 = img.height - 1;
+    if (img.channels == 4) {
+      x0 = img.width, y0 = img.height, x1 = -1, y1 = -1;
+      for (int v = 0; v < img.height; ++v)
+        for (int u = 0; u < img.width; ++u)
+          if (img.at(u, v, 3) > 0.0f) x0 = std::min(x0, u), y0 = std::min(y0, v), x1 = std::max(x1, u), y1 = std::max(y1, v);
+    }
+    Image crop(x1 - x0 + 1, y1 - y0 + 1, img.channels, 0.0f, Encoding::Data);
+    for (int v = 0; v < crop.height; ++v)
+      for (int u = 0; u < crop.width; ++u)
+        for (int c = 0; c < img.channels; ++c) crop.at(u, v, c) = img.at(x0 + u, y0 + v, c);
+    const std::string src = "data/layer" + std::to_string(k) + ".png";
+    xml += "<layer name=\"" + layers[k].name + "\" src=\"" + src + "\" x=\"" + std::to_string(x0) + "\" y=\"" + std::to_string(y0) +
+           "\" visibility=\"visible\" selected=\"false\"/>\n";
+    pngs.push_back({src, encode_png(crop, bits), true});
+  }
+  xml += "</stack></image>\n";
+  members.push_back({"stack.xml", test::bytes_of(xml), true});
+  for (auto& p : pngs) members.push_back(p);
+  members.push_back({"mergedimage.png", in.member("mergedimage.png", 0), true});
+  test::write_bytes(out, test::make_zip(members));
+  return out;
+}
+
+TEST(LayeredCli, PaintedInKritaAndImportedWithTheSettingsItRendersAsBefore) {
+  const std::string dir = test::temp_dir();
+  data::write_examples(dir + "/ex");
+  for (const std::string& name : {std::string("demo"), std::string("two_layers")}) {
+    SCOPED_TRACE(name);
+    const std::string scene = dir + "/ex/" + name + "/scene.json";
+    ASSERT_EQ(run_cli("export-ora " + q(scene) + " " + q(dir + "/" + name + ".ora")).status, 0);
+    const std::string krita = resave_like_krita(dir + "/" + name + ".ora", dir + "/" + name + "-krita.ora");
+    const std::string back = dir + "/back-" + name + "/scene.json";
+    const auto r = run_cli("import-ora " + q(krita) + " --settings " + q(scene) + " -o " + q(back));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    std::string where;
+    EXPECT_LE(test::max_abs_diff(render_of(scene, dir + "/" + name + "-a.png"), render_of(back, dir + "/" + name + "-b.png"), &where),
+              1.5 / 255.0)
+        << where;
+    // Without the settings the same layers give a scene of defaults, which renders otherwise.
+    ASSERT_EQ(run_cli("import-ora " + q(krita) + " -o " + q(dir + "/plain-" + name + "/scene.json")).status, 0);
+    EXPECT_GT(test::max_abs_diff(render_of(scene, dir + "/" + name + "-a.png"),
+                                 render_of(dir + "/plain-" + name + "/scene.json", dir + "/" + name + "-c.png")),
+              0.1);
+  }
+}
+
 TEST(LayeredCli, AKritaFileImportsByItsLayerNames) {
   const std::string dir = test::temp_dir();
   const data::LayeredExample e = data::write_layered_examples(dir);
@@ -214,6 +274,30 @@ TEST(LayeredCli, RefusalsAreOneLineAndWriteNothing) {
   test::write_bytes(dir + "/keep.ora", bytes_of("the artist's file"));
   expect_refusal(run_cli("export-ora " + q(dir + "/broken.json") + " " + q(dir + "/keep.ora")), "missing.png");
   EXPECT_EQ(read_text_file(dir + "/keep.ora"), "the artist's file");
+}
+
+TEST(LayeredCli, WhatAPaintProgramLeavesUnderZeroAlphaDoesNotShow) {
+  // Outside D only alpha counts: a card's map is sampled with filtering (here minified onto a
+  // smaller rectangle, with mips), and the colour under zero alpha — kept, erased to black or
+  // random, as paint programs leave it — must not bleed into the silhouette.
+  const std::string dir = test::temp_dir();
+  const Image clean = data::rasterise_shape(data::sphere(0.4), 150, 150, {0.5, 0.5}, 2);
+  Image junk = clean;
+  unsigned seed = 7u;
+  for (std::size_t p = 0; p < junk.pixel_count(); ++p)
+    if (junk.pixels[p * 4 + 3] == 0.0f)
+      for (int c = 0; c < 3; ++c) junk.pixels[p * 4 + std::size_t(c)] = float((seed = seed * 1103515245u + 12345u) >> 16 & 0xff) / 255.0f;
+  write_image(dir + "/clean.png", clean);
+  write_image(dir + "/junk.png", junk);
+  for (const char* name : {"clean", "junk"})
+    write_text_file(dir + "/" + name + ".json", std::string(R"({"format": "mock3d-scene/1", "size": [128, 128],
+      "light": {"type": "point", "position": [0.2, 0.8, 0.8]},
+      "layers": [{"shape": ")") + name + R"(.png", "billboard": {"centre": [0.45, 0.5, 0.5], "size": [0.37, 0.37]},
+                  "ambient_occlusion": {"enabled": true}, "shadow": {"enabled": true}}]})");
+  std::string where;
+  EXPECT_EQ(test::max_abs_diff(render_of(dir + "/clean.json", dir + "/clean-out.png"), render_of(dir + "/junk.json", dir + "/junk-out.png"), &where),
+            0.0)
+      << where;
 }
 
 TEST(LayeredCli, HelpNamesTheConvention) {

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
 #include "mock3d/core/image_io.h"
 #include "mock3d/core/mesh.h"
+#include "mock3d/core/mesh_bake.h"
 #include "mock3d/core/scene_assets.h"
 #include "mock3d/core/scene_file.h"
 #include "mock3d/core/shape_map.h"
@@ -206,6 +208,29 @@ TEST(BakeCli, BadInputExitsWithOneLineNamingTheCause) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir + "/x.png"));
+}
+
+// The bake's memory estimate, term by term, and the refusal before any mesh is read: a mesh file
+// of 1 TiB (sparse, so it costs no disk) cannot fit any machine, whatever its memory.
+TEST(BakeCli, ABakeTooLargeForTheMachineIsRefusedBeforeTheMeshIsRead) {
+  BakeOptions o;
+  o.width = 1000;
+  o.height = 500;
+  EXPECT_EQ(estimate_bake_bytes(o, 0), 500000ull * 160ull + (64ull << 20));
+  EXPECT_EQ(estimate_bake_bytes(o, 1000) - estimate_bake_bytes(o, 0), 12000ull);
+  o.supersample = 16;  // more passes, the same memory
+  EXPECT_EQ(estimate_bake_bytes(o, 0), 500000ull * 160ull + (64ull << 20));
+
+  const std::string dir = test::temp_dir();
+  const std::string huge = dir + "/huge.obj";
+  { std::ofstream(huge) << "v 0 0 0\n"; }
+  fs::resize_file(huge, 1ull << 40);
+  const auto r = test::run_cli("bake '" + huge + "' -o '" + dir + "/huge.png' --size 256");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("mock3d: error: --size: 256x256 needs about 13194", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("GB are available"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/huge.png"));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #pragma once
 // Process-wide memory policy for applications that render.
+#include <string>
 
 namespace mock3d {
 
@@ -16,5 +17,8 @@ bool keep_freed_memory();
 /// The memory the machine can give this process now (MemAvailable of /proc/meminfo), in bytes;
 /// 0 when it cannot be read.
 unsigned long long available_memory_bytes();
+
+/// "12.3 GB": bytes in decimal gigabytes with one decimal, for the memory refusals.
+std::string format_gigabytes(unsigned long long bytes);
 
 }  // namespace mock3d

@@ -38,6 +38,12 @@ struct BakeOptions {
 /// non-positive or non-finite thickness_scale, or peel_epsilon outside [0, 0.01].
 void check_bake_options(const BakeOptions& options);
 
+/// The memory a bake of meshes whose files hold `mesh_file_bytes` in all needs at the options'
+/// size, in bytes: the baker's float targets (56 bytes a pixel), their read-back and the maps
+/// written (about 104 more), and the imported meshes (about 12 times their files' bytes), plus
+/// 64 MiB. Supersampling adds passes, not memory.
+unsigned long long estimate_bake_bytes(const BakeOptions& options, unsigned long long mesh_file_bytes);
+
 /// Offset of sample (i, j) of a K x K grid from the pixel centre, in pixels along (u, v)
 /// (u right, v down): ((i + 0.5) / K - 0.5, (j + 0.5) / K - 0.5).
 double bake_sample_offset(int i, int K);
