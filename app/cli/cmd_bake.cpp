@@ -130,7 +130,11 @@ std::vector<Mesh> load_meshes(const BakeArgs& a, const BakeOptions& opt, MeshFit
   std::vector<Mesh> meshes;
   MeshBounds all;
   for (const std::string& path : a.meshes) {
+    const auto t_import = std::chrono::steady_clock::now();
     modeling::ImportedMesh in = modeling::import_mesh(path, import);
+    if (a.stats)
+      std::fprintf(stderr, "%s: import %.1f ms (%zu triangles)\n", path.c_str(),
+                   std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_import).count(), in.mesh.faces.size());
     if (in.degenerate_removed > 0)
       std::fprintf(stderr, "mock3d: note: %s: %zu degenerate face(s) skipped\n", path.c_str(), in.degenerate_removed);
     transform_mesh(in.mesh, orient, glm::dvec3(0.0));

@@ -4,10 +4,15 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "mock3d/core/error.h"
+#include "large_buffer.h"
+#include "obj_reader.h"
 
 namespace mock3d::modeling {
 namespace {
@@ -38,6 +43,12 @@ bool append_triangles(const aiMesh& in, Mesh& out) {
   return normals;
 }
 
+bool is_obj(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".obj";
+}
+
 }  // namespace
 
 ImportedMesh import_mesh(const std::string& path, const MeshImportOptions& options) {
@@ -47,6 +58,17 @@ ImportedMesh import_mesh(const std::string& path, const MeshImportOptions& optio
   if (std::filesystem::file_size(path, ec) == 0) fail(path, "empty file (no mesh in it)");
   if (!(options.crease_degrees >= 0.0 && options.crease_degrees <= 175.0))
     fail(path, "crease angle must be in [0, 175] degrees");
+
+  if (is_obj(path) && !options.obj_through_assimp) {
+    // Our own reader: assimp's OBJ import and post-processing cost ~16x the bake of the mesh.
+    std::ifstream in(path, std::ios::binary);
+    detail::Buffer<char> text(std::size_t(std::filesystem::file_size(path, ec)));
+    if (ec || !in.read(text.data(), std::streamsize(text.size()))) fail(path, "cannot read the file");
+    ImportedMesh result = detail::read_obj(std::string_view(text.data(), text.size()), path, options);
+    result.degenerate_removed = remove_degenerate_faces(result.mesh);
+    if (result.mesh.faces.empty()) fail(path, "every triangle in it is degenerate (zero area)");
+    return result;
+  }
 
   Assimp::Importer importer;
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, float(options.crease_degrees));
