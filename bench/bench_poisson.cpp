@@ -203,7 +203,7 @@ bool plot(const std::vector<Row>& rows, const std::vector<int>& sizes, const std
   std::ostringstream script;
   script << "set terminal pngcairo size " << 420 * sizes.size() << ",860 font 'DejaVu Sans,10'\n"
          << "set output '" << png << "'\n"
-         << "set multiplot layout 2," << sizes.size() << " title 'Poisson integration: error against time (median wall time, one thread)'\n"
+         << "set multiplot layout 2," << sizes.size() << " title 'Poisson integration: error against time (median wall time, up to 2 threads)'\n"
          << "set logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\nset grid\n"
          << "set xlabel 'time (ms)'\nset ylabel 'RMS height error vs converged (scene units)'\nset key below maxrows 2 font ',8'\n";
   int file = 0;
@@ -313,7 +313,7 @@ int main(int argc, char** argv) {
     md << "### Poisson integration (`mock3d diagnose`, `modeling::integrate_*`)\n\n"
        << "Integrating the sampled gradient of a known surface (a saddle with a bump and a dent, heights ~0.1 scene "
           "units) on the full square and on a disc with two holes. Median wall time of whole calls (building the "
-          "problem included), one thread, double precision. *RMS err vs converged*: against the exact discrete "
+          "problem included), double precision, the per-pixel loops and FFTW's transforms spread over the machine's cores (2 here; every sum in fixed blocks, so results do not depend on the core count). *RMS err vs converged*: against the exact discrete "
           "solution (DCT on the square, multigrid to 1e-12 on the disc); *vs surface*: against the analytic "
           "height, which adds the discretisation's own O(h^2) error; *RMS grad F - G*: the integrability residual "
           "in slope units; *rel. residual*: ||b - L F|| / ||b|| of the normal equations.\n\n";

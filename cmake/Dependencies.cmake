@@ -42,6 +42,13 @@ mock3d_require(IMGUI_FOUND "Dear ImGui" "libimgui-dev")
 
 pkg_check_modules(FFTW QUIET IMPORTED_TARGET fftw3)
 mock3d_require(FFTW_FOUND "FFTW 3" "libfftw3-dev")
+find_library(MOCK3D_FFTW_THREADS fftw3_threads HINTS ${FFTW_LIBRARY_DIRS})
+mock3d_require(MOCK3D_FFTW_THREADS "FFTW 3's threads library (fftw3_threads)" "libfftw3-dev")
+# Single precision (the renderer's ambient occlusion by FFT), in the same package.
+find_library(MOCK3D_FFTWF fftw3f HINTS ${FFTW_LIBRARY_DIRS})
+find_library(MOCK3D_FFTWF_THREADS fftw3f_threads HINTS ${FFTW_LIBRARY_DIRS})
+mock3d_require(MOCK3D_FFTWF "FFTW 3 in single precision (fftw3f)" "libfftw3-dev")
+mock3d_require(MOCK3D_FFTWF_THREADS "FFTW 3's single-precision threads library (fftw3f_threads)" "libfftw3-dev")
 
 find_package(assimp 5 QUIET CONFIG)
 mock3d_require(assimp_FOUND "assimp (mesh import for baking)" "libassimp-dev")

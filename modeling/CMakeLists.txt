@@ -8,6 +8,6 @@ add_library(mock3d::modeling ALIAS mock3d_modeling)
 target_include_directories(mock3d_modeling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mock3d_modeling
   PUBLIC mock3d::core
-  PRIVATE Eigen3::Eigen PkgConfig::FFTW Ceres::ceres nlohmann_json::nlohmann_json assimp::assimp ${OpenCV_LIBS}
+  PRIVATE Eigen3::Eigen ${MOCK3D_FFTW_THREADS} PkgConfig::FFTW Ceres::ceres nlohmann_json::nlohmann_json assimp::assimp ${OpenCV_LIBS}
           pugixml::pugixml mock3d::warnings mock3d::sanitizers)
 target_include_directories(mock3d_modeling PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "mock3d/core/error.h"
+#include "parallel.h"
 
 namespace mock3d::modeling::detail {
 
@@ -46,21 +48,26 @@ void build_edges(GridProblem& p, const Image& field) {
   p.wx.assign(p.size(), 0.0);
   p.wy.assign(p.size(), 0.0);
   const double h = p.pixel;
-  for (int v = 0; v < p.h; ++v)
-    for (int u = 0; u < p.w; ++u) {
-      const std::size_t i = p.index(u, v);
-      if (!p.inside[i]) continue;
-      if (u + 1 < p.w && p.inside[i + 1]) {
-        p.gx[i] = 0.5 * h * (double(field.at(u, v, 0)) + double(field.at(u + 1, v, 0)));
-        p.wx[i] = 1.0;
-        ++p.edges;
+  constexpr int kBlocks = 16;
+  std::size_t edges[kBlocks] = {};
+  parallel_blocks(p.h, p.w, kBlocks, [&](int block, int v0, int v1) {
+    for (int v = v0; v < v1; ++v)
+      for (int u = 0; u < p.w; ++u) {
+        const std::size_t i = p.index(u, v);
+        if (!p.inside[i]) continue;
+        if (u + 1 < p.w && p.inside[i + 1]) {
+          p.gx[i] = 0.5 * h * (double(field.at(u, v, 0)) + double(field.at(u + 1, v, 0)));
+          p.wx[i] = 1.0;
+          ++edges[block];
+        }
+        if (v + 1 < p.h && p.inside[i + std::size_t(p.stride)]) {
+          p.gy[i] = -0.5 * h * (double(field.at(u, v, 1)) + double(field.at(u, v + 1, 1)));
+          p.wy[i] = 1.0;
+          ++edges[block];
+        }
       }
-      if (v + 1 < p.h && p.inside[i + std::size_t(p.stride)]) {
-        p.gy[i] = -0.5 * h * (double(field.at(u, v, 1)) + double(field.at(u, v + 1, 1)));
-        p.wy[i] = 1.0;
-        ++p.edges;
-      }
-    }
+  });
+  for (std::size_t e : edges) p.edges += e;
 }
 
 }  // namespace
@@ -78,15 +85,27 @@ GridProblem make_problem(const Image& field, const Image& coverage, const std::s
   p.stride = p.w + 2;
   p.pixel = 1.0 / double(std::max(p.w, p.h));
   p.inside.assign(p.size(), 0);
-  for (int v = 0; v < p.h; ++v)
-    for (int u = 0; u < p.w; ++u) {
-      const float c = coverage.at(u, v, 0);
-      if (!(c > 0.0f)) continue;  // NaN coverage is outside too
-      if (!std::isfinite(field.at(u, v, 0)) || !std::isfinite(field.at(u, v, 1)))
-        fail(who, "field pixel (" + std::to_string(u) + ", " + std::to_string(v) + ") inside the domain is not finite");
-      p.inside[p.index(u, v)] = 1;
-      ++p.domain_pixels;
-    }
+  constexpr int kBlocks = 16;
+  std::size_t inside[kBlocks] = {};
+  long long bad[kBlocks];  // the first non-finite pixel inside D of each block (row-major), or -1
+  std::fill(std::begin(bad), std::end(bad), -1LL);
+  parallel_blocks(p.h, p.w, kBlocks, [&](int block, int v0, int v1) {
+    for (int v = v0; v < v1 && bad[block] < 0; ++v)
+      for (int u = 0; u < p.w; ++u) {
+        const float c = coverage.at(u, v, 0);
+        if (!(c > 0.0f)) continue;  // NaN coverage is outside too
+        if (!std::isfinite(field.at(u, v, 0)) || !std::isfinite(field.at(u, v, 1))) {
+          bad[block] = (long long)v * p.w + u;
+          break;
+        }
+        p.inside[p.index(u, v)] = 1;
+        ++inside[block];
+      }
+  });
+  for (int b = 0; b < kBlocks; ++b)
+    if (bad[b] >= 0)
+      fail(who, "field pixel (" + std::to_string(bad[b] % p.w) + ", " + std::to_string(bad[b] / p.w) + ") inside the domain is not finite");
+  for (std::size_t n : inside) p.domain_pixels += n;
   if (p.domain_pixels == 0) fail(who, "the domain is empty (no pixel has coverage > 0)");
   p.full_rectangle = p.domain_pixels == field.pixel_count();
   label_components(p);
@@ -98,43 +117,55 @@ void apply_laplacian(const GridProblem& p, const Vec& wx, const Vec& wy,
                      const Vec& x, Vec& y) {
   y.assign(p.size(), 0.0);
   const std::size_t s = std::size_t(p.stride);
-  for (int v = 0; v < p.h; ++v) {
-    std::size_t i = p.index(0, v);
-    for (int u = 0; u < p.w; ++u, ++i) {
-      const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
-      y[i] = (e + w + so + n) * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s];
+  parallel_rows(p.h, p.w, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      std::size_t i = p.index(0, v);
+      for (int u = 0; u < p.w; ++u, ++i) {
+        const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
+        y[i] = (e + w + so + n) * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s];
+      }
     }
-  }
+  });
 }
 
 Vec divergence(const GridProblem& p, const Vec& wx, const Vec& wy) {
   Vec b(p.size(), 0.0);
   const std::size_t s = std::size_t(p.stride);
-  for (int v = 0; v < p.h; ++v) {
-    std::size_t i = p.index(0, v);
-    for (int u = 0; u < p.w; ++u, ++i) {
-      const double fx = wx[i] * p.gx[i], fy = wy[i] * p.gy[i];
-      b[i] -= fx + fy;
-      b[i + 1] += fx;
-      b[i + s] += fy;
+  // Gathered per pixel (so rows can run apart), in the order a scatter over the edges would add:
+  // the flux from above, then from the left, then out through the pixel's own two edges.
+  parallel_rows(p.h, p.w, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      std::size_t i = p.index(0, v);
+      for (int u = 0; u < p.w; ++u, ++i) {
+        const double up = wy[i - s] * p.gy[i - s], left = wx[i - 1] * p.gx[i - 1];
+        const double fx = wx[i] * p.gx[i], fy = wy[i] * p.gy[i];
+        b[i] = (up + left) - (fx + fy);
+      }
     }
-  }
+  });
   return b;
 }
 
 double relative_residual(const GridProblem& p, const Vec& wx, const Vec& wy, const Vec& x, const Vec& b) {
   const std::size_t s = std::size_t(p.stride);
-  double rr = 0, bb = 0, aa = 0;
-  for (int v = 0; v < p.h; ++v) {
-    std::size_t i = p.index(0, v);
-    for (int u = 0; u < p.w; ++u, ++i) {
-      const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
-      const double ax = (e + w + so + n) * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s];
-      rr += (b[i] - ax) * (b[i] - ax);
-      bb += b[i] * b[i];
-      aa += ax * ax;
+  constexpr int kBlocks = 16;
+  double parts[kBlocks][3] = {};
+  parallel_blocks(p.h, p.w, kBlocks, [&](int block, int v0, int v1) {
+    double rr = 0, bb = 0, aa = 0;
+    for (int v = v0; v < v1; ++v) {
+      std::size_t i = p.index(0, v);
+      for (int u = 0; u < p.w; ++u, ++i) {
+        const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
+        const double ax = (e + w + so + n) * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s];
+        rr += (b[i] - ax) * (b[i] - ax);
+        bb += b[i] * b[i];
+        aa += ax * ax;
+      }
     }
-  }
+    parts[block][0] = rr, parts[block][1] = bb, parts[block][2] = aa;
+  });
+  double rr = 0, bb = 0, aa = 0;
+  for (const auto& q : parts) rr += q[0], bb += q[1], aa += q[2];
   if (bb == 0.0) return aa == 0.0 ? 0.0 : 1.0;
   return std::sqrt(rr / bb);
 }
@@ -142,25 +173,42 @@ double relative_residual(const GridProblem& p, const Vec& wx, const Vec& wy, con
 void remove_component_means(const GridProblem& p, Vec& x) {
   Vec sum(std::size_t(p.components), 0.0);
   Vec count(std::size_t(p.components), 0.0);
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const int c = p.component[i];
-    if (c < 0) continue;
-    sum[std::size_t(c)] += x[i];
-    count[std::size_t(c)] += 1.0;
+  const int rows = p.h + 2;  // the padded rows
+  if (p.components == 1) {  // the common case, summed in fixed blocks over the cores
+    constexpr int kBlocks = 16;
+    double parts[kBlocks][2] = {};
+    parallel_blocks(rows, p.stride, kBlocks, [&](int block, int r0, int r1) {
+      double s = 0.0, n = 0.0;
+      for (std::size_t i = std::size_t(r0) * std::size_t(p.stride); i < std::size_t(r1) * std::size_t(p.stride); ++i)
+        if (p.component[i] >= 0) s += x[i], n += 1.0;
+      parts[block][0] = s, parts[block][1] = n;
+    });
+    for (const auto& q : parts) sum[0] += q[0], count[0] += q[1];
+  } else {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const int c = p.component[i];
+      if (c < 0) continue;
+      sum[std::size_t(c)] += x[i];
+      count[std::size_t(c)] += 1.0;
+    }
   }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const int c = p.component[i];
-    x[i] = c < 0 ? 0.0 : x[i] - sum[std::size_t(c)] / count[std::size_t(c)];
-  }
+  parallel_rows(rows, p.stride, [&](int, int r0, int r1) {
+    for (std::size_t i = std::size_t(r0) * std::size_t(p.stride); i < std::size_t(r1) * std::size_t(p.stride); ++i) {
+      const int c = p.component[i];
+      x[i] = c < 0 ? 0.0 : x[i] - sum[std::size_t(c)] / count[std::size_t(c)];
+    }
+  });
 }
 
 Image to_image(const GridProblem& p, const Vec& x) {
   Image out(p.w, p.h, 1);
-  for (int v = 0; v < p.h; ++v)
-    for (int u = 0; u < p.w; ++u) {
-      const std::size_t i = p.index(u, v);
-      out.at(u, v) = p.inside[i] ? float(x[i]) : 0.0f;
-    }
+  parallel_rows(p.h, p.w, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v)
+      for (int u = 0; u < p.w; ++u) {
+        const std::size_t i = p.index(u, v);
+        out.at(u, v) = p.inside[i] ? float(x[i]) : 0.0f;
+      }
+  });
   return out;
 }
 

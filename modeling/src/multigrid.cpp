@@ -10,6 +10,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "parallel.h"
+
 namespace mock3d::modeling::detail {
 
 namespace {
@@ -19,10 +21,26 @@ constexpr int kCoarsestCells = 64;
 // cost more at 1 MP: 9 cycles of 1 sweep, 5 of 3, against 6 of 2).
 constexpr int kSmooth = 2;
 
+// Summed in 16 fixed blocks over the cores (parallel.h): the same value on every machine.
 double dot(const Vec& a, const Vec& b) {
+  constexpr int kBlocks = 16;
+  double parts[kBlocks] = {};
+  parallel_blocks(int(a.size()), 1, kBlocks, [&](int block, int i0, int i1) {
+    double s = 0;
+    for (int i = i0; i < i1; ++i) s += a[std::size_t(i)] * b[std::size_t(i)];
+    parts[block] = s;
+  });
   double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  for (double q : parts) s += q;
   return s;
+}
+
+// f(i) for every index of [0, n), over the cores.
+template <class F>
+void for_each_index(std::size_t n, F&& f) {
+  parallel_rows(int(n), 1, [&](int, int i0, int i1) {
+    for (int i = i0; i < i1; ++i) f(std::size_t(i));
+  });
 }
 
 }  // namespace
@@ -149,6 +167,15 @@ void BasicMultigrid<Real, K>::sweep(Level& l, int first) {
                        inv[i];
     }
   };
+  if (parallel_chunks(l.h, l.w) > 1) {  // a large level: each colour over the cores, one after the other
+    parallel_rows(l.h, l.w, [&](int, int v0, int v1) {
+      for (int v = v0; v < v1; ++v) relax_row(v, first);
+    });
+    parallel_rows(l.h, l.w, [&](int, int v0, int v1) {
+      for (int v = v0; v < v1; ++v) relax_row(v, 1 - first);
+    });
+    return;
+  }
   for (int v = 0; v <= l.h; ++v) {
     if (v < l.h) relax_row(v, first);
     if (v > 0) relax_row(v - 1, 1 - first);
@@ -159,16 +186,18 @@ template <class Real, int K>
 void BasicMultigrid<Real, K>::residual(Level& l) {
   const std::size_t s = std::size_t(l.stride);
   const Real *x = l.x, *b = l.b, *wx = l.wx, *wy = l.wy, *dd = l.dd;
-  for (int v = 0; v < l.h; ++v) {
-    std::size_t i = l.index(0, v);
-    for (int u = 0; u < l.w; ++u, ++i) {
-      const Real e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
-      const Real diag = e + w + so + n + (dd ? dd[i] : Real(0));
-      for (int k = 0; k < K; ++k)
-        l.r[i * K + k] = b[i * K + k] - (diag * x[i * K + k] - e * x[(i + 1) * K + k] - w * x[(i - 1) * K + k] -
-                                         so * x[(i + s) * K + k] - n * x[(i - s) * K + k]);
+  parallel_rows(l.h, l.w, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      std::size_t i = l.index(0, v);
+      for (int u = 0; u < l.w; ++u, ++i) {
+        const Real e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
+        const Real diag = e + w + so + n + (dd ? dd[i] : Real(0));
+        for (int k = 0; k < K; ++k)
+          l.r[i * K + k] = b[i * K + k] - (diag * x[i * K + k] - e * x[(i + 1) * K + k] - w * x[(i - 1) * K + k] -
+                                           so * x[(i + s) * K + k] - n * x[(i - s) * K + k]);
+      }
     }
-  }
+  });
 }
 
 template <class Real, int K>
@@ -188,24 +217,28 @@ void BasicMultigrid<Real, K>::cycle(std::size_t li, bool from_zero) {
   for (int k = 0; k < pre_; ++k) sweep(l, 0);
   residual(l);
   Level& c = levels_[li + 1];
-  for (int V = 0; V < c.h; ++V)
-    for (int U = 0; U < c.w; ++U) {
-      Real sum[K] = {};
-      for (int b = 0; b < 2; ++b)
-        for (int a = 0; a < 2; ++a) {
-          const int u = 2 * U + a, v = 2 * V + b;
-          if (u < l.w && v < l.h)
-            for (int k = 0; k < K; ++k) sum[k] += l.r[l.index(u, v) * K + k];
-        }
-      for (int k = 0; k < K; ++k) c.own_b[c.index(U, V) * K + k] = sum[k];
-    }
+  parallel_rows(c.h, 4 * c.w, [&](int, int V0, int V1) {
+    for (int V = V0; V < V1; ++V)
+      for (int U = 0; U < c.w; ++U) {
+        Real sum[K] = {};
+        for (int b = 0; b < 2; ++b)
+          for (int a = 0; a < 2; ++a) {
+            const int u = 2 * U + a, v = 2 * V + b;
+            if (u < l.w && v < l.h)
+              for (int k = 0; k < K; ++k) sum[k] += l.r[l.index(u, v) * K + k];
+          }
+        for (int k = 0; k < K; ++k) c.own_b[c.index(U, V) * K + k] = sum[k];
+      }
+  });
   cycle(li + 1);
-  for (int v = 0; v < l.h; ++v)
-    for (int u = 0; u < l.w; ++u) {
-      const std::size_t i = l.index(u, v);
-      if (l.inv_diag[i] > Real(0))
-        for (int k = 0; k < K; ++k) l.x[i * K + k] += c.x[c.index(u / 2, v / 2) * K + k];
-    }
+  parallel_rows(l.h, l.w, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v)
+      for (int u = 0; u < l.w; ++u) {
+        const std::size_t i = l.index(u, v);
+        if (l.inv_diag[i] > Real(0))
+          for (int k = 0; k < K; ++k) l.x[i * K + k] += c.x[c.index(u / 2, v / 2) * K + k];
+      }
+  });
   for (int k = 0; k < post_; ++k) sweep(l, 1);  // the adjoint order: symmetric preconditioner
 }
 
@@ -252,13 +285,15 @@ void apply_operator(int w, int h, const Vec& wx, const Vec& wy, const Vec* diag,
   const std::size_t s = std::size_t(w + 2);
   y.assign(s * std::size_t(h + 2), 0.0);
   const double* dd = diag ? diag->data() : nullptr;
-  for (int v = 0; v < h; ++v) {
-    std::size_t i = std::size_t(v + 1) * s + 1;
-    for (int u = 0; u < w; ++u, ++i) {
-      const double e = wx[i], we = wx[i - 1], so = wy[i], n = wy[i - s];
-      y[i] = (e + we + so + n + (dd ? dd[i] : 0.0)) * x[i] - e * x[i + 1] - we * x[i - 1] - so * x[i + s] - n * x[i - s];
+  parallel_rows(h, w, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      std::size_t i = std::size_t(v + 1) * s + 1;
+      for (int u = 0; u < w; ++u, ++i) {
+        const double e = wx[i], we = wx[i - 1], so = wy[i], n = wy[i - s];
+        y[i] = (e + we + so + n + (dd ? dd[i] : 0.0)) * x[i] - e * x[i + 1] - we * x[i - 1] - so * x[i + s] - n * x[i - s];
+      }
     }
-  }
+  });
 }
 
 IterativeResult solve_multigrid(const GridProblem& p, const Vec& wx, const Vec& wy,
@@ -282,7 +317,7 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
   auto apply = [&](const Vec& in, Vec& out) { apply_operator(w, h, wx, wy, diag, in, out); };
   apply(x, ax);
   r.resize(b.size());
-  for (std::size_t i = 0; i < b.size(); ++i) r[i] = b[i] - ax[i];
+  for_each_index(b.size(), [&](std::size_t i) { r[i] = b[i] - ax[i]; });
   res.relative_residual = std::sqrt(dot(r, r)) / bnorm;
   if (res.relative_residual <= tolerance) {
     res.converged = true;
@@ -291,9 +326,9 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
   if (!krylov) {
     while (res.iterations < max_iterations) {
       mg.vcycle(r, z);
-      for (std::size_t i = 0; i < x.size(); ++i) x[i] += z[i];
+      for_each_index(x.size(), [&](std::size_t i) { x[i] += z[i]; });
       apply(x, ax);
-      for (std::size_t i = 0; i < b.size(); ++i) r[i] = b[i] - ax[i];
+      for_each_index(b.size(), [&](std::size_t i) { r[i] = b[i] - ax[i]; });
       ++res.iterations;
       res.relative_residual = std::sqrt(dot(r, r)) / bnorm;
       if (res.relative_residual <= tolerance) {
@@ -311,10 +346,10 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
     const double dad = dot(d, ax);
     if (!(dad > 0.0)) break;  // breakdown: the residual is numerically in the null space
     const double alpha = rz / dad;
-    for (std::size_t i = 0; i < x.size(); ++i) {
+    for_each_index(x.size(), [&](std::size_t i) {
       x[i] += alpha * d[i];
       r[i] -= alpha * ax[i];
-    }
+    });
     ++res.iterations;
     res.relative_residual = std::sqrt(dot(r, r)) / bnorm;
     if (res.relative_residual <= tolerance) {
@@ -325,7 +360,7 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
     const double rz_new = dot(r, z);
     const double beta = rz_new / rz;
     rz = rz_new;
-    for (std::size_t i = 0; i < d.size(); ++i) d[i] = z[i] + beta * d[i];
+    for_each_index(d.size(), [&](std::size_t i) { d[i] = z[i] + beta * d[i]; });
   }
   return res;
 }

@@ -165,3 +165,32 @@ TEST(DiagnoseCli, HelpExplainsEveryOutput) {
 
 }  // namespace
 }  // namespace mock3d
+
+namespace mock3d {
+namespace {
+
+// The solvers spread their loops over the cores, and sum in fixed blocks: the heights are the
+// same bit for bit with 1 thread and with 2 (MOCK3D_THREADS), for the DCT (a full rectangle) and
+// for multigrid (a masked ring).
+TEST(DiagnoseCli, HeightsDoNotDependOnTheNumberOfThreads) {
+  const std::string dir = test::temp_dir();
+  const int n = 384;
+  Image full = data::rasterise_shape(data::sphere(0.9), n, n, {0.5, 0.5});  // covers the image
+  for (std::size_t p = 0; p < full.pixel_count(); ++p) full.pixels[p * 4 + 3] = 1.0f;
+  write_image(dir + "/full.png", full);
+  write_image(dir + "/ring.png", data::rasterise_shape(data::impossible_ring(0.28, 0.12, 0.45), n, n, {0.5, 0.5}));
+  for (const char* name : {"full", "ring"}) {
+    std::vector<std::vector<float>> heights;
+    for (const char* threads : {"1", "2"}) {
+      const std::string out = dir + "/" + name + "-" + threads;
+      const auto r = test::run_shell("MOCK3D_THREADS=" + std::string(threads) + " '" + MOCK3D_CLI + "' diagnose '" + dir + "/" +
+                                     name + ".png' -o '" + out + "' --quiet");
+      ASSERT_EQ(r.status, 0) << r.err;
+      heights.push_back(read_image(out + "/height.exr", {ImageRole::Data, {}}).pixels);
+    }
+    EXPECT_EQ(heights[0], heights[1]) << name;
+  }
+}
+
+}  // namespace
+}  // namespace mock3d

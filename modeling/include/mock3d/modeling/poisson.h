@@ -44,7 +44,8 @@ struct Integration {
 };
 
 /// Fourier (DCT-II) solver for a domain that is the whole rectangle: exact in one pass,
-/// O(N log N), FFTW planned with FFTW_ESTIMATE. Error if D is not the full image.
+/// O(N log N): row transforms by FFTW (FFTW_ESTIMATE plans, cached; threads) with a transpose
+/// between them, ~22 ms at 1 MP on 2 cores. Error if D is not the full image.
 Integration integrate_dct(const Image& field, const Image& coverage);
 
 struct CgOptions {
