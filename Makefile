@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build demo test test-asan bench clean
+.PHONY: all deps configure build demo test test-asan bench bench-gpu clean
 
 all: build
 
@@ -34,6 +34,12 @@ test-asan: deps
 
 bench: build
 	@for b in $(BUILD)/bench/mock3d-bench-*; do echo "== $$b"; OMP_WAIT_POLICY=passive $$b --out docs || exit 1; done
+
+# The rendering benchmarks on a GPU: MOCK3D_REQUIRE_GPU refuses a software device, and the figures
+# go to docs/gpu/performance.md, apart from llvmpipe's (each table names its device).
+bench-gpu: build
+	@mkdir -p docs/gpu
+	@for b in render billboard bake pipeline; do echo "== $$b (GPU)"; MOCK3D_REQUIRE_GPU=1 OMP_WAIT_POLICY=passive $(BUILD)/bench/mock3d-bench-$$b --out docs/gpu || exit 1; done
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan

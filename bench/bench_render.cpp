@@ -27,6 +27,7 @@
 #include <glm/geometric.hpp>
 #include "mock3d/data/examples.h"
 #include "mock3d/render/reference.h"
+#include "mock3d/render/plan.h"
 #include "mock3d/render/renderer.h"
 
 using namespace mock3d;
@@ -263,7 +264,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cost_only > 0) {
-    std::printf("%s", bench::markdown_table(cost_header(), cost_rows(r, {cost_only}, repeats, cost_tmp_dir())).c_str());
+    const std::vector<std::vector<std::string>> rows = cost_rows(r, {cost_only}, repeats, cost_tmp_dir());
+    std::printf("%s", bench::markdown_table(cost_header(), rows).c_str());
+    // The last line, for whoever reruns it (the performance issue's figures): integer medians.
+    for (const auto& row : rows)
+      if (row[1] == "full stack")
+        std::printf("full stack at %d: cold %s ms, light move %s ms\n", cost_only, row[3].c_str(), row[4].c_str());
     return 0;
   }
   std::string md;
@@ -317,7 +323,7 @@ int main(int argc, char** argv) {
 
   // 2. AO window and spacing, against M = 12 at the same spacing.
   md += "\n### Ambient occlusion window\n\nError of A against M = 12 at the same spacing (scene units); time of the AO "
-        "pass alone (cold render minus a render without AO).\n\n";
+        "pass alone.\n\n";
   rows.clear();
   for (int n : sizes) {
     Bench b = torus_scene(n);
@@ -326,7 +332,7 @@ int main(int argc, char** argv) {
       b.scene.layers[0].ao = {true, 12, spacing, 1.0, false};
       r.set_scene(b.scene, b.assets);
       const Image ref = r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
-      for (int M : {1, 2, 4, 8}) {
+      for (int M : {1, 2, 4, 8, 16}) {
         b.scene.layers[0].ao.radius = M;
         r.set_scene(b.scene, b.assets);
         const Image a = r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
@@ -342,14 +348,18 @@ int main(int argc, char** argv) {
           ao_ms = bench::median(t);
         }
         const Errors e = errors(a, ref, 1);
+        const bool fft = render::ambient_occlusion_by_fft(b.scene.layers[0], n, n, context->is_software());
         rows.push_back({fmt("%d^2", n), fmt("1/%.0f", 1 / spacing), fmt("%d (%d taps)", M, (2 * M + 1) * (2 * M + 1)),
-                        fmt("%.4f", e.mean), fmt("%.4f", e.p99), fmt("%.1f", ao_ms)});
+                        fmt("%.4f", e.mean), fmt("%.4f", e.p99), fft ? "FFT" : "shader", fmt("%.1f", ao_ms)});
         plot_rows.push_back(fmt("ao_M%d_%d %.2f %.6f", M, n, ao_ms, e.mean));
         std::fprintf(stderr, "AO M=%d spacing 1/%.0f at %d: %.1f ms\n", M, 1 / spacing, n, ao_ms);
       }
     }
   }
-  md += bench::markdown_table({"size", "spacing", "M", "mean err A", "p99 err A", "AO pass ms"}, rows);
+  md += bench::markdown_table({"size", "spacing", "M", "mean err A", "p99 err A", "summed by", "AO pass ms"}, rows);
+  md += "\nWithout a GPU the window's samples are the CPU's work, so where the spacing is a whole number of pixels the "
+        "pass sums the same kernel as correlations by FFT (render/src/ao_fft.h; single precision, within 4e-7 of the "
+        "shader's sums): its time does not grow with M. On a GPU the shader sums the window.\n";
 
   // 3. Film thickness against step: the film term against n . l (what it stands for).
   md += "\n### Thin film against march step\n\nThe film term c_S (no cast shadow: gain 0) should equal n . l on a "

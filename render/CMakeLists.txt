@@ -13,6 +13,7 @@ add_library(mock3d_render
   src/pass_context.cpp
   src/pass_decode.cpp
   src/pass_ao.cpp
+  src/ao_fft.cpp
   src/pass_shadow.cpp
   src/pass_cast.cpp
   src/pass_shade.cpp
@@ -24,7 +25,7 @@ target_include_directories(mock3d_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mock3d_render
   PUBLIC mock3d::core
-  PRIVATE PkgConfig::EPOXY glfw mock3d::warnings mock3d::sanitizers)
+  PRIVATE PkgConfig::EPOXY glfw ${MOCK3D_FFTWF} ${MOCK3D_FFTWF_THREADS} mock3d::warnings mock3d::sanitizers)
 mock3d_embed_shaders(mock3d_render
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/core/include
   STAGES fullscreen.vert rects.vert decode.frag ao.frag ao_heights.frag shadow.frag shadow_lines_interp.frag shadow_lines_exact.frag lines_sample.frag lines_scan.frag lines_shell.frag lines_pyramid.frag lines_march.frag shade.frag composite.frag blit.frag cast_march.frag cast_combine.frag layer_depth.frag

@@ -232,10 +232,14 @@ void run_render(const RenderArgs& a) {
       const render::PassTiming t = time_of(p.name);
       const bool first = std::find(printed.begin(), printed.end(), p.name) == printed.end();
       printed.push_back(p.name);
+      std::string reason = p.reason;
+      if (p.name == "ambient_occlusion" && p.layer >= 0 &&
+          render::ambient_occlusion_by_fft(scene.layers[std::size_t(p.layer)], img.width, img.height, context->is_software()))
+        reason += "; summed by FFT on the CPU (no GPU: the same A, at a cost that does not grow with the window)";
       if (first)
-        std::fprintf(stderr, "  %-18s %8.2f ms %2d run%s  %s\n", p.name.c_str(), t.gpu_ms, t.runs, t.runs == 1 ? " " : "s", p.reason.c_str());
+        std::fprintf(stderr, "  %-18s %8.2f ms %2d run%s  %s\n", p.name.c_str(), t.gpu_ms, t.runs, t.runs == 1 ? " " : "s", reason.c_str());
       else
-        std::fprintf(stderr, "  %-18s %8s             %s\n", p.name.c_str(), "\"", p.reason.c_str());
+        std::fprintf(stderr, "  %-18s %8s             %s\n", p.name.c_str(), "\"", reason.c_str());
     }
     for (const std::string& s : renderer.plan().skipped) std::fprintf(stderr, "  skipped: %s\n", s.c_str());
     if (st.programs_compiled > 0)

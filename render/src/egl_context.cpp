@@ -76,21 +76,34 @@ class EglContext final : public GLContext {
     if (candidates.empty())
       fail("EGL", "no display found" + (device.empty() ? std::string() : " for MOCK3D_EGL_DEVICE=" + device) + "; " + kFixIt);
 
-    std::string tried;
+    // MOCK3D_REQUIRE_GPU=1 (make bench-gpu, a farm's GPU nodes): a software device is refused.
+    const bool need_gpu = env("MOCK3D_REQUIRE_GPU") == "1";
+    std::string tried, software;
     for (const Candidate& c : candidates) {
-      if (try_init(c)) return;
+      if (try_init(c)) {
+        if (!need_gpu || !software_) return;
+        software += (software.empty() ? "" : ", ") + description_;
+        release();
+        continue;
+      }
       tried += (tried.empty() ? "" : ", ") + c.label;
     }
+    if (need_gpu)
+      fail("MOCK3D_REQUIRE_GPU", "no hardware GPU: only software rendering (" + (software.empty() ? tried : software) +
+                                     "); install the GPU's OpenGL driver, or unset MOCK3D_REQUIRE_GPU for llvmpipe");
     fail("EGL", "no OpenGL 3.3 core context on " + tried + "; " + kFixIt);
   }
 
-  ~EglContext() override {
-    if (display_ != EGL_NO_DISPLAY) {
-      eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
-      eglTerminate(display_);
-    }
+  void release() {
+    if (display_ == EGL_NO_DISPLAY) return;
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
+    eglTerminate(display_);
+    display_ = EGL_NO_DISPLAY;
+    context_ = EGL_NO_CONTEXT;
   }
+
+  ~EglContext() override { release(); }
 
   void make_current() override {
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) fail("EGL", "cannot make the context current");

@@ -384,3 +384,24 @@ TEST(Cli, TheDocumentedCompleteExampleRenders) {
 
 }  // namespace
 }  // namespace mock3d
+
+namespace mock3d {
+namespace {
+
+// MOCK3D_REQUIRE_GPU=1 refuses a software device in one line (make bench-gpu relies on it); on a
+// machine with a GPU the same render succeeds.
+TEST(Cli, RequiringAGpuRefusesSoftwareRendering) {
+  const std::string dir = test::temp_dir();
+  const std::string scene = write_hand_scene(dir);
+  const bool software = test::run_cli("render '" + scene + "' -o '" + dir + "/a.png' --stats").err.find("llvmpipe") != std::string::npos;
+  const auto r = test::run_shell("MOCK3D_REQUIRE_GPU=1 '" + std::string(MOCK3D_CLI) + "' render '" + scene + "' -o '" + dir + "/b.png'");
+  if (software) {
+    expect_one_line_failure(r, {"MOCK3D_REQUIRE_GPU: no hardware GPU: only software rendering", "llvmpipe"});
+    EXPECT_FALSE(fs::exists(dir + "/b.png"));
+  } else {
+    EXPECT_EQ(r.status, 0) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace mock3d

@@ -58,4 +58,10 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque);
 /// with s1 > 0, whatever the shadow's gain — or in a scene with cards.
 bool diffuse_at_surface(const Layer& layer, bool has_map, bool scene_has_cards);
 
+/// Whether the ambient occlusion pass of `layer` (method "normals") computes its sums by FFT at a
+/// w x h output (render/src/ao_fft.h): on a software device (llvmpipe), where the window's
+/// (2M + 1)^2 samples a pixel are the CPU's work, when the spacing is a whole number of pixels.
+/// Otherwise the shader sums the window. Both give the same A to single precision.
+bool ambient_occlusion_by_fft(const Layer& layer, int w, int h, bool software_device);
+
 }  // namespace mock3d::render
