@@ -90,6 +90,18 @@ class Multigrid : public BasicMultigrid<double, 1> {
   }
 };
 
+/// The same V-cycle in single precision, as the preconditioner of a Krylov loop in double: half
+/// the memory traffic of the sweeps, which are bandwidth-bound.
+class FloatMultigrid : public BasicMultigrid<float, 1> {
+ public:
+  using BasicMultigrid<float, 1>::BasicMultigrid;
+  using BasicMultigrid<float, 1>::vcycle;
+  void vcycle(const Vec& b, Vec& x);
+
+ private:
+  Buffer<float> bf_, xf_;
+};
+
 /// What an iterative solve reached.
 struct IterativeResult {
   int iterations = 0;
