@@ -28,9 +28,10 @@ std::mutex& planner_mutex() {
   return m;
 }
 
-// The smallest n' >= n whose prime factors are 2, 3, 5 and 7 (fast FFTW sizes).
+// The smallest even n' >= n whose prime factors are 2, 3, 5 and 7 (fast FFTW sizes; odd ones,
+// such as 2187 = 3^7, are slower for real transforms).
 int nice_size(int n) {
-  for (int m = std::max(n, 1);; ++m) {
+  for (int m = std::max(n, 2) + (std::max(n, 2) % 2);; m += 2) {
     int r = m;
     for (int p : {2, 3, 5, 7})
       while (r % p == 0) r /= p;
