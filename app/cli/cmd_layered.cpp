@@ -399,7 +399,8 @@ const char* kNamingFooter =
     "  background         the scene's background     environment what mirrors reflect\n"
     "A layer in a group takes the group's name as a prefix: group \"apple\" holding \"shape\" is apple.shape.\n"
     "Scene layers go back to front in the order of their shape layers, bottom first. Layer offsets are kept;\n"
-    "opacity, visibility and blend modes are not read. Every other scene parameter takes its default.\n"
+    "opacity, visibility and blend modes are not read. Every other scene parameter takes its default, or with\n"
+    "--settings SCENE that scene's (its layers matched by name, its lights and cards kept).\n"
     "See docs/layered-files.md.";
 
 }  // namespace
