@@ -14,7 +14,9 @@ namespace mock3d {
 namespace {
 
 TEST(Memory, LargeBlocksComeFromTheHeapOnceFreedMemoryIsKept) {
-#if defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer replaces malloc: glibc's mallopt has no say (make test-asan)";
+#elif defined(__GLIBC__)
   ASSERT_TRUE(keep_freed_memory());
   const std::size_t bytes = std::size_t(64) << 20;  // one 2048^2 RGBA32F image
   const std::size_t mapped_before = mallinfo2().hblkhd;
