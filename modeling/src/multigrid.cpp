@@ -350,29 +350,58 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
     }
     return res;
   }
-  mg.vcycle(r, z);
-  d = z;
-  double rz = dot(r, z);
+  // Preconditioned CG with the float V-cycle working on float copies of r and z: r's copy is
+  // written in the pass that updates r (and sums r . r, in fixed blocks), z is read as it is.
+  const std::size_t n = b.size();
+  Buffer<float> rf(n), zf(n);
+  for_each_index(n, [&](std::size_t i) { rf[i] = float(r[i]); });
+  auto dot_rz = [&] {
+    constexpr int kBlocks = 16;
+    double parts[kBlocks] = {};
+    parallel_blocks(int(n), 1, kBlocks, [&](int block, int i0, int i1) {
+      double s = 0;
+      for (int i = i0; i < i1; ++i) s += r[std::size_t(i)] * double(zf[std::size_t(i)]);
+      parts[block] = s;
+    });
+    double s = 0;
+    for (double q : parts) s += q;
+    return s;
+  };
+  mg.BasicMultigrid<float, 1>::vcycle(rf.data(), zf.data());
+  d.resize(n);
+  for_each_index(n, [&](std::size_t i) { d[i] = double(zf[i]); });
+  double rz = dot_rz();
   while (res.iterations < max_iterations) {
     apply(d, ax);
     const double dad = dot(d, ax);
     if (!(dad > 0.0)) break;  // breakdown: the residual is numerically in the null space
     const double alpha = rz / dad;
-    for_each_index(x.size(), [&](std::size_t i) {
-      x[i] += alpha * d[i];
-      r[i] -= alpha * ax[i];
+    constexpr int kBlocks = 16;
+    double parts[kBlocks] = {};
+    parallel_blocks(int(n), 1, kBlocks, [&](int block, int i0, int i1) {
+      double rr = 0;
+      for (int k = i0; k < i1; ++k) {
+        const std::size_t i = std::size_t(k);
+        x[i] += alpha * d[i];
+        r[i] -= alpha * ax[i];
+        rf[i] = float(r[i]);
+        rr += r[i] * r[i];
+      }
+      parts[block] = rr;
     });
+    double rr = 0;
+    for (double q : parts) rr += q;
     ++res.iterations;
-    res.relative_residual = std::sqrt(dot(r, r)) / bnorm;
+    res.relative_residual = std::sqrt(rr) / bnorm;
     if (res.relative_residual <= tolerance) {
       res.converged = true;
       break;
     }
-    mg.vcycle(r, z);
-    const double rz_new = dot(r, z);
+    mg.BasicMultigrid<float, 1>::vcycle(rf.data(), zf.data());
+    const double rz_new = dot_rz();
     const double beta = rz_new / rz;
     rz = rz_new;
-    for_each_index(d.size(), [&](std::size_t i) { d[i] = z[i] + beta * d[i]; });
+    for_each_index(n, [&](std::size_t i) { d[i] = double(zf[i]) + beta * d[i]; });
   }
   return res;
 }
