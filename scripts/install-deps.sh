@@ -15,7 +15,7 @@ PACKAGES=(
   # the studio's interface font (DejaVu Sans; Dear ImGui's built-in bitmap font without it)
   fonts-dejavu-core
   # support libraries
-  nlohmann-json3-dev libcli11-dev libassimp-dev libfftw3-dev libzip-dev libpugixml-dev
+  nlohmann-json3-dev libcli11-dev libassimp-dev libfftw3-dev libzip-dev libpugixml-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
 )

@@ -11,11 +11,17 @@
 namespace mock3d {
 namespace {
 
-std::string normalised(const std::string& s) {
+// `s` without the spaces around it.
+std::string trimmed(const std::string& s) {
   std::size_t a = 0, b = s.size();
   while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
   while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  std::string out = s.substr(a, b - a);
+  return s.substr(a, b - a);
+}
+
+// Trimmed and lower-case: how names are compared.
+std::string normalised(const std::string& s) {
+  std::string out = trimmed(s);
   std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return out;
 }
@@ -53,12 +59,8 @@ bool match(const std::string& full, std::string& layer, LayerRole& role) {
     if (suffix == s.text) {
       role = s.role;
       // The scene layer keeps the name's own case ("Apple.shape" is layer "Apple").
-      std::string original = full;
-      while (!original.empty() && std::isspace(static_cast<unsigned char>(original.back()))) original.pop_back();
-      std::size_t a = 0;
-      while (a < original.size() && std::isspace(static_cast<unsigned char>(original[a]))) ++a;
-      layer = original.substr(a, original.rfind('.') - a);
-      while (!layer.empty() && std::isspace(static_cast<unsigned char>(layer.back()))) layer.pop_back();
+      const std::string original = trimmed(full);
+      layer = trimmed(original.substr(0, original.rfind('.')));
       return !layer.empty();
     }
   return false;

@@ -148,26 +148,25 @@ Vec divergence(const GridProblem& p, const Vec& wx, const Vec& wy) {
 
 double relative_residual(const GridProblem& p, const Vec& wx, const Vec& wy, const Vec& x, const Vec& b) {
   const std::size_t s = std::size_t(p.stride);
-  constexpr int kBlocks = 16;
-  double parts[kBlocks][3] = {};
-  parallel_blocks(p.h, p.w, kBlocks, [&](int block, int v0, int v1) {
-    double rr = 0, bb = 0, aa = 0;
+  return residual_ratio(parallel_sum<3>(p.h, p.w, [&](int v0, int v1) {
+    std::array<double, 3> q{};  // |b - L x|^2, |b|^2, |L x|^2
     for (int v = v0; v < v1; ++v) {
       std::size_t i = p.index(0, v);
       for (int u = 0; u < p.w; ++u, ++i) {
         const double e = wx[i], w = wx[i - 1], so = wy[i], n = wy[i - s];
         const double ax = (e + w + so + n) * x[i] - e * x[i + 1] - w * x[i - 1] - so * x[i + s] - n * x[i - s];
-        rr += (b[i] - ax) * (b[i] - ax);
-        bb += b[i] * b[i];
-        aa += ax * ax;
+        q[0] += (b[i] - ax) * (b[i] - ax);
+        q[1] += b[i] * b[i];
+        q[2] += ax * ax;
       }
     }
-    parts[block][0] = rr, parts[block][1] = bb, parts[block][2] = aa;
-  });
-  double rr = 0, bb = 0, aa = 0;
-  for (const auto& q : parts) rr += q[0], bb += q[1], aa += q[2];
-  if (bb == 0.0) return aa == 0.0 ? 0.0 : 1.0;
-  return std::sqrt(rr / bb);
+    return q;
+  }));
+}
+
+double residual_ratio(const std::array<double, 3>& sums) {
+  if (sums[1] == 0.0) return sums[2] == 0.0 ? 0.0 : 1.0;
+  return std::sqrt(sums[0] / sums[1]);
 }
 
 void remove_component_means(const GridProblem& p, Vec& x) {
@@ -175,15 +174,13 @@ void remove_component_means(const GridProblem& p, Vec& x) {
   Vec count(std::size_t(p.components), 0.0);
   const int rows = p.h + 2;  // the padded rows
   if (p.components == 1) {  // the common case, summed in fixed blocks over the cores
-    constexpr int kBlocks = 16;
-    double parts[kBlocks][2] = {};
-    parallel_blocks(rows, p.stride, kBlocks, [&](int block, int r0, int r1) {
-      double s = 0.0, n = 0.0;
+    const std::array<double, 2> q = parallel_sum<2>(rows, p.stride, [&](int r0, int r1) {
+      std::array<double, 2> s{};  // sum, count
       for (std::size_t i = std::size_t(r0) * std::size_t(p.stride); i < std::size_t(r1) * std::size_t(p.stride); ++i)
-        if (p.component[i] >= 0) s += x[i], n += 1.0;
-      parts[block][0] = s, parts[block][1] = n;
+        if (p.component[i] >= 0) s[0] += x[i], s[1] += 1.0;
+      return s;
     });
-    for (const auto& q : parts) sum[0] += q[0], count[0] += q[1];
+    sum[0] = q[0], count[0] = q[1];
   } else {
     for (std::size_t i = 0; i < x.size(); ++i) {
       const int c = p.component[i];

@@ -13,6 +13,7 @@
 //
 // Storage is padded by one pixel on every side (stride w + 2), with zero weights in the pad, so
 // stencil loops need no bounds checks. A padded index is i = (v + 1) * stride + (u + 1).
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -55,6 +56,8 @@ Vec divergence(const GridProblem& p, const Vec& wx, const Vec& wy);
 /// ||b - L x|| / ||b|| (0 when b = 0 and L x = 0; 1 when b = 0 but x is not in the null space).
 double relative_residual(const GridProblem& p, const Vec& wx, const Vec& wy,
                          const Vec& x, const Vec& b);
+/// The same from the sums (|b - L x|^2, |b|^2, |L x|^2).
+double residual_ratio(const std::array<double, 3>& sums);
 
 /// Subtracts from x its mean over each connected component of D; sets x = 0 outside D.
 void remove_component_means(const GridProblem& p, Vec& x);

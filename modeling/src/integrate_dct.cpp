@@ -2,6 +2,7 @@
 #include <fftw3.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <map>
@@ -110,10 +111,8 @@ bool full_rectangle_rhs(const Image& field, const Image& coverage, detail::Vec& 
 
 // ||b - L x|| / ||b|| for the full rectangle's Neumann Laplacian (relative_residual), unpadded.
 double full_rectangle_residual(const detail::Vec& x, const detail::Vec& b, int w, int h) {
-  constexpr int kBlocks = 16;
-  double parts[kBlocks][3] = {};
-  detail::parallel_blocks(h, w, kBlocks, [&](int block, int v0, int v1) {
-    double rr = 0, bb = 0, aa = 0;
+  return detail::residual_ratio(detail::parallel_sum<3>(h, w, [&](int v0, int v1) {
+    std::array<double, 3> q{};  // |b - L x|^2, |b|^2, |L x|^2
     for (int v = v0; v < v1; ++v)
       for (int u = 0; u < w; ++u) {
         const std::size_t i = std::size_t(v) * std::size_t(w) + std::size_t(u);
@@ -121,16 +120,12 @@ double full_rectangle_residual(const detail::Vec& x, const detail::Vec& b, int w
         const double xe = e > 0 ? x[i + 1] : 0.0, xw = we > 0 ? x[i - 1] : 0.0;
         const double xs = so > 0 ? x[i + std::size_t(w)] : 0.0, xn = n > 0 ? x[i - std::size_t(w)] : 0.0;
         const double ax = (e + we + so + n) * x[i] - e * xe - we * xw - so * xs - n * xn;
-        rr += (b[i] - ax) * (b[i] - ax);
-        bb += b[i] * b[i];
-        aa += ax * ax;
+        q[0] += (b[i] - ax) * (b[i] - ax);
+        q[1] += b[i] * b[i];
+        q[2] += ax * ax;
       }
-    parts[block][0] = rr, parts[block][1] = bb, parts[block][2] = aa;
-  });
-  double rr = 0, bb = 0, aa = 0;
-  for (const auto& q : parts) rr += q[0], bb += q[1], aa += q[2];
-  if (bb == 0.0) return aa == 0.0 ? 0.0 : 1.0;
-  return std::sqrt(rr / bb);
+    return q;
+  }));
 }
 
 }  // namespace
@@ -177,15 +172,11 @@ Integration integrate_dct(const Image& field, const Image& coverage) {
   out.report.iterations = out.report.inner_iterations = 1;
   out.report.converged = true;
   // Mean 0 (remove_component_means), summed in fixed blocks.
-  constexpr int kBlocks = 16;
-  double parts[kBlocks] = {};
-  detail::parallel_blocks(h, w, kBlocks, [&](int block, int v0, int v1) {
-    double s = 0.0;
-    for (std::size_t i = std::size_t(v0) * std::size_t(w); i < std::size_t(v1) * std::size_t(w); ++i) s += a[i];
-    parts[block] = s;
-  });
-  double sum = 0.0;
-  for (double q : parts) sum += q;
+  const double sum = detail::parallel_sum<1>(h, w, [&](int v0, int v1) {
+    std::array<double, 1> s{};
+    for (std::size_t i = std::size_t(v0) * std::size_t(w); i < std::size_t(v1) * std::size_t(w); ++i) s[0] += a[i];
+    return s;
+  })[0];
   const double mean = sum / double(a.size());
   out.height = Image(w, h, 1);
   detail::parallel_rows(h, w, [&](int, int v0, int v1) {

@@ -1,6 +1,7 @@
 #include "multigrid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -21,18 +22,14 @@ constexpr int kCoarsestCells = 64;
 // cost more at 1 MP: 9 cycles of 1 sweep, 5 of 3, against 6 of 2).
 constexpr int kSmooth = 2;
 
-// Summed in 16 fixed blocks over the cores (parallel.h): the same value on every machine.
-double dot(const Vec& a, const Vec& b) {
-  constexpr int kBlocks = 16;
-  double parts[kBlocks] = {};
-  parallel_blocks(int(a.size()), 1, kBlocks, [&](int block, int i0, int i1) {
-    double s = 0;
-    for (int i = i0; i < i1; ++i) s += a[std::size_t(i)] * b[std::size_t(i)];
-    parts[block] = s;
-  });
-  double s = 0;
-  for (double q : parts) s += q;
-  return s;
+// a . b summed in fixed blocks over the cores (parallel_sum): the same value on every machine.
+template <class A, class B>
+double dot(const A& a, const B& b) {
+  return parallel_sum<1>(int(a.size()), 1, [&](int i0, int i1) {
+    std::array<double, 1> s{};
+    for (int i = i0; i < i1; ++i) s[0] += double(a[std::size_t(i)]) * double(b[std::size_t(i)]);
+    return s;
+  })[0];
 }
 
 // f(i) for every index of [0, n), over the cores.
@@ -355,42 +352,26 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
   const std::size_t n = b.size();
   Buffer<float> rf(n), zf(n);
   for_each_index(n, [&](std::size_t i) { rf[i] = float(r[i]); });
-  auto dot_rz = [&] {
-    constexpr int kBlocks = 16;
-    double parts[kBlocks] = {};
-    parallel_blocks(int(n), 1, kBlocks, [&](int block, int i0, int i1) {
-      double s = 0;
-      for (int i = i0; i < i1; ++i) s += r[std::size_t(i)] * double(zf[std::size_t(i)]);
-      parts[block] = s;
-    });
-    double s = 0;
-    for (double q : parts) s += q;
-    return s;
-  };
   mg.BasicMultigrid<float, 1>::vcycle(rf.data(), zf.data());
   d.resize(n);
   for_each_index(n, [&](std::size_t i) { d[i] = double(zf[i]); });
-  double rz = dot_rz();
+  double rz = dot(r, zf);
   while (res.iterations < max_iterations) {
     apply(d, ax);
     const double dad = dot(d, ax);
     if (!(dad > 0.0)) break;  // breakdown: the residual is numerically in the null space
     const double alpha = rz / dad;
-    constexpr int kBlocks = 16;
-    double parts[kBlocks] = {};
-    parallel_blocks(int(n), 1, kBlocks, [&](int block, int i0, int i1) {
-      double rr = 0;
+    const double rr = parallel_sum<1>(int(n), 1, [&](int i0, int i1) {
+      std::array<double, 1> s{};
       for (int k = i0; k < i1; ++k) {
         const std::size_t i = std::size_t(k);
         x[i] += alpha * d[i];
         r[i] -= alpha * ax[i];
         rf[i] = float(r[i]);
-        rr += r[i] * r[i];
+        s[0] += r[i] * r[i];
       }
-      parts[block] = rr;
-    });
-    double rr = 0;
-    for (double q : parts) rr += q;
+      return s;
+    })[0];
     ++res.iterations;
     res.relative_residual = std::sqrt(rr) / bnorm;
     if (res.relative_residual <= tolerance) {
@@ -398,7 +379,7 @@ IterativeResult solve_multigrid_system(int w, int h, const Vec& wx, const Vec& w
       break;
     }
     mg.BasicMultigrid<float, 1>::vcycle(rf.data(), zf.data());
-    const double rz_new = dot_rz();
+    const double rz_new = dot(r, zf);
     const double beta = rz_new / rz;
     rz = rz_new;
     for_each_index(n, [&](std::size_t i) { d[i] = double(zf[i]) + beta * d[i]; });

@@ -4,6 +4,7 @@
 // the core count alone, and every row is computed by the same code, so results do not depend on
 // the scheduling: a sum over rows must be combined per chunk in chunk order by the caller.
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <utility>
 #include <thread>
@@ -65,6 +66,20 @@ void parallel_blocks(int n, long long row_cost, int blocks, F&& f) {
     });
   for (int b = 0; b < blocks; b += threads) f(b, range(b).first, range(b).second);
   for (std::thread& th : pool) th.join();
+}
+
+/// Sums that do not depend on the machine: f(begin, end) returns the N partial sums of one block
+/// of [0, n) (16 fixed blocks, spread over the cores by parallel_blocks); they are added in block
+/// order.
+template <int N, class F>
+std::array<double, N> parallel_sum(int n, long long row_cost, F&& f) {
+  constexpr int kBlocks = 16;
+  std::array<std::array<double, N>, kBlocks> parts{};
+  parallel_blocks(n, row_cost, kBlocks, [&](int block, int begin, int end) { parts[std::size_t(block)] = f(begin, end); });
+  std::array<double, N> total{};
+  for (const auto& q : parts)
+    for (int k = 0; k < N; ++k) total[std::size_t(k)] += q[std::size_t(k)];
+  return total;
 }
 
 }  // namespace mock3d::modeling::detail
