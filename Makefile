@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build demo test test-asan bench bench-gpu clean
+.PHONY: all deps configure build demo test test-asan fuzz bench bench-gpu clean
 
 all: build
 
@@ -32,6 +32,16 @@ test-asan: deps
 	cmake --build $(BUILD)-asan -j $(JOBS)
 	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=0 OMP_WAIT_POLICY=passive ctest --output-on-failure -j $(JOBS) --timeout 1200
 
+# The libFuzzer harnesses (clang, ASan + UBSan, in their own build folder), each run for RUNS
+# executions from its seed corpus; the figures go to docs/reliability.md (scripts/fuzz.sh).
+RUNS ?= 1000000
+fuzz:
+	@bash scripts/install-deps.sh --fuzz
+	CC=clang CXX=clang++ cmake -S . -B $(BUILD)-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCK3D_FUZZ=ON \
+	  -DMOCK3D_BUILD_TESTS=OFF -DMOCK3D_BUILD_BENCH=OFF -DMOCK3D_BUILD_STUDIO=OFF
+	cmake --build $(BUILD)-fuzz -j $(JOBS) --target mock3d-fuzzers
+	bash scripts/fuzz.sh $(BUILD)-fuzz $(RUNS) $(FUZZERS)
+
 bench: build
 	@for b in $(BUILD)/bench/mock3d-bench-*; do echo "== $$b"; OMP_WAIT_POLICY=passive $$b --out docs || exit 1; done
 
@@ -42,4 +52,4 @@ bench-gpu: build
 	@for b in render billboard bake pipeline; do echo "== $$b (GPU)"; MOCK3D_REQUIRE_GPU=1 OMP_WAIT_POLICY=passive $(BUILD)/bench/mock3d-bench-$$b --out docs/gpu || exit 1; done
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-asan
+	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-fuzz

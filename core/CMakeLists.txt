@@ -7,8 +7,10 @@ add_library(mock3d_core
   src/image.cpp
   src/colour.cpp
   src/image_io.cpp
+  src/image_structure.cpp
   src/shape_map.cpp
   src/text_file.cpp
+  src/utf8.cpp
   src/output_set.cpp
   src/json_reader.cpp
   src/light_path.cpp

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package mock3d needs to build, test and run headless.
 # Idempotent: packages already present are skipped; apt is only touched when something is missing.
+# `--fuzz` adds clang and its libFuzzer runtime for `make fuzz` (docs/reliability.md).
 set -euo pipefail
 
 PACKAGES=(
@@ -19,6 +20,9 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang libclang-rt-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

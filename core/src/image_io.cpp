@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <system_error>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include "image_structure.h"
 #include "mock3d/core/error.h"
+#include "mock3d/core/utf8.h"
 
 namespace fs = std::filesystem;
 
@@ -23,12 +26,38 @@ std::string one_line(std::string s) {
   return s.empty() ? "unknown error" : s;
 }
 
-// `proxy`, when given, holds the file's bytes and `path` only names it (its extension picks the
-// reader).
-std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, OIIO::Filesystem::IOProxy* proxy = nullptr) {
+// `memory`, when given, holds the file's bytes and `path` only names it (its extension picks the
+// reader). The file's structure is checked first (image_structure.h), under `limits`.
+// An open reader and the proxy it reads from (which must outlive it).
+struct OpenInput {
+  std::unique_ptr<OIIO::ImageInput> in;
+  std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
+  OIIO::ImageInput* operator->() const { return in.get(); }
+  OIIO::ImageInput& operator*() const { return *in; }
+};
+
+OpenInput open_input(const std::string& path, const ImageLimits& limits,
+                                             const std::vector<std::uint8_t>* memory = nullptr) {
   std::error_code ec;
-  if (!proxy && !fs::exists(path, ec)) fail(path, "no such file");
-  if (!proxy && fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
+  if (!memory && !fs::exists(path, ec)) fail(path, "no such file");
+  if (!memory && fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
+  if (memory) {
+    detail::check_image_structure(detail::MemorySource(memory->data(), memory->size()), path, limits);
+  } else {
+    detail::check_image_structure(detail::FileSource(path), path, limits);
+  }
+  const std::string ext = fs::path(path).extension().string();
+  std::unique_ptr<OIIO::Filesystem::IOMemReader> reader;
+  if (memory) {
+    // OpenImageIO 2.4's PSD reader claims proxy support but then opens a file named
+    // "memory.psd" in the current folder; readers without it would do the same.
+    auto probe = OIIO::ImageInput::create(ext.empty() ? std::string() : ext.substr(1));
+    const std::string format = probe ? probe->format_name() : "";
+    if (probe && (format == "psd" || !probe->supports("ioproxy")))
+      fail(path, "OpenImageIO reads " + format + " images from files only, not from memory");
+    reader = std::make_unique<OIIO::Filesystem::IOMemReader>(memory->data(), memory->size());
+  }
+  OIIO::Filesystem::IOProxy* proxy = reader.get();
   // Deliver alpha as the file stores it: without this hint OpenImageIO premultiplies the colour
   // of unassociated-alpha files (PNG, TIFF, TGA) by alpha on read.
   OIIO::ImageSpec config;
@@ -37,10 +66,9 @@ std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, OIIO::File
   if (proxy) config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
   // From memory OpenImageIO is given a plain name with the extension only: it refuses some names
   // (with spaces or a colon) even when it reads through the proxy.
-  const std::string ext = fs::path(path).extension().string();
   auto in = OIIO::ImageInput::open(proxy ? "memory" + ext : path, &config, proxy);
   if (!in) fail(path, "cannot read image: " + one_line(OIIO::geterror()));
-  return in;
+  return {std::move(in), std::move(reader)};
 }
 
 // True when the pixels delivered hold alpha-premultiplied (associated) colour, as OpenEXR always
@@ -96,7 +124,10 @@ void check_limits(const std::string& path, const ImageHeader& h, const ImageLimi
 }  // namespace
 
 ImageHeader probe_image(const std::string& path) {
-  auto in = open_input(path);
+  ImageLimits any;  // the header is returned for the caller to judge; only the structure is checked
+  any.max_side = std::numeric_limits<int>::max();
+  any.max_pixels = std::numeric_limits<std::uint64_t>::max();
+  auto in = open_input(path, any);
   ImageHeader h = header_of(*in);
   in->close();
   return h;
@@ -137,7 +168,7 @@ Image read_open_input(OIIO::ImageInput& in, const std::string& path, const ReadO
 }  // namespace
 
 Image read_image(const std::string& path, const ReadOptions& options) {
-  auto in = open_input(path);
+  auto in = open_input(path, options.limits);
   Image image = read_open_input(*in, path, options);
   in->close();
   return image;
@@ -145,8 +176,7 @@ Image read_image(const std::string& path, const ReadOptions& options) {
 
 Image read_image_memory(const std::vector<std::uint8_t>& bytes, const std::string& name, const ReadOptions& options,
                         ImageHeader* header) {
-  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-  auto in = open_input(name, &proxy);
+  auto in = open_input(name, options.limits, &bytes);
   if (header) *header = header_of(*in);
   Image image = read_open_input(*in, name, options);
   in->close();
@@ -154,7 +184,7 @@ Image read_image_memory(const std::vector<std::uint8_t>& bytes, const std::strin
 }
 
 std::vector<ImageLayer> read_image_layers(const std::string& path, const ReadOptions& options, ImageHeader* canvas) {
-  auto in = open_input(path);
+  auto in = open_input(path, options.limits);
   const ImageHeader merged = header_of(*in);
   check_limits(path, merged, options.limits);
   if (canvas) *canvas = merged;
@@ -164,7 +194,7 @@ std::vector<ImageLayer> read_image_layers(const std::string& path, const ReadOpt
     if (s > 1024) fail(path, "more than 1024 layers");
     if (spec.width <= 0 || spec.height <= 0) continue;  // group markers and empty layers hold no pixels
     ImageLayer layer;
-    layer.name = spec.get_string_attribute("oiio:subimagename");
+    layer.name = as_utf8(spec.get_string_attribute("oiio:subimagename"));  // legacy PSD names: Windows-1252
     layer.x = spec.x;
     layer.y = spec.y;
     layer.bits = int(spec.format.size() * 8);

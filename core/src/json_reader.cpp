@@ -251,6 +251,11 @@ json parse_document(const std::string& text, const std::string& source) {
     std::string what = e.what();
     const auto pos = what.find("parse error");
     fail(source, "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const json::exception& e) {  // out_of_range 406: a number beyond a double's range (1e999)
+    std::string what = e.what();
+    const auto close = what.find("] ");
+    fail(source, "not valid JSON: " + (close == std::string::npos ? what : what.substr(close + 2)) +
+                     (e.id == 406 ? " (numbers must be finite)" : ""));
   }
   DuplicateKeys d;
   json::sax_parse(text, &d);

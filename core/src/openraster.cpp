@@ -1,3 +1,4 @@
+#include "mock3d/core/utf8.h"
 #include "mock3d/core/openraster.h"
 
 #include <pugixml.hpp>
@@ -110,7 +111,7 @@ void OraReader::parse() {
     if (depth > kMaxStackDepth) fail(file, "stack.xml: stacks nested deeper than " + std::to_string(kMaxStackDepth));
     for (const pugi::xml_node& node : stack.children()) {
       const std::string kind = node.name();
-      const std::string name = node.attribute("name").value();
+      const std::string name = as_utf8(node.attribute("name").value());  // XML from elsewhere: maybe not UTF-8
       const std::string at = file + ": stack.xml: <" + kind + (name.empty() ? "" : " name=\"" + name + "\"") + ">";
       if (kind == "stack") {
         self(self, node, group.empty() ? name : (name.empty() ? group : group + "." + name), depth + 1);

@@ -230,7 +230,10 @@ Layer parse_layer(const json& j, const std::string& file, const std::string& pat
     if (!(len > 1e-12)) o.error("normal", "must not be (0, 0, 0): it is the card's plane normal");
     b.centre = {c[0], c[1], c[2]};
     b.size = {sz[0], sz[1]};
-    b.normal = {n[0] / len, n[1] / len, n[2] / len};
+    // A normal that is already unit is kept bit for bit, so that a scene saved and read again is
+    // the same scene (dividing by a length of 1 +- 1 ulp would move its last digits every time).
+    const double k = std::abs(len - 1.0) < 1e-12 ? 1.0 : len;
+    b.normal = {n[0] / k, n[1] / k, n[2] / k};
     if (b.normal.z < Billboard::kMinNormalZ) {
       char why[200];
       std::snprintf(why, sizeof why,
@@ -453,7 +456,7 @@ std::string scene_to_json(const Scene& s) {
     layers.push_back(o);
   }
   j["layers"] = layers;
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";  // text is UTF-8 already; never throw
 }
 
 void save_scene(const Scene& scene, const std::string& path) { write_text_file(path, scene_to_json(scene)); }

@@ -13,6 +13,7 @@
 #include "mock3d/core/error.h"
 #include "large_buffer.h"
 #include "obj_reader.h"
+#include "ply_check.h"
 
 namespace mock3d::modeling {
 namespace {
@@ -49,6 +50,28 @@ bool is_obj(const std::string& path) {
   return ext == ".obj";
 }
 
+/// Coordinates past this are no model's (a corrupt file's 1e300): refused, since a bake frame
+/// fitted around them would overflow.
+constexpr double kMaxCoordinate = 1e15;
+
+// The coordinates a file gave (its own reader's or assimp's) must be finite and within
+// kMaxCoordinate; normals that are not finite are dropped (the bakers then use face normals).
+void check_coordinates(ImportedMesh& in, const std::string& path) {
+  for (std::size_t i = 0; i < in.mesh.positions.size(); ++i) {
+    const glm::dvec3& p = in.mesh.positions[i];
+    for (int a = 0; a < 3; ++a)
+      if (!(std::abs(p[a]) <= kMaxCoordinate))
+        fail(path, "vertex " + std::to_string(i + 1) + " has the coordinate " + std::to_string(p[a]) +
+                       (std::isfinite(p[a]) ? ", beyond 1e15 (a corrupt file?)" : " (a corrupt file?)"));
+  }
+  for (const glm::dvec3& n : in.mesh.normals)
+    if (!(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z))) {
+      in.mesh.normals.clear();
+      in.file_normals = false;
+      break;
+    }
+}
+
 }  // namespace
 
 ImportedMesh import_mesh(const std::string& path, const MeshImportOptions& options) {
@@ -65,11 +88,13 @@ ImportedMesh import_mesh(const std::string& path, const MeshImportOptions& optio
     detail::Buffer<char> text(std::size_t(std::filesystem::file_size(path, ec)));
     if (ec || !in.read(text.data(), std::streamsize(text.size()))) fail(path, "cannot read the file");
     ImportedMesh result = detail::read_obj(std::string_view(text.data(), text.size()), path, options);
+    check_coordinates(result, path);
     result.degenerate_removed = remove_degenerate_faces(result.mesh);
     if (result.mesh.faces.empty()) fail(path, "every triangle in it is degenerate (zero area)");
     return result;
   }
 
+  detail::check_ply_structure(path);  // by content: assimp picks PLY by the file's first bytes too
   Assimp::Importer importer;
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, float(options.crease_degrees));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -96,6 +121,7 @@ ImportedMesh import_mesh(const std::string& path, const MeshImportOptions& optio
     ++result.submeshes;
   }
   if (result.submeshes == 0) result.file_normals = false;
+  check_coordinates(result, path);
   result.degenerate_removed = remove_degenerate_faces(result.mesh);
   if (result.mesh.faces.empty())
     fail(path, result.degenerate_removed > 0 ? "every triangle in it is degenerate (zero area)"

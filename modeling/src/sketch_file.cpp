@@ -14,13 +14,14 @@
 #include "mock3d/core/image_io.h"
 #include "mock3d/core/json_reader.h"
 #include "mock3d/core/text_file.h"
+#include "svg_number.h"
 
 namespace mock3d::modeling {
 
 namespace {
 
-using detail::ObjectReader;
-using detail::parse_document;
+using mock3d::detail::ObjectReader;
+using mock3d::detail::parse_document;
 using nlohmann::json;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -199,9 +200,23 @@ void validate_sketch(const Sketch& s) {
   for (std::size_t i = 0; i < s.curves.size(); ++i) {
     const SketchCurve& c = s.curves[i];
     const std::string where = "curves[" + std::to_string(i) + "]";
-    const auto polylines = flatten_path(c.path, s.flatten_tolerance);
+    std::vector<Polyline> polylines;
+    try {
+      polylines = flatten_path(c.path, s.flatten_tolerance);
+    } catch (const Error& e) {
+      fail(file, where + "." + e.what());  // "path: more than ... segments"
+    }
     if (polyline_length(polylines) <= 0)
       fail(file, where + ".path: the path has zero length (it draws nothing)");
+    // Rasterising converts coordinates to pixel indices: a point far off the canvas (1e98 from a
+    // broken file) is refused rather than overflowed.
+    constexpr double kOff = 1 << 20;
+    for (const Polyline& pl : polylines)
+      for (const glm::dvec2& q : pl.points)
+        if (!(q.x >= -kOff && q.x <= s.width + kOff && q.y >= -kOff && q.y <= s.height + kOff))
+          fail(file, where + ".path: the point (" + detail::format_number(q.x) + ", " + detail::format_number(q.y) +
+                         ") lies more than 1048576 pixels off the " + std::to_string(s.width) + " x " + std::to_string(s.height) +
+                         " canvas");
     if (!c.silhouette.empty() && !silhouettes.count(c.silhouette))
       fail(file, where + ".silhouette: no silhouette is named \"" + c.silhouette + "\"");
     auto finite = [](const CurveValue& v) { return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }); };
@@ -311,7 +326,7 @@ std::string sketch_to_json(const Sketch& s) {
     curves.push_back(j);
   }
   doc["curves"] = curves;
-  return doc.dump(2) + "\n";
+  return doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";  // text is UTF-8 already; never throw
 }
 
 void save_sketch(const Sketch& s, const std::string& path) { write_text_file(path, sketch_to_json(s)); }

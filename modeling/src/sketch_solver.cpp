@@ -496,8 +496,13 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
     } else if (c.thickness == ThicknessProfile::Inflate) {
       const double R = r.g->radius, H = std::max(largest_radius, 1e-9);
       for (std::size_t k = 0; k < n; ++k) {
+        // A sliver that encloses no pixel centre (only coverage) has no distances: its profile is 0.
+        if (!r.g->inside[k]) {
+          profile[k] = 0.0f;
+          continue;
+        }
         const double d = std::min(double(r.g->distance[k]), R);
-        profile[k] = r.g->inside[k] ? float(c.thickness_value * std::sqrt(d * (2 * R - d)) / H) : 0.0f;
+        profile[k] = float(c.thickness_value * std::sqrt(d * (2 * R - d)) / H);
       }
     } else {  // Height: the silhouette's own normals integrated, lowest point 0
       Image field(w, h, 2), cov(w, h, 1);

@@ -16,6 +16,7 @@
 #include <pugixml.hpp>
 
 #include "mock3d/core/error.h"
+#include "mock3d/core/utf8.h"
 #include "svg_number.h"
 
 namespace mock3d::modeling {
@@ -509,7 +510,7 @@ Inherited inherit(const pugi::xml_node& node, const Context& ctx, const Inherite
   s.classes = parent.classes;
   if (!is_root) {
     s.labels.insert(s.labels.begin(), node.attribute("inkscape:label").value());
-    s.ids.insert(s.ids.begin(), node.attribute("id").value());
+    s.ids.insert(s.ids.begin(), as_utf8(node.attribute("id").value()));
     s.classes.insert(s.classes.begin(), node.attribute("class").value());
   }
   return s;
@@ -560,7 +561,7 @@ class Walker {
     SvgElement e;
     if (!element_path(node, ctx, e.path)) return;
     e.element = ctx.element;
-    e.id = node.attribute("id").value();
+    e.id = as_utf8(node.attribute("id").value());
     e.label = node.attribute("inkscape:label").value();
     e.classes = node.attribute("class").value();
     e.ancestor_labels = state.labels;

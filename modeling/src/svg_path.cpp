@@ -130,6 +130,10 @@ constexpr double kSamePoint = 1e-9;
 /// Subdivision depth limit per curve (per quarter turn for arcs): at most 2^24 segments, reached
 /// only when the tolerance is absurdly small next to the curve.
 constexpr int kMaxDepth = 24;
+/// The most segments one path flattens into. A curve inside any canvas mock3d draws (16384 pixels)
+/// needs a few thousand at the finest tolerance; a path past this is far larger than any canvas
+/// (coordinates of 1e13 from a broken file), and is refused rather than flattened for minutes.
+constexpr std::size_t kMaxPathSegments = std::size_t(1) << 18;
 
 bool is_command(char c) {
   return c != '\0' && std::string_view("MmLlHhVvCcSsQqTtAaZz").find(c) != std::string_view::npos;
@@ -380,7 +384,10 @@ double distance_to_segment(dvec2 p, dvec2 a, dvec2 b) {
 /// Collects the straight segments of one subpath, dropping the ones shorter than kSamePoint.
 class PolylineBuilder {
  public:
-  explicit PolylineBuilder(dvec2 start) { line_.points.push_back(start); }
+  /// `budget`: segments the whole path may still take (kMaxPathSegments), shared by its subpaths.
+  PolylineBuilder(dvec2 start, std::size_t& budget, double tolerance) : budget_(budget), tolerance_(tolerance) {
+    line_.points.push_back(start);
+  }
 
   dvec2 last() const { return line_.points.back(); }
 
@@ -389,6 +396,10 @@ class PolylineBuilder {
   void segment_to(dvec2 p, dvec2 d0, dvec2 d1, double tiny) {
     const dvec2 chord = p - last();
     if (!(glm::length(chord) > kSamePoint)) return;
+    if (budget_ == 0)
+      fail("path", "more than " + std::to_string(kMaxPathSegments) + " segments at a tolerance of " + detail::format_number(tolerance_) +
+                       " pixels: a curve far larger than any canvas (scale the drawing down)");
+    budget_ -= 1;
     line_.points.push_back(p);
     line_.tangents.push_back({unit_or_chord(d0, chord, tiny), unit_or_chord(d1, chord, tiny)});
   }
@@ -420,6 +431,8 @@ class PolylineBuilder {
 
  private:
   Polyline line_;
+  std::size_t& budget_;
+  double tolerance_;
 };
 
 // Cubic Bézier (quadratics are degree-elevated to cubics: the same curve and parameterisation).
@@ -663,8 +676,9 @@ std::vector<Polyline> flatten_path(const Path& path, double tolerance, const Aff
   if (!(tolerance > 0.0) || !std::isfinite(tolerance))
     fail("flatten_path", "tolerance must be a positive number of pixels, not " + detail::format_number(tolerance));
   std::vector<Polyline> result;
+  std::size_t budget = kMaxPathSegments;
   for (const Subpath& sub : path.subpaths) {
-    PolylineBuilder builder(transform.apply(sub.start));
+    PolylineBuilder builder(transform.apply(sub.start), budget, tolerance);
     dvec2 from = sub.start;
     for (const PathSegment& s : sub.segments) {
       flatten_segment(from, s, transform, tolerance, builder);

@@ -247,5 +247,71 @@ TEST(MeshImport, MissingEmptyUnreadableAndFacelessFilesAreRefusedNamingTheFile) 
   }
 }
 
+// PLY files are walked before assimp reads them (modeling/src/ply_check.h): assimp 5.2 loops
+// forever on an ASCII value that is not a number and reads past its buffers on a binary face
+// indexing a vertex the file lacks (both found by the mesh fuzzer).
+TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
+  const std::string dir = test::temp_dir();
+  const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
+  std::string bad_number = ply_of(box);
+  bad_number.replace(bad_number.find("end_header\n") + 11 + 5, 1, "solid");  // inside the first vertex
+  std::string bad_index = ply_of(box);
+  bad_index.replace(bad_index.rfind("3 "), 2, "3 99 ");
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) binary.append(reinterpret_cast<const char*>(&v), 4);
+  const std::int32_t face[3] = {0, 1, 3};
+  binary += char(3);
+  binary.append(reinterpret_cast<const char*>(face), 12);
+  std::string many = ply_of(box);
+  many.replace(many.find("element face 12"), 15, "element face 4000000000");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {bad_number, "is not a finite number"},
+      {bad_index, "PLY face "},
+      {binary, "PLY face 0 vertex_indices: vertex 3 of 3"},
+      {many, "PLY element face declares 4000000000 entries, more than the file's"},
+      {"plyply\nformat ascii 1.0\nend_header\n", "line 1: a PLY file starts with the line \"ply\""},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "PLY header without end_header"}};
+  int k = 0;
+  for (const auto& [text, why] : cases) {
+    const std::string path = dir + "/bad" + std::to_string(k++) + ".ply";
+    write_text_file(path, text);
+    try {
+      modeling::import_mesh(path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
+    }
+  }
+  // What the fuzzer found, and a valid binary PLY, which still reads.
+  EXPECT_THROW(modeling::import_mesh(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/mesh/ply_assimp_hang.ply"), Error);
+  std::string good = binary;
+  good[good.size() - 4] = 2;
+  write_text_file(dir + "/good.ply", good);
+  EXPECT_EQ(modeling::import_mesh(dir + "/good.ply").mesh.faces.size(), 1u);
+}
+
+TEST(MeshImport, CoordinatesThatAreNotFiniteOrBeyondAnyModelAreRefused) {
+  // Found by the mesh fuzzer: assimp's STL reader passes "nan" and "inf" through.
+  const std::string dir = test::temp_dir();
+  const std::string stl = "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 VALUE 0\nendloop\nendfacet\nendsolid s\n";
+  for (const auto& [value, why] : std::vector<std::pair<std::string, std::string>>{
+           {"nan", "has the coordinate nan (a corrupt file?)"}, {"1e20", "beyond 1e15 (a corrupt file?)"}, {"1e300", "has the coordinate inf (a corrupt file?)"}}) {
+    std::string text = stl;
+    text.replace(text.find("VALUE"), 5, value);
+    write_text_file(dir + "/s.stl", text);
+    try {
+      modeling::import_mesh(dir + "/s.stl");
+      ADD_FAILURE() << value << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+  write_text_file(dir + "/s.obj", "v 0 0 0\nv 1 0 0\nv 0 1e300 0\nf 1 2 3\n");
+  EXPECT_THROW(modeling::import_mesh(dir + "/s.obj"), Error);
+  EXPECT_THROW(modeling::import_mesh(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/mesh/stl_non_finite_coordinate.stl"), Error);
+}
+
 }  // namespace
 }  // namespace mock3d

@@ -5,6 +5,8 @@
 // solves, warm, to the same answer.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -290,6 +292,38 @@ TEST(SketchFile, DuplicateKeysAreRefusedWithTheirPath) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), "leaf.json: curves[0].path: duplicate key");
   }
+}
+
+TEST(SketchSolver, ASilhouetteThatEnclosesNoPixelCentreSolvesWithAThicknessOfZero) {
+  // Found by the sketch fuzzer: an open silhouette (a line, with anti-aliased coverage but no
+  // pixel centre inside) had its thickness read from distances it never computed.
+  std::ifstream in(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/sketch/sliver_silhouette.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Sketch sketch = modeling::scaled_sketch(modeling::parse_sketch(text, "sliver.json"), 0.125);
+  modeling::SketchOptions o;
+  o.threads = 1;
+  const modeling::SketchMaps maps = modeling::solve_sketch(sketch, o);
+  ASSERT_EQ(maps.shape.width, 64);
+  for (float v : maps.shape.pixels) ASSERT_TRUE(std::isfinite(v));
+  // The line runs from (104, 408) to (150, 372) on the 512-pixel canvas: (14, 49) at an eighth.
+  EXPECT_GT(maps.shape.at(14, 49, 3), 0.0f) << "the sliver's coverage";
+  EXPECT_GT(maps.shape.at(32, 32, 2), 0.2f) << "the pillow's own thickness";
+}
+
+TEST(SketchSolver, ACurveFarOffTheCanvasIsRefusedBeforeItIsRasterised) {
+  // Found by the sketch fuzzer: a control point at 1e98 overflowed the rasteriser's pixel indices.
+  const std::string json = R"({"format": "mock3d-sketch/1", "size": [64, 64], "curves": [
+    {"type": "silhouette", "path": "M 10 10 L 50 10 L 2e98 50 Z"}]})";
+  std::string m;
+  try {
+    modeling::parse_sketch(json, "far.json");
+  } catch (const Error& e) {
+    m = e.what();
+  }
+  EXPECT_EQ(m, "far.json: curves[0].path: the point (2e+98, 50) lies more than 1048576 pixels off the 64 x 64 canvas");
+  std::ifstream in(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/sketch/curve_far_off_canvas.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THROW(modeling::parse_sketch(text, "found.json"), Error);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "mock3d/core/error.h"
+#include "mock3d/modeling/sketch_file.h"
 #include "mock3d/modeling/svg_document.h"
 #include "support/test_support.h"
 
@@ -388,6 +389,22 @@ TEST(SvgDocument, ReadsFilesAndRefusesMissingAndHugeOnes) {
                                          "before reading");
   }
   fs::remove(huge);
+}
+
+}  // namespace
+}  // namespace mock3d
+
+namespace mock3d {
+namespace {
+
+TEST(SvgDocument, IdsThatAreNotUtf8BecomeUtf8AndTheSketchIsWritten) {
+  // Found by the SVG fuzzer: an id in Latin-1 made the sketch file's writer throw.
+  const std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"20\" height=\"20\"><path id=\"caf\xe9\" d=\"M 2 2 L 18 2 L 10 18 Z\"/></svg>";
+  const modeling::SvgDocument doc = modeling::parse_svg_document(svg, "latin.svg");
+  ASSERT_EQ(doc.elements.size(), 1u);
+  EXPECT_EQ(doc.elements[0].id, "caf\xc3\xa9");
+  const modeling::Sketch sketch = modeling::sketch_from_svg(doc, "latin.svg");
+  EXPECT_NE(modeling::sketch_to_json(sketch).find("caf\xc3\xa9"), std::string::npos);
 }
 
 }  // namespace

@@ -515,5 +515,23 @@ TEST(SvgFlatten, RejectsANonPositiveTolerance) {
   EXPECT_THROW(flatten_path(parse("M0 0 L1 1"), NAN), Error);
 }
 
+TEST(SvgFlatten, APathFarLargerThanAnyCanvasIsRefusedInsteadOfFlattenedForMinutes) {
+  // Found by the SVG fuzzer: control points of 5e13 pixels took seconds per curve to flatten.
+  const Path huge = parse_svg_path("M 0 0 C 5e13 0 5e13 5e13 0 5e13 C -5e13 5e13 -5e13 0 0 0", "d");
+  std::string m;
+  try {
+    flatten_path(huge, 0.05);
+  } catch (const Error& e) {
+    m = e.what();
+  }
+  EXPECT_EQ(m, "path: more than 262144 segments at a tolerance of 0.05 pixels: a curve far larger than any canvas (scale the drawing down)");
+  // A circle as large as the largest canvas, at a hundredth of a pixel, is far inside the budget.
+  const Path circle = parse_svg_path("M 0 8192 A 8192 8192 0 1 0 16384 8192 A 8192 8192 0 1 0 0 8192 Z", "d");
+  const std::vector<Polyline> lines = flatten_path(circle, 0.01);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_GT(lines[0].segments(), 1000u);
+  EXPECT_LT(lines[0].segments(), 262144u / 8);
+}
+
 }  // namespace
 }  // namespace mock3d

@@ -12,7 +12,11 @@ namespace mock3d {
 
 class Error : public std::runtime_error {
  public:
-  explicit Error(const std::string& message) : std::runtime_error(message) {}
+  /// Control characters in `message` (a newline in a name read from a file, say) are written as
+  /// escapes (\n, \r, \t, \xNN), so that the message stays one line whatever it quotes.
+  explicit Error(const std::string& message) : std::runtime_error(one_line(message)) {}
+
+  static std::string one_line(const std::string& message);
 };
 
 /// Throws Error("<where>: <what>"); `where` may be empty.

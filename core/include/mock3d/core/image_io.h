@@ -3,7 +3,9 @@
 // else OpenImageIO reads.
 //
 //  - Sizes are checked against ImageLimits from the header *before* any pixel is allocated
-//    (OpenImageIO 2.4 enforces no limit for PNG: a 65535x65535 header would allocate ~17 GB).
+//    (OpenImageIO 2.4 enforces no limit for PNG: a 65535x65535 header would allocate ~17 GB), and
+//    PNG, EXR and PSD files have their declared structure checked before OpenImageIO opens them
+//    (core/src/image_structure.h: what fuzzing found Debian's libraries trust).
 //  - Integer files are normalised to [0, 1]; float files (EXR, float TIFF) are read as stored.
 //  - ImageRole::Colour images come back Encoding::SRGB (or Linear for float files and files that
 //    say so); ImageRole::Data images come back Encoding::Data, never colour-managed.
@@ -52,7 +54,8 @@ Image read_image(const std::string& path, const ReadOptions& options = {});
 
 /// Reads an image held in memory (a member of a layered file): `name` names it in errors and its
 /// extension picks the reader; the same limits and roles as read_image. `header`, when given,
-/// receives the header as stored (its bits per sample).
+/// receives the header as stored (its bits per sample). Formats whose OpenImageIO reader cannot
+/// read from memory (PSD in OpenImageIO 2.4) are refused.
 Image read_image_memory(const std::vector<std::uint8_t>& bytes, const std::string& name, const ReadOptions& options = {},
                         ImageHeader* header = nullptr);
 
