@@ -41,10 +41,15 @@ OpenInput open_input(const std::string& path, const ImageLimits& limits,
   std::error_code ec;
   if (!memory && !fs::exists(path, ec)) fail(path, "no such file");
   if (!memory && fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
+  std::string format;  // by the file's signature, or "" (then by its name, as OpenImageIO chooses)
   if (memory) {
-    detail::check_image_structure(detail::MemorySource(memory->data(), memory->size()), path, limits);
+    const detail::MemorySource src(memory->data(), memory->size());
+    detail::check_image_structure(src, path, limits);
+    format = detail::signature_format(src);
   } else {
-    detail::check_image_structure(detail::FileSource(path), path, limits);
+    const detail::FileSource src(path);
+    detail::check_image_structure(src, path, limits);
+    format = detail::signature_format(src);
   }
   const std::string ext = fs::path(path).extension().string();
   std::unique_ptr<OIIO::Filesystem::IOMemReader> reader;
@@ -52,9 +57,9 @@ OpenInput open_input(const std::string& path, const ImageLimits& limits,
     // OpenImageIO 2.4's PSD reader claims proxy support but then opens a file named
     // "memory.psd" in the current folder; readers without it would do the same.
     auto probe = OIIO::ImageInput::create(ext.empty() ? std::string() : ext.substr(1));
-    const std::string format = probe ? probe->format_name() : "";
-    if (probe && (format == "psd" || !probe->supports("ioproxy")))
-      fail(path, "OpenImageIO reads " + format + " images from files only, not from memory");
+    const std::string named = probe ? probe->format_name() : "";
+    if (probe && (named == "psd" || format == "psd" || !probe->supports("ioproxy")))
+      fail(path, "OpenImageIO reads " + (format == "psd" ? format : named) + " images from files only, not from memory");
     reader = std::make_unique<OIIO::Filesystem::IOMemReader>(memory->data(), memory->size());
   }
   OIIO::Filesystem::IOProxy* proxy = reader.get();
@@ -66,8 +71,24 @@ OpenInput open_input(const std::string& path, const ImageLimits& limits,
   if (proxy) config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
   // From memory OpenImageIO is given a plain name with the extension only: it refuses some names
   // (with spaces or a colon) even when it reads through the proxy.
-  auto in = OIIO::ImageInput::open(proxy ? "memory" + ext : path, &config, proxy);
-  if (!in) fail(path, "cannot read image: " + one_line(OIIO::geterror()));
+  const std::string name = proxy ? "memory" + ext : path;
+  // The reader of the format the signature says, else the one the file's extension names, and no
+  // other: left to itself OpenImageIO tries every reader it has on a file its first choice refuses,
+  // which would open every one of them (LibRaw, FITS, DPX, ...) to files from elsewhere.
+  // Created from a format name or a bare extension ("png"), for which OpenImageIO returns that
+  // reader as it is; given a file name or the proxy, create() would check the bytes with it and,
+  // when they do not pass, try every other. The reader takes the proxy from `config` as it opens.
+  std::string by = format;
+  if (by.empty() && ext.size() > 1) {
+    by = ext.substr(1);
+    std::transform(by.begin(), by.end(), by.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  }
+  auto in = by.empty() ? nullptr : OIIO::ImageInput::create(by);
+  if (!in)
+    fail(path, "cannot read image: no reader for " + (ext.empty() ? std::string("a file without an extension") : "\"" + ext + "\" files") +
+                   " (" + one_line(OIIO::geterror()) + ")");
+  OIIO::ImageSpec spec;
+  if (!in->open(name, spec, config)) fail(path, "cannot read image: " + one_line(in->geterror()));
   return {std::move(in), std::move(reader)};
 }
 

@@ -321,6 +321,15 @@ bool starts_with(const ByteSource& src, const char* magic, std::size_t n) {
 
 }  // namespace
 
+std::string signature_format(const ByteSource& src) {
+  if (starts_with(src, "\x89PNG\r\n\x1a\n", 8)) return "png";
+  if (starts_with(src, "\x76\x2f\x31\x01", 4)) return "openexr";
+  if (starts_with(src, "II*\0", 4) || starts_with(src, "MM\0*", 4)) return "tiff";
+  if (starts_with(src, "\xff\xd8\xff", 3)) return "jpeg";
+  if (starts_with(src, "8BPS", 4)) return "psd";
+  return "";
+}
+
 void check_image_structure(const ByteSource& src, const std::string& name, const ImageLimits& limits) {
   if (starts_with(src, "\x89PNG\r\n\x1a\n", 8)) {
     Reader r(src, name, true);

@@ -57,6 +57,12 @@ class FileSource final : public ByteSource {
   std::uint64_t size_ = 0;
 };
 
+/// The OpenImageIO format the file's first bytes say ("png", "openexr", "tiff", "jpeg", "psd"),
+/// or "" for none of those. image_io.cpp opens such a file with that format's reader alone: left
+/// to itself OpenImageIO tries every reader it has on a file its first choice refuses (LibRaw's
+/// among them, which allocates and clears megabytes for each try).
+std::string signature_format(const ByteSource& src);
+
 /// Checks `src` (named `name` in errors) as described above, under `limits`.
 void check_image_structure(const ByteSource& src, const std::string& name, const ImageLimits& limits);
 

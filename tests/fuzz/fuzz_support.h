@@ -69,13 +69,15 @@ inline std::string scratch_file(const std::string& ext, const std::uint8_t* data
   return path;
 }
 
-/// Image limits of the harnesses, far below the readers' defaults so that an input cannot ask
-/// for more than the fuzzer's allocation limit: 2048 per side, 1M pixels, 8 channels (a float
-/// RGBA image of 1M pixels is 16 MB).
+/// Image limits of the harnesses, far below the readers' defaults (the same checks, smaller
+/// numbers): 512 per side, 64K pixels, 8 channels, so that a float RGBA image or a layer placed
+/// on a canvas is at most 1 MB. With larger limits every input that claims a large canvas costs
+/// the harness (and OpenImageIO's conversion buffers) the clearing of megabytes of fresh pages,
+/// and the fuzzer most of its speed.
 inline ImageLimits fuzz_image_limits() {
   ImageLimits l;
-  l.max_side = 2048;
-  l.max_pixels = 1u << 20;
+  l.max_side = 512;
+  l.max_pixels = 1u << 16;
   l.max_channels = 8;
   return l;
 }
