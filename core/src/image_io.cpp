@@ -102,14 +102,18 @@ bool stores_associated_alpha(OIIO::ImageInput& in) {
 }
 
 // Straight <-> premultiplied alpha for the colour channels of an image with alpha last (2 or 4
-// channels). Dividing leaves pixels with alpha 0 unchanged.
-void multiply_alpha(Image& image, bool divide) {
+// channels). Dividing leaves pixels with alpha 0 unchanged; `at_most_one` clamps the quotient to 1
+// (an integer file's colour cannot exceed its alpha, except in a malformed one).
+void multiply_alpha(Image& image, bool divide, bool at_most_one = false) {
   if (image.channels != 2 && image.channels != 4) return;
   const int alpha = image.channels - 1;
   for (std::size_t p = 0; p < image.pixel_count(); ++p) {
     float* px = &image.pixels[p * std::size_t(image.channels)];
     if (divide && !(px[alpha] > 0.0f)) continue;
-    for (int c = 0; c < alpha; ++c) px[c] = divide ? px[c] / px[alpha] : px[c] * px[alpha];
+    for (int c = 0; c < alpha; ++c) {
+      px[c] = divide ? px[c] / px[alpha] : px[c] * px[alpha];
+      if (at_most_one) px[c] = std::min(px[c], 1.0f);
+    }
   }
 }
 
@@ -172,7 +176,7 @@ Image read_open_input(OIIO::ImageInput& in, const std::string& path, const ReadO
   }
   const bool associated = stores_associated_alpha(in);
   // In memory alpha is straight (docs/conventions.md); data maps stay exactly as stored.
-  if (associated && options.role == ImageRole::Colour) multiply_alpha(image, true);
+  if (associated && options.role == ImageRole::Colour) multiply_alpha(image, true, !h.is_float);
 
   if (options.role == ImageRole::Data) {
     image.encoding = Encoding::Data;

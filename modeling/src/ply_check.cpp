@@ -208,6 +208,8 @@ void check_ply_structure(const std::string& path) {
         }
         const double n = values.next(p.count, what + " (its length)");
         if (n < 0 || n > double(kMaxList)) fail(path, "PLY " + what + ": a list of " + std::to_string(std::int64_t(n)) + " items");
+        // assimp 5.2's triangulation aborts (an assertion) on a face of no vertices.
+        if (p.indices && n < 3) fail(path, "PLY " + what + ": a face of " + std::to_string(std::int64_t(n)) + " vertices (at least 3)");
         for (std::uint64_t k = 0; k < std::uint64_t(n); ++k) {
           const double v = values.next(p.item, what);
           if (p.indices && !(v >= 0 && v < double(vertices)))

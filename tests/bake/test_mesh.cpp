@@ -271,6 +271,9 @@ TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
       {binary, "PLY face 0 vertex_indices: vertex 3 of 3"},
       {many, "PLY element face declares 4000000000 entries, more than the file's"},
       {"plyply\nformat ascii 1.0\nend_header\n", "line 1: a PLY file starts with the line \"ply\""},
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+       "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0\n",
+       "PLY face 0 vertex_indices: a face of 0 vertices (at least 3)"},
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "PLY header without end_header"}};
   int k = 0;
   for (const auto& [text, why] : cases) {

@@ -174,5 +174,18 @@ TEST(ImageStructure, PsdLayerRecordsNeedTheirColourChannelsOnceAndDataThatFits) 
   expect_error([&] { read_psd_bytes(found, "found.psd"); }, {"found.psd: PSD"});
 }
 
+TEST(ImageStructure, PremultipliedColourOverItsAlphaReadsAtMostOne) {
+  // Found by the image fuzzer: a TIFF with associated alpha whose colour exceeds its alpha (a
+  // malformed file) was divided into values over 1, outside what an integer file can mean.
+  const auto found = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/image/tiff_premultiplied_colour_over_alpha.tif");
+  ReadOptions colour;
+  const Image im = read_image_memory(found, "found.tif", colour);
+  ASSERT_EQ(im.channels, 4);
+  float hi = 0;
+  for (float v : im.pixels) hi = std::max(hi, v);
+  EXPECT_LE(hi, 1.0f);
+  EXPECT_GT(hi, 0.5f);
+}
+
 }  // namespace
 }  // namespace mock3d
