@@ -185,6 +185,16 @@ void check_ply_structure(const std::string& path) {
   }
   if (!ended) fail(path, "PLY header without end_header (truncated file)");
   if (format.empty()) fail(path, "PLY header without a format line");
+  // assimp 5.2 hangs on a PLY without a vertex or a face element: nothing to bake anyway.
+  auto count_of = [&](const std::string& name) -> std::int64_t {
+    for (const Element& e : elements)
+      if (e.name == name) return std::int64_t(e.count);
+    return -1;
+  };
+  if (count_of("vertex") < 3 || count_of("face") < 1)
+    fail(path, "PLY file without triangles: it needs a vertex element of 3 or more and a face element of 1 or more (" +
+                   (count_of("vertex") < 0 ? std::string("no vertex element") : std::to_string(count_of("vertex")) + " vertices") + ", " +
+                   (count_of("face") < 0 ? std::string("no face element") : std::to_string(count_of("face")) + " faces") + ")");
   const std::uint64_t size = std::filesystem::file_size(path);
   const std::uint64_t at = std::uint64_t(in.tellg());
   // Every element takes at least a byte (binary) or two characters (ASCII) per property.

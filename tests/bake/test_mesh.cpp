@@ -274,7 +274,8 @@ TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
        "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0\n",
        "PLY face 0 vertex_indices: a face of 0 vertices (at least 3)"},
-      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "PLY header without end_header"}};
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "PLY header without end_header"},
+      {"ply\nformat ascii 1.0\nend_header\n", "PLY file without triangles: it needs a vertex element of 3 or more and a face element of 1 or more (no vertex element, no face element)"}};
   int k = 0;
   for (const auto& [text, why] : cases) {
     const std::string path = dir + "/bad" + std::to_string(k++) + ".ply";
