@@ -2,6 +2,7 @@
 # Runs mock3d's libFuzzer harnesses (tests/fuzz, docs/reliability.md) and writes their figures into
 # docs/reliability.md between <!-- BEGIN fuzz --> and <!-- END fuzz -->.
 #   scripts/fuzz.sh BUILD_DIR [RUNS] [HARNESS...]     (`make fuzz [RUNS=N] [FUZZERS="scene mesh"]`)
+#   scripts/fuzz.sh BUILD_DIR report                  (the table again from the last runs' logs)
 # Each harness runs RUNS executions (default 1,000,000) from its seed corpus (tests/fuzz/corpus/
 # <name> and tests/fuzz/regressions/<name>, never written to) and a working corpus in
 # BUILD_DIR/corpus/<name>, which it grows and which the next run starts from. A finding (a crash, a
@@ -23,7 +24,14 @@ harnesses=("$@")
 [ ${#harnesses[@]} -eq 0 ] && harnesses=("${all[@]}")
 root=$(cd "$(dirname "$0")/.." && pwd)
 parallel=${FUZZ_PARALLEL:-$(nproc 2>/dev/null || echo 2)}
-case "$runs" in '' | *[!0-9]*) echo "fuzz.sh: RUNS: \"$runs\" is not a whole number of executions" >&2; exit 2 ;; esac
+report_only=0
+if [ "$runs" = report ]; then
+  report_only=1
+  harnesses=()
+  for name in "${all[@]}"; do [ -f "$build/logs/$name.result" ] && harnesses+=("$name"); done
+else
+  case "$runs" in '' | *[!0-9]*) echo "fuzz.sh: RUNS: \"$runs\" is not a whole number of executions" >&2; exit 2 ;; esac
+fi
 
 leaks_as_it_runs() {
   case "$1" in scene | light_path | svg) return 0 ;; *) return 1 ;; esac
@@ -68,15 +76,17 @@ run_one() {
 }
 
 mkdir -p "$build/logs"
-echo "fuzz.sh: ${harnesses[*]}: $runs executions each, $parallel at a time (logs in $build/logs)"
-for name in "${harnesses[@]}"; do
-  while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
-  run_one "$name" &
-done
-wait
+if [ "$report_only" = 0 ]; then
+  echo "fuzz.sh: ${harnesses[*]}: $runs executions each, $parallel at a time (logs in $build/logs)"
+  for name in "${harnesses[@]}"; do
+    while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
+    run_one "$name" &
+  done
+  wait
+fi
 
-# The table: one row per harness from libFuzzer's final statistics.
-rows=""
+# The table: one row per harness from libFuzzer's final statistics, kept in BUILD_DIR/logs/<name>.row
+# so that a run of some harnesses leaves the others' rows of earlier runs in the table.
 failed=0
 for name in "${harnesses[@]}"; do
   log="$build/logs/$name.log"
@@ -96,14 +106,18 @@ for name in "${harnesses[@]}"; do
     found="**${kind:-exit $status}** (${art:-no input saved})"
     echo "fuzz.sh: $name: finding: ${kind:-exit status $status}; input: $build/findings/$name/$art; log: $log" >&2
   fi
-  rows+="| \`$name\` | $(printf "%'d" "${execs:-0}") | $(printf '%.0f' "$secs") | $rate | ${cov:-?} | ${ft:-?} | ${corp:-?} | ${rss:-?} | $found |"$'\n'
+  echo "| \`$name\` | $(date -u -r "$build/logs/$name.result" +%Y-%m-%d) | $(printf "%'d" "${execs:-0}") | $(printf '%.0f' "$secs") | $rate | ${cov:-?} | ${ft:-?} | ${corp:-?} | ${rss:-?} | $found |" >"$build/logs/$name.row"
+done
+rows=""
+for name in "${all[@]}"; do
+  [ -f "$build/logs/$name.row" ] && rows+="$(cat "$build/logs/$name.row")"$'\n'
 done
 
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
-table="Run of $(date -u +%Y-%m-%d) on $(nproc) cores ($cpu), $parallel harnesses at a time, $(printf "%'d" "$runs") executions requested each (\`make fuzz RUNS=$runs\`); clang $(clang --version | head -1 | grep -oE '[0-9]+\.[0-9.]+' | head -1), ASan + UBSan + LeakSanitizer.
+table="On $(nproc) cores ($cpu), $parallel harnesses at a time; clang $(clang --version | head -1 | grep -oE '[0-9]+\.[0-9.]+' | head -1), ASan + UBSan + LeakSanitizer. Each row is the harness's latest run (\`make fuzz RUNS=N\`).
 
-| harness | executions | seconds | executions/s | coverage (edges) | features | corpus | peak RSS MiB | findings |
-|---|---|---|---|---|---|---|---|---|
+| harness | run | executions | seconds | executions/s | coverage (edges) | features | corpus | peak RSS MiB | findings |
+|---|---|---|---|---|---|---|---|---|---|
 $rows"
 
 doc="$root/docs/reliability.md"
