@@ -78,10 +78,13 @@ OpenInput open_input(const std::string& path, const ImageLimits& limits,
   // Created from a format name or a bare extension ("png"), for which OpenImageIO returns that
   // reader as it is; given a file name or the proxy, create() would check the bytes with it and,
   // when they do not pass, try every other. The reader takes the proxy from `config` as it opens.
-  std::string by = format;
-  if (by.empty() && ext.size() > 1) {
-    by = ext.substr(1);
-    std::transform(by.begin(), by.end(), by.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string by_ext = ext.size() > 1 ? ext.substr(1) : std::string();
+  std::transform(by_ext.begin(), by_ext.end(), by_ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string by = format.empty() ? by_ext : format;
+  // Camera raw files (.dng, .nef, .cr2, ...) begin as TIFF files do: their extension's reader wins.
+  if (format == "tiff" && !by_ext.empty()) {
+    auto named = OIIO::ImageInput::create(by_ext);
+    if (named && std::string(named->format_name()) == "raw") by = by_ext;
   }
   auto in = by.empty() ? nullptr : OIIO::ImageInput::create(by);
   if (!in)
