@@ -26,8 +26,6 @@ std::string one_line(std::string s) {
   return s.empty() ? "unknown error" : s;
 }
 
-// `memory`, when given, holds the file's bytes and `path` only names it (its extension picks the
-// reader). The file's structure is checked first (image_structure.h), under `limits`.
 // An open reader and the proxy it reads from (which must outlive it).
 struct OpenInput {
   std::unique_ptr<OIIO::ImageInput> in;
@@ -36,63 +34,76 @@ struct OpenInput {
   OIIO::ImageInput& operator*() const { return *in; }
 };
 
-OpenInput open_input(const std::string& path, const ImageLimits& limits,
-                                             const std::vector<std::uint8_t>* memory = nullptr) {
-  std::error_code ec;
-  if (!memory && !fs::exists(path, ec)) fail(path, "no such file");
-  if (!memory && fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
-  std::string format;  // by the file's signature, or "" (then by its name, as OpenImageIO chooses)
+// The file's extension without its dot, in lower case ("" for none).
+std::string extension_of(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+// Checks the file's structure (image_structure.h) and returns the format its signature names
+// ("" for none of those checked).
+std::string checked_signature(const std::string& path, const ImageLimits& limits, const std::vector<std::uint8_t>* memory) {
   if (memory) {
     const detail::MemorySource src(memory->data(), memory->size());
     detail::check_image_structure(src, path, limits);
-    format = detail::signature_format(src);
-  } else {
-    const detail::FileSource src(path);
-    detail::check_image_structure(src, path, limits);
-    format = detail::signature_format(src);
+    return detail::signature_format(src);
   }
-  const std::string ext = fs::path(path).extension().string();
-  std::unique_ptr<OIIO::Filesystem::IOMemReader> reader;
-  if (memory) {
-    // OpenImageIO 2.4's PSD reader claims proxy support but then opens a file named
-    // "memory.psd" in the current folder; readers without it would do the same.
-    auto probe = OIIO::ImageInput::create(ext.empty() ? std::string() : ext.substr(1));
-    const std::string named = probe ? probe->format_name() : "";
-    if (probe && (named == "psd" || format == "psd" || !probe->supports("ioproxy")))
-      fail(path, "OpenImageIO reads " + (format == "psd" ? format : named) + " images from files only, not from memory");
-    reader = std::make_unique<OIIO::Filesystem::IOMemReader>(memory->data(), memory->size());
+  const detail::FileSource src(path);
+  detail::check_image_structure(src, path, limits);
+  return detail::signature_format(src);
+}
+
+// The reader for a file: the one its signature names, else the one its extension names, and no
+// other. Left to itself OpenImageIO tries every reader it has on a file its first choice refuses,
+// which would open every one of them (LibRaw, FITS, DPX, ...) to files from elsewhere. Camera raw
+// files (.dng, .nef, .cr2) begin as TIFF files do: their extension's raw reader wins. Created from
+// a format name or a bare extension, for which OpenImageIO returns that reader as it is (given a
+// file name or a proxy, create() checks the bytes with it and, when they do not pass, tries the
+// others).
+std::unique_ptr<OIIO::ImageInput> reader_for(const std::string& path, const std::string& signature, const std::string& ext) {
+  std::string by = signature.empty() ? ext : signature;
+  if (signature == "tiff" && !ext.empty()) {
+    auto named = OIIO::ImageInput::create(ext);
+    if (named && std::string(named->format_name()) == "raw") by = ext;
   }
-  OIIO::Filesystem::IOProxy* proxy = reader.get();
+  auto in = by.empty() ? nullptr : OIIO::ImageInput::create(by);
+  if (!in)
+    fail(path, "cannot read image: no reader for " + (ext.empty() ? std::string("a file without an extension") : "\"." + ext + "\" files") +
+                   " (" + one_line(OIIO::geterror()) + ")");
+  return in;
+}
+
+// Opens `path`, or with `memory` the file's bytes, which `path` then only names (its extension
+// picks the reader where the bytes' signature does not). The structure is checked first.
+OpenInput open_input(const std::string& path, const ImageLimits& limits, const std::vector<std::uint8_t>* memory = nullptr) {
+  std::error_code ec;
+  if (!memory && !fs::exists(path, ec)) fail(path, "no such file");
+  if (!memory && fs::is_directory(path, ec)) fail(path, "is a directory, not an image");
+  const std::string signature = checked_signature(path, limits, memory);
+  const std::string ext = extension_of(path);
+  auto in = reader_for(path, signature, ext);
+  // OpenImageIO 2.4's PSD reader claims proxy support but opens a file named "memory.psd" in the
+  // current folder instead; readers without it would do the same.
+  if (memory && (std::string(in->format_name()) == "psd" || !in->supports("ioproxy")))
+    fail(path, "OpenImageIO reads " + std::string(in->format_name()) + " images from files only, not from memory");
+  OpenInput out;
+  if (memory) out.proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(memory->data(), memory->size());
+  OIIO::Filesystem::IOProxy* proxy = out.proxy.get();
   // Deliver alpha as the file stores it: without this hint OpenImageIO premultiplies the colour
   // of unassociated-alpha files (PNG, TIFF, TGA) by alpha on read.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
-  // A reader opened with a configuration takes its proxy from the configuration, not the argument.
+  // The reader takes its proxy from the configuration as it opens.
   if (proxy) config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
   // From memory OpenImageIO is given a plain name with the extension only: it refuses some names
   // (with spaces or a colon) even when it reads through the proxy.
-  const std::string name = proxy ? "memory" + ext : path;
-  // The reader of the format the signature says, else the one the file's extension names, and no
-  // other: left to itself OpenImageIO tries every reader it has on a file its first choice refuses,
-  // which would open every one of them (LibRaw, FITS, DPX, ...) to files from elsewhere.
-  // Created from a format name or a bare extension ("png"), for which OpenImageIO returns that
-  // reader as it is; given a file name or the proxy, create() would check the bytes with it and,
-  // when they do not pass, try every other. The reader takes the proxy from `config` as it opens.
-  std::string by_ext = ext.size() > 1 ? ext.substr(1) : std::string();
-  std::transform(by_ext.begin(), by_ext.end(), by_ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  std::string by = format.empty() ? by_ext : format;
-  // Camera raw files (.dng, .nef, .cr2, ...) begin as TIFF files do: their extension's reader wins.
-  if (format == "tiff" && !by_ext.empty()) {
-    auto named = OIIO::ImageInput::create(by_ext);
-    if (named && std::string(named->format_name()) == "raw") by = by_ext;
-  }
-  auto in = by.empty() ? nullptr : OIIO::ImageInput::create(by);
-  if (!in)
-    fail(path, "cannot read image: no reader for " + (ext.empty() ? std::string("a file without an extension") : "\"" + ext + "\" files") +
-                   " (" + one_line(OIIO::geterror()) + ")");
+  const std::string name = proxy ? "memory." + ext : path;
   OIIO::ImageSpec spec;
   if (!in->open(name, spec, config)) fail(path, "cannot read image: " + one_line(in->geterror()));
-  return {std::move(in), std::move(reader)};
+  out.in = std::move(in);
+  return out;
 }
 
 // True when the pixels delivered hold alpha-premultiplied (associated) colour, as OpenEXR always
