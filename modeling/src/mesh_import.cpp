@@ -13,6 +13,7 @@
 #include "mock3d/core/error.h"
 #include "large_buffer.h"
 #include "obj_reader.h"
+#include "gltf_check.h"
 #include "ply_check.h"
 
 namespace mock3d::modeling {
@@ -95,6 +96,7 @@ ImportedMesh import_mesh(const std::string& path, const MeshImportOptions& optio
   }
 
   detail::check_ply_structure(path);  // by content: assimp picks PLY by the file's first bytes too
+  detail::check_gltf_structure(path);
   Assimp::Importer importer;
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, float(options.crease_degrees));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

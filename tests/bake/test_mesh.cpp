@@ -231,7 +231,7 @@ TEST(MeshImport, MissingEmptyUnreadableAndFacelessFilesAreRefusedNamingTheFile) 
   write_text_file(dir + "/flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
   const std::vector<std::pair<std::string, std::string>> cases = {{dir + "/missing.obj", "no such file"},
                                                                   {dir + "/empty.obj", "empty"},
-                                                                  {dir + "/garbage.glb", "cannot read"},
+                                                                  {dir + "/garbage.glb", "glTF binary: shorter than its header, or no \"glTF\" magic"},
                                                                   {dir + "/points.obj", "no triangles"},
                                                                   {dir + "/flat.obj", ""}};
   for (const auto& [path, why] : cases) {
@@ -315,6 +315,56 @@ TEST(MeshImport, CoordinatesThatAreNotFiniteOrBeyondAnyModelAreRefused) {
   write_text_file(dir + "/s.obj", "v 0 0 0\nv 1 0 0\nv 0 1e300 0\nf 1 2 3\n");
   EXPECT_THROW(modeling::import_mesh(dir + "/s.obj"), Error);
   EXPECT_THROW(modeling::import_mesh(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/mesh/stl_non_finite_coordinate.stl"), Error);
+}
+
+// glTF files are walked before assimp reads them (modeling/src/gltf_check.h): assimp 5.2 trusts
+// their sizes and indices and reads whatever file a buffer's uri names.
+TEST(MeshImport, GltfFilesWithSizesIndicesOrFilesTheyDoNotHaveAreRefused) {
+  const std::string dir = test::temp_dir();
+  const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
+  const std::string good = gltf_of(box);
+  write_text_file(dir + "/good.gltf", good);
+  EXPECT_EQ(modeling::import_mesh(dir + "/good.gltf").mesh.faces.size(), 12u);
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? t : t.replace(at, from.size(), to);
+  };
+  const std::string uri_start = "\"uri\":\"data:application/octet-stream;base64,";
+  const std::size_t u0 = good.find(uri_start), u1 = good.find('"', u0 + uri_start.size());
+  std::string outside = good;
+  outside.replace(u0, u1 - u0 + 1, "\"uri\":\"/etc/passwd\"");
+  std::string cyclic = edited("\"nodes\":[{\"mesh\":0}]", "\"nodes\":[{\"mesh\":0,\"children\":[1]},{\"children\":[0]}]");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {outside, "glTF buffers[0].uri: \"/etc/passwd\" is not a file beside the glTF (absolute, .. or a scheme)"},
+      {edited("\"count\":24", "\"count\":2400"), "glTF accessors[0]: 2400 elements of 12 bytes from byte 0 run past its view of 288 bytes"},
+      {edited("\"byteLength\":432", "\"byteLength\":4320"), "glTF buffers[0]: holds 432 bytes, fewer than its byteLength 4320"},
+      {edited("\"componentType\":5125", "\"componentType\":5126"), "glTF meshes[0].primitives[0].indices: an index accessor must be a SCALAR"},
+      {cyclic, "glTF nodes[0]: is its own ancestor (a cycle of children)"},
+      {edited("\"mesh\":0", "\"mesh\":3"), "glTF nodes[0].mesh: 3 names none of the 1"}};
+  int k = 0;
+  for (const auto& [text, why] : cases) {
+    const std::string path = dir + "/bad" + std::to_string(k++) + ".gltf";
+    write_text_file(path, text);
+    try {
+      modeling::import_mesh(path);
+      ADD_FAILURE() << why << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+  // An index past the positions, in the buffer's own bytes.
+  Mesh past = box;
+  past.faces[3][2] = 99;
+  write_text_file(dir + "/past.gltf", gltf_of(past));
+  try {
+    modeling::import_mesh(dir + "/past.gltf");
+    ADD_FAILURE() << "an index past the positions was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("glTF meshes[0].primitives[0].indices: index 99 (element 11) of 24 positions"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
