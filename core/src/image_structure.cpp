@@ -139,6 +139,20 @@ std::string exr_cstring(Reader& r, const std::string& what) {
   }
 }
 
+// The size of the EXR attribute types whose values have one: OpenEXR reads that many bytes
+// whatever size the file declares, and loses its place in the header when they differ (and then
+// takes what follows for an attribute of a size the file never declared). 0: variable or unknown.
+int exr_type_size(const std::string& type) {
+  static const std::pair<const char*, int> kSizes[] = {
+      {"box2i", 16}, {"box2f", 16}, {"v2i", 8},  {"v2f", 8},   {"v2d", 16},           {"v3i", 12},         {"v3f", 12},
+      {"v3d", 24},   {"int", 4},    {"float", 4}, {"double", 8}, {"compression", 1},    {"lineOrder", 1},    {"envmap", 1},
+      {"deepImageState", 1},        {"rational", 8},           {"timecode", 8},       {"keycode", 28},     {"chromaticities", 32},
+      {"m33f", 36},  {"m33d", 72},  {"m44f", 64}, {"m44d", 128}, {"tiledesc", 9}};
+  for (const auto& [name, size] : kSizes)
+    if (type == name) return size;
+  return 0;
+}
+
 void check_exr(Reader& r, const ImageLimits& limits) {
   r.skip(4, "EXR magic");
   const std::uint64_t version = r.uint(4, "EXR version");
@@ -163,6 +177,10 @@ void check_exr(Reader& r, const ImageLimits& limits) {
       if (std::uint64_t(size) > r.left())
         r.refuse("EXR attribute " + name + " at byte " + std::to_string(at) + " declares " + std::to_string(size) + " bytes but " +
                  std::to_string(r.left()) + " remain (truncated or corrupt file)");
+      const int natural = exr_type_size(type);
+      if (natural > 0 && size != natural)
+        r.refuse("EXR attribute " + name + " at byte " + std::to_string(at) + " of type " + type + " declares " + std::to_string(size) +
+                 " bytes; the type holds " + std::to_string(natural) + " (corrupt file)");
       if (name == "dataWindow" && type == "box2i" && size == 16) {
         const std::int64_t x0 = r.sint(4, "dataWindow"), y0 = r.sint(4, "dataWindow");
         const std::int64_t x1 = r.sint(4, "dataWindow"), y1 = r.sint(4, "dataWindow");

@@ -6,8 +6,10 @@
 // reader (docs/reliability.md). So, by the file's signature (not its name, which OpenImageIO
 // falls back from):
 //   PNG  every chunk's length fits in the file; IHDR comes first and holds 13 bytes;
-//   EXR  every header attribute fits; the data window is within the limits and no taller than
-//        the file's offset table could describe (32 lines per chunk, 8 bytes an offset);
+//   EXR  every header attribute fits, and one of a fixed-size type (v2f, box2i, ...) declares that
+//        size (OpenEXR reads the type's size whatever is declared, and then loses its place); the
+//        data window is within the limits and no taller than the file's offset table could
+//        describe (32 lines per chunk, 8 bytes an offset);
 //   PSD  every section, resource, layer record, channel and the merged image data fit in their
 //        enclosing section; the canvas and every layer's rectangle are within the limits; each
 //        layer has its colour mode's channels once each, nothing else but alpha and masks; the

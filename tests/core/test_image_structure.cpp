@@ -93,7 +93,7 @@ TEST(ImageStructure, TheSameChecksGuardFilesOnDisk) {
 }
 
 // An OpenEXR header (little-endian): magic, version 2, attributes, terminator; no pixels.
-std::vector<std::uint8_t> exr_header(std::int32_t x1, std::int32_t y1, std::int32_t lie_size = -1) {
+std::vector<std::uint8_t> exr_header(std::int32_t x1, std::int32_t y1, std::int32_t lie_size = -1, bool short_v2f = false) {
   std::vector<std::uint8_t> b = {0x76, 0x2f, 0x31, 0x01, 2, 0, 0, 0};
   auto le32 = [&](std::uint32_t v) {
     for (int s = 0; s < 32; s += 8) b.push_back(std::uint8_t(v >> s));
@@ -109,6 +109,7 @@ std::vector<std::uint8_t> exr_header(std::int32_t x1, std::int32_t y1, std::int3
   for (std::int32_t v : {0, 0, x1, y1})
     for (int s = 0; s < 32; s += 8) box.push_back(std::uint8_t(std::uint32_t(v) >> s));
   attr("dataWindow", "box2i", box, 16);
+  if (short_v2f) attr("screenWindowCenter", "v2f", {}, 0);  // OpenEXR reads 8 bytes for a v2f whatever the size says
   b.push_back(0);
   return b;
 }
@@ -123,6 +124,12 @@ TEST(ImageStructure, ExrHeadersAreWalkedBeforeOpenExrSizesAnything) {
   // Within the limits but far taller than an offset table the file could hold.
   expect_error([&] { read_image_memory(exr_header(0, 3999), "thin.exr", o); },
                {"thin.exr: EXR data window of 4000 rows needs a longer offset table than the file's"});
+  // An attribute of a fixed-size type declaring another size: OpenEXR would read the type's 8 bytes,
+  // lose its place and take what follows for an attribute of 1.8 GB (the image fuzzer's input).
+  expect_error([&] { read_image_memory(exr_header(3, 3, -1, true), "short.exr", data_options()); },
+               {"short.exr: EXR attribute screenWindowCenter at byte 64 of type v2f declares 0 bytes; the type holds 8 (corrupt file)"});
+  const auto slow = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/image/exr_attribute_size_unlike_its_type.exr");
+  expect_error([&] { read_image_memory(slow, "slow.exr", data_options()); }, {"slow.exr: EXR attribute", "the type holds"});
   // The fuzzer's input: a data window of 2^31 rows.
   const auto found = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/image/exr_data_window_allocation.exr");
   expect_error([&] { read_image_memory(found, "found.exr", data_options()); }, {"found.exr: EXR"});
