@@ -203,15 +203,19 @@ class Checker {
     }
   }
 
-  // The value of element k of accessor `a` (a SCALAR of unsigned integers, checked by the caller).
-  std::uint64_t index_value(const json& a, std::uint64_t k, int cb) const {
+  // Checks every value of index accessor `a` (a SCALAR of `cb`-byte unsigned integers in a buffer
+  // view, checked by the caller) against the primitive's `positions`.
+  void check_indices(const json& a, std::uint64_t count, int cb, std::uint64_t positions, const std::string& where) const {
     const std::uint64_t v = a["bufferView"].get<std::uint64_t>();
     const std::uint64_t stride = view_stride_[v] ? view_stride_[v] : std::uint64_t(cb);
-    const std::uint64_t at = view_offset_[v] + whole(a, "byteOffset", "", 0, false) + k * stride;
+    const std::uint64_t start = view_offset_[v] + whole(a, "byteOffset", where, 0, false);
     const std::vector<std::uint8_t>& d = data_[view_buffer_[v]];
-    std::uint64_t x = 0;
-    for (int b = cb - 1; b >= 0; --b) x = (x << 8) | d[at + std::uint64_t(b)];
-    return x;
+    for (std::uint64_t k = 0; k < count; ++k) {
+      std::uint64_t x = 0;
+      for (int b = cb - 1; b >= 0; --b) x = (x << 8) | d[start + k * stride + std::uint64_t(b)];
+      if (x >= positions)
+        refuse(where, "index " + std::to_string(x) + " (element " + std::to_string(k) + ") of " + std::to_string(positions) + " positions");
+    }
   }
 
   void meshes() {
@@ -244,11 +248,7 @@ class Checker {
         if (a["type"].get<std::string>() != "SCALAR" || (type != 5121 && type != 5123 && type != 5125))
           refuse(at + ".indices", "an index accessor must be a SCALAR of unsigned bytes, shorts or ints");
         if (!a.contains("bufferView")) continue;  // all zero
-        const int cb = component_bytes(type);
-        for (std::uint64_t k = 0; k < accessor_count_[ix]; ++k)
-          if (index_value(a, k, cb) >= positions)
-            refuse(at + ".indices", "index " + std::to_string(index_value(a, k, cb)) + " (element " + std::to_string(k) + ") of " +
-                                        std::to_string(positions) + " positions");
+        check_indices(a, accessor_count_[ix], component_bytes(type), positions, at + ".indices");
       }
     }
   }

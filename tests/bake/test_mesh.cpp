@@ -11,6 +11,7 @@
 #include "mock3d/core/text_file.h"
 #include "mock3d/data/meshes.h"
 #include "mock3d/modeling/mesh_import.h"
+#include "support/mesh_files.h"
 #include "support/test_support.h"
 
 namespace mock3d {
@@ -126,75 +127,26 @@ TEST(GeneratedMeshes, AreClosedOutwardAndTheIcosphereInradiusBoundsItsFaces) {
 
 // --- import -------------------------------------------------------------------------------------
 
-std::string ply_of(const Mesh& m) {
-  std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.positions.size()) +
-                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(m.faces.size()) +
-                  "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : m.positions) s += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
-  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
-  return s;
-}
+using test::gltf_embedded;
+using test::ply_ascii;
+using test::stl_ascii;
 
-std::string stl_of(const Mesh& m) {
-  std::string s = "solid generated\n";
-  for (std::size_t i = 0; i < m.faces.size(); ++i) {
-    const glm::dvec3 n = face_normal(m, i);
-    s += "facet normal " + std::to_string(n.x) + " " + std::to_string(n.y) + " " + std::to_string(n.z) + "\nouter loop\n";
-    for (std::uint32_t k : m.faces[i])
-      s += "vertex " + std::to_string(m.positions[k].x) + " " + std::to_string(m.positions[k].y) + " " +
-           std::to_string(m.positions[k].z) + "\n";
-    s += "endloop\nendfacet\n";
+// The refusal importing `path` gives ("" and a test failure when it is accepted).
+std::string import_refusal(const std::string& path) {
+  try {
+    modeling::import_mesh(path);
+  } catch (const Error& e) {
+    return e.what();
   }
-  return s + "endsolid generated\n";
-}
-
-std::string base64(const std::string& bytes) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  std::size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (unsigned(uint8_t(bytes[i])) << 16) | (unsigned(uint8_t(bytes[i + 1])) << 8) | uint8_t(bytes[i + 2]);
-    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
-  }
-  if (i + 1 == bytes.size()) {
-    const unsigned v = unsigned(uint8_t(bytes[i])) << 16;
-    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
-  } else if (i + 2 == bytes.size()) {
-    const unsigned v = (unsigned(uint8_t(bytes[i])) << 16) | (unsigned(uint8_t(bytes[i + 1])) << 8);
-    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
-  }
-  return out;
-}
-
-// A glTF 2.0 file with its buffer embedded as a data URI (positions float, indices uint32).
-std::string gltf_of(const Mesh& m) {
-  std::string buf;
-  glm::vec3 lo(INFINITY), hi(-INFINITY);
-  for (const auto& p : m.positions) {
-    const float xyz[3] = {float(p.x), float(p.y), float(p.z)};
-    buf.append(reinterpret_cast<const char*>(xyz), sizeof(xyz));
-    lo = glm::min(lo, glm::vec3(p));
-    hi = glm::max(hi, glm::vec3(p));
-  }
-  const std::size_t index_offset = buf.size();
-  for (const auto& f : m.faces) buf.append(reinterpret_cast<const char*>(f.data()), 12);
-  auto num = [](double x) { return std::to_string(x); };
-  return std::string("{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],") +
-         "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}]," +
-         "\"buffers\":[{\"byteLength\":" + std::to_string(buf.size()) + ",\"uri\":\"data:application/octet-stream;base64," +
-         base64(buf) + "\"}]," + "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(index_offset) +
-         "},{\"buffer\":0,\"byteOffset\":" + std::to_string(index_offset) + ",\"byteLength\":" +
-         std::to_string(buf.size() - index_offset) + "}]," + "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" +
-         std::to_string(m.positions.size()) + ",\"type\":\"VEC3\",\"min\":[" + num(lo.x) + "," + num(lo.y) + "," + num(lo.z) +
-         "],\"max\":[" + num(hi.x) + "," + num(hi.y) + "," + num(hi.z) + "]}," +
-         "{\"bufferView\":1,\"componentType\":5125,\"count\":" + std::to_string(m.faces.size() * 3) + ",\"type\":\"SCALAR\"}]}";
+  ADD_FAILURE() << path << " was accepted";
+  return "";
 }
 
 TEST(MeshImport, ObjPlyStlAndGltfOfOneMeshAgree) {
   const std::string dir = test::temp_dir();
   const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
   const std::vector<std::pair<std::string, std::string>> files = {
-      {"box.obj", mesh_to_obj(box)}, {"box.ply", ply_of(box)}, {"box.stl", stl_of(box)}, {"box.gltf", gltf_of(box)}};
+      {"box.obj", mesh_to_obj(box)}, {"box.ply", ply_ascii(box)}, {"box.stl", stl_ascii(box)}, {"box.gltf", gltf_embedded(box)}};
   for (const auto& [name, text] : files) {
     write_text_file(dir + "/" + name, text);
     const modeling::ImportedMesh in = modeling::import_mesh(dir + "/" + name);
@@ -253,9 +205,9 @@ TEST(MeshImport, MissingEmptyUnreadableAndFacelessFilesAreRefusedNamingTheFile) 
 TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
   const std::string dir = test::temp_dir();
   const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
-  std::string bad_number = ply_of(box);
+  std::string bad_number = ply_ascii(box);
   bad_number.replace(bad_number.find("end_header\n") + 11 + 5, 1, "solid");  // inside the first vertex
-  std::string bad_index = ply_of(box);
+  std::string bad_index = ply_ascii(box);
   bad_index.replace(bad_index.rfind("3 "), 2, "3 99 ");
   std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                        "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
@@ -263,7 +215,7 @@ TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
   const std::int32_t face[3] = {0, 1, 3};
   binary += char(3);
   binary.append(reinterpret_cast<const char*>(face), 12);
-  std::string many = ply_of(box);
+  std::string many = ply_ascii(box);
   many.replace(many.find("element face 12"), 15, "element face 4000000000");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {bad_number, "is not a finite number"},
@@ -280,13 +232,9 @@ TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
   for (const auto& [text, why] : cases) {
     const std::string path = dir + "/bad" + std::to_string(k++) + ".ply";
     write_text_file(path, text);
-    try {
-      modeling::import_mesh(path);
-      ADD_FAILURE() << path << " was accepted";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-      EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
-    }
+    const std::string m = import_refusal(path);
+    EXPECT_NE(m.find(why), std::string::npos) << m;
+    EXPECT_EQ(m.rfind(path, 0), 0u) << m;
   }
   // What the fuzzer found, and a valid binary PLY, which still reads.
   EXPECT_THROW(modeling::import_mesh(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/mesh/ply_assimp_hang.ply"), Error);
@@ -305,12 +253,8 @@ TEST(MeshImport, CoordinatesThatAreNotFiniteOrBeyondAnyModelAreRefused) {
     std::string text = stl;
     text.replace(text.find("VALUE"), 5, value);
     write_text_file(dir + "/s.stl", text);
-    try {
-      modeling::import_mesh(dir + "/s.stl");
-      ADD_FAILURE() << value << " was accepted";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    const std::string m = import_refusal(dir + "/s.stl");
+    EXPECT_NE(m.find(why), std::string::npos) << value << ": " << m;
   }
   write_text_file(dir + "/s.obj", "v 0 0 0\nv 1 0 0\nv 0 1e300 0\nf 1 2 3\n");
   EXPECT_THROW(modeling::import_mesh(dir + "/s.obj"), Error);
@@ -322,7 +266,7 @@ TEST(MeshImport, CoordinatesThatAreNotFiniteOrBeyondAnyModelAreRefused) {
 TEST(MeshImport, GltfFilesWithSizesIndicesOrFilesTheyDoNotHaveAreRefused) {
   const std::string dir = test::temp_dir();
   const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
-  const std::string good = gltf_of(box);
+  const std::string good = gltf_embedded(box);
   write_text_file(dir + "/good.gltf", good);
   EXPECT_EQ(modeling::import_mesh(dir + "/good.gltf").mesh.faces.size(), 12u);
   auto edited = [&](const std::string& from, const std::string& to) {
@@ -347,24 +291,15 @@ TEST(MeshImport, GltfFilesWithSizesIndicesOrFilesTheyDoNotHaveAreRefused) {
   for (const auto& [text, why] : cases) {
     const std::string path = dir + "/bad" + std::to_string(k++) + ".gltf";
     write_text_file(path, text);
-    try {
-      modeling::import_mesh(path);
-      ADD_FAILURE() << why << ": accepted";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    const std::string m = import_refusal(path);
+    EXPECT_NE(m.find(why), std::string::npos) << m;
   }
   // An index past the positions, in the buffer's own bytes.
   Mesh past = box;
   past.faces[3][2] = 99;
-  write_text_file(dir + "/past.gltf", gltf_of(past));
-  try {
-    modeling::import_mesh(dir + "/past.gltf");
-    ADD_FAILURE() << "an index past the positions was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("glTF meshes[0].primitives[0].indices: index 99 (element 11) of 24 positions"), std::string::npos)
-        << e.what();
-  }
+  write_text_file(dir + "/past.gltf", gltf_embedded(past));
+  const std::string m = import_refusal(dir + "/past.gltf");
+  EXPECT_NE(m.find("glTF meshes[0].primitives[0].indices: index 99 (element 11) of 24 positions"), std::string::npos) << m;
 }
 
 }  // namespace

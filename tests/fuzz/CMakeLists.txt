@@ -29,6 +29,7 @@ target_link_libraries(mock3d-fuzz-capture PRIVATE mock3d::capture)
 if(NOT MOCK3D_FUZZ)
   # The seed corpora's generator (its output is committed under tests/fuzz).
   add_executable(mock3d-fuzz-seeds make_seeds.cpp)
+  target_include_directories(mock3d-fuzz-seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/mesh_files.h
   target_link_libraries(mock3d-fuzz-seeds PRIVATE mock3d::core mock3d::data mock3d::warnings)
   set_target_properties(mock3d-fuzz-seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   # The smoke run: every seed and every regression input through its harness once.

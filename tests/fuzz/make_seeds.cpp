@@ -21,6 +21,7 @@
 #include "mock3d/data/photos.h"
 #include "mock3d/data/psd_file.h"
 #include "mock3d/data/sketches.h"
+#include "support/mesh_files.h"
 
 namespace fs = std::filesystem;
 using namespace mock3d;
@@ -171,95 +172,6 @@ void layered() {
   fs::remove(tmp);
 }
 
-std::string ply_ascii(const Mesh& m) {
-  std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.positions.size()) +
-                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(m.faces.size()) +
-                  "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : m.positions) s += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
-  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
-  return s;
-}
-template <class T>
-void append(std::string& s, T v) {
-  s.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-std::string ply_binary(const Mesh& m) {
-  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(m.positions.size()) +
-                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(m.faces.size()) +
-                  "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : m.positions) append(s, float(p.x)), append(s, float(p.y)), append(s, float(p.z));
-  for (const auto& f : m.faces) append(s, std::uint8_t(3)), append(s, std::int32_t(f[0])), append(s, std::int32_t(f[1])), append(s, std::int32_t(f[2]));
-  return s;
-}
-std::string stl_ascii(const Mesh& m) {
-  std::string s = "solid seed\n";
-  for (std::size_t i = 0; i < m.faces.size(); ++i) {
-    const glm::dvec3 n = face_normal(m, i);
-    s += "facet normal " + std::to_string(n.x) + " " + std::to_string(n.y) + " " + std::to_string(n.z) + "\nouter loop\n";
-    for (std::uint32_t k : m.faces[i])
-      s += "vertex " + std::to_string(m.positions[k].x) + " " + std::to_string(m.positions[k].y) + " " + std::to_string(m.positions[k].z) + "\n";
-    s += "endloop\nendfacet\n";
-  }
-  return s + "endsolid seed\n";
-}
-std::string stl_binary(const Mesh& m) {
-  std::string s(80, ' ');
-  append(s, std::uint32_t(m.faces.size()));
-  for (std::size_t i = 0; i < m.faces.size(); ++i) {
-    const glm::dvec3 n = face_normal(m, i);
-    append(s, float(n.x)), append(s, float(n.y)), append(s, float(n.z));
-    for (std::uint32_t k : m.faces[i]) append(s, float(m.positions[k].x)), append(s, float(m.positions[k].y)), append(s, float(m.positions[k].z));
-    append(s, std::uint16_t(0));
-  }
-  return s;
-}
-std::string base64(const std::string& bytes) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    unsigned v = unsigned(std::uint8_t(bytes[i])) << 16;
-    if (i + 1 < bytes.size()) v |= unsigned(std::uint8_t(bytes[i + 1])) << 8;
-    if (i + 2 < bytes.size()) v |= std::uint8_t(bytes[i + 2]);
-    out += t[v >> 18];
-    out += t[(v >> 12) & 63];
-    out += i + 1 < bytes.size() ? t[(v >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? t[v & 63] : '=';
-  }
-  return out;
-}
-// glTF 2.0: positions (float) and indices (uint32) in one buffer; embedded as a data URI, or as
-// the BIN chunk of a .glb.
-std::string gltf_json(const Mesh& m, std::string& buf, bool glb) {
-  for (const auto& p : m.positions) append(buf, float(p.x)), append(buf, float(p.y)), append(buf, float(p.z));
-  const std::size_t index_offset = buf.size();
-  for (const auto& f : m.faces) append(buf, f[0]), append(buf, f[1]), append(buf, f[2]);
-  const MeshBounds b = mesh_bounds(m);
-  auto num = [](double x) { return std::to_string(x); };
-  const std::string uri = glb ? "" : ",\"uri\":\"data:application/octet-stream;base64," + base64(buf) + "\"";
-  return "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0,\"translation\":[0,1,0]}],"
-         "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],\"buffers\":[{\"byteLength\":" +
-         std::to_string(buf.size()) + uri + "}],\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" +
-         std::to_string(index_offset) + "},{\"buffer\":0,\"byteOffset\":" + std::to_string(index_offset) + ",\"byteLength\":" +
-         std::to_string(buf.size() - index_offset) + "}],\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" +
-         std::to_string(m.positions.size()) + ",\"type\":\"VEC3\",\"min\":[" + num(b.min.x) + "," + num(b.min.y) + "," +
-         num(b.min.z) + "],\"max\":[" + num(b.max.x) + "," + num(b.max.y) + "," + num(b.max.z) + "]},{\"bufferView\":1," +
-         "\"componentType\":5125,\"count\":" + std::to_string(m.faces.size() * 3) + ",\"type\":\"SCALAR\"}]}";
-}
-std::string glb(const Mesh& m) {
-  std::string buf;
-  std::string json = gltf_json(m, buf, true);
-  while (json.size() % 4) json += ' ';
-  while (buf.size() % 4) buf += '\0';
-  std::string s = "glTF";
-  append(s, std::uint32_t(2));
-  append(s, std::uint32_t(12 + 8 + json.size() + 8 + buf.size()));
-  append(s, std::uint32_t(json.size()));
-  s += "JSON" + json;
-  append(s, std::uint32_t(buf.size()));
-  s += std::string("BIN\0", 4) + buf;
-  return s;
-}
-
 void meshes() {
   const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
   const Mesh ball = data::icosphere(1.0, 1);
@@ -270,13 +182,12 @@ void meshes() {
       "vn 0 0 1\ng side\nusemtl red\ns 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\nf -4//1 -2//1 -1//1\nf 1/1 3/3 4/4\nl 1 2\np 3\n");
   put("mesh", "bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
   put("mesh", "bad_number.obj", "v 0 0 0\nv 1 0 x\nv 0 1 0\nf 1 2 3\n");
-  put("mesh", "box.ply", ply_ascii(box));
-  put("mesh", "ball_binary.ply", ply_binary(ball));
-  put("mesh", "box.stl", stl_ascii(box));
-  put("mesh", "ball_binary.stl", stl_binary(ball));
-  std::string buf;
-  put("mesh", "box.gltf", gltf_json(box, buf, false));
-  put("mesh", "ball.glb", glb(ball));
+  put("mesh", "box.ply", test::ply_ascii(box));
+  put("mesh", "ball_binary.ply", test::ply_binary(ball));
+  put("mesh", "box.stl", test::stl_ascii(box));
+  put("mesh", "ball_binary.stl", test::stl_binary(ball));
+  put("mesh", "box.gltf", test::gltf_embedded(box));
+  put("mesh", "ball.glb", test::glb(ball));
 }
 
 void light_paths() {
