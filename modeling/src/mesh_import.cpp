@@ -15,6 +15,7 @@
 #include "obj_reader.h"
 #include "gltf_check.h"
 #include "ply_check.h"
+#include "stl_check.h"
 
 namespace mock3d::modeling {
 namespace {
@@ -97,6 +98,7 @@ ImportedMesh import_mesh(const std::string& path, const MeshImportOptions& optio
 
   detail::check_ply_structure(path);  // by content: assimp picks PLY by the file's first bytes too
   detail::check_gltf_structure(path);
+  detail::check_stl_structure(path);
   Assimp::Importer importer;
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, float(options.crease_degrees));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

@@ -244,6 +244,62 @@ TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
   EXPECT_EQ(modeling::import_mesh(dir + "/good.ply").mesh.faces.size(), 1u);
 }
 
+// STL files are walked before assimp reads them (modeling/src/stl_check.h): assimp 5.2 reads a
+// token that is not a number as 0 and takes facets of any number of vertices.
+TEST(MeshImport, MalformedStlFilesAreRefusedWithTheirLine) {
+  const std::string dir = test::temp_dir();
+  const std::string facet = "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n endloop\nendfacet\n";
+  const std::string good = "solid s\n" + facet + facet + "endsolid s\n";
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    t.replace(t.rfind(from), from.size(), to);  // in the second facet, lines 9-15
+    return t;
+  };
+  std::string short_binary(84, '\0');
+  short_binary[80] = 2;  // two triangles declared, 184 bytes, and 66 given
+  short_binary += std::string(66, '\1');
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {with("  vertex 0 1 0\n", ""), "line 13: STL expected \"vertex\" after facet 2's vertex 2, found \"endloop\""},
+      {with(" endloop", "  vertex 1 1 0\n endloop"), "line 13: STL facet 2 has more than 3 vertices"},
+      {with("vertex 1 0 0", "vertex 1 abc 0"), "line 12: STL facet 2 vertex 2 y is \"abc\", not a number"},
+      {with("vertex 1 0 0", "vertex 1 0.5.5 0"), "line 12: STL facet 2 vertex 2 y is \"0.5.5\", not a number"},
+      {with("normal 0 0 1", "normal 0 0"), "line 10: STL facet 2 normal z is \"outer\", not a number"},
+      {good.substr(0, good.rfind("endsolid")) + "facet normal 0 0 1\n", "line 17: STL expected \"outer\" after facet 3's normal, found the end of the file"},
+      {"solid empty\nendsolid empty\n", "line 2: STL solid without facets"},
+      {"solid empty\n", "line 2: STL solid without facets"},
+      {good + "garbage\n", "line 17: STL expected \"solid\" after \"endsolid\", found \"garbage\""},
+      {short_binary, "binary STL: its header declares 2 triangles, 184 bytes, and the file has 150 (cut short or corrupt)"},
+      {"12345", "binary STL shorter than its 84-byte header (5 bytes)"}};
+  int k = 0;
+  for (const auto& [text, why] : cases) {
+    const std::string path = dir + "/bad" + std::to_string(k++) + ".stl";
+    write_text_file(path, text);
+    const std::string m = import_refusal(path);
+    EXPECT_NE(m.find(why), std::string::npos) << m;
+    EXPECT_EQ(m.rfind(path, 0), 0u) << m;
+  }
+  // What STL allows still reads: no endsolid at the end, two solids, signs and exponents, CRLF
+  // line ends, a UTF-8 name, and a binary file whose header starts with "solid".
+  std::string crlf = "solid W\xc3\xbcrfel\r\n" + facet + "endsolid\r\n";
+  for (std::size_t at = 0; (at = crlf.find('\n', at)) != std::string::npos; at += 2)
+    if (crlf[at - 1] != '\r') crlf.insert(at, "\r");
+  std::string binary = "solid exported as binary";
+  binary.resize(80, ' ');
+  binary += std::string("\1\0\0\0", 4);
+  for (float v : {0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) binary.append(reinterpret_cast<const char*>(&v), 4);
+  binary += std::string(2, '\0');
+  const std::vector<std::pair<std::string, std::size_t>> fine = {
+      {"solid s\n" + facet, 1},
+      {good + "solid t\n" + facet + "endsolid t\n", 3},
+      {with("vertex 1 0 0", "vertex +1.0e+0 -0 0.0E0"), 2},
+      {crlf, 1},
+      {binary, 1}};
+  for (const auto& [text, faces] : fine) {
+    write_text_file(dir + "/good.stl", text);
+    EXPECT_EQ(modeling::import_mesh(dir + "/good.stl").mesh.faces.size(), faces) << text;
+  }
+}
+
 TEST(MeshImport, CoordinatesThatAreNotFiniteOrBeyondAnyModelAreRefused) {
   // Found by the mesh fuzzer: assimp's STL reader passes "nan" and "inf" through.
   const std::string dir = test::temp_dir();
