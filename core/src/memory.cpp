@@ -1,10 +1,17 @@
 #include "mock3d/core/memory.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 
 #include <cstddef>  // defines __GLIBC__ (through <features.h>) where the C library is glibc
 #if defined(__GLIBC__)
 #include <malloc.h>
+#endif
+#if defined(__linux__)
+#include <sys/mman.h>
 #endif
 
 namespace mock3d {
@@ -22,6 +29,26 @@ bool keep_freed_memory() {
 #else
   return false;
 #endif
+}
+
+void* allocate_huge_block(std::size_t bytes) {
+  constexpr std::size_t huge = std::size_t(2) << 20;
+  constexpr std::size_t header = sizeof(void*);  // the malloc block's start, just below the aligned one
+  if (bytes > SIZE_MAX / 2) throw std::bad_alloc();
+  const std::size_t rounded = (std::max<std::size_t>(bytes, 1) + huge - 1) / huge * huge;
+  void* raw = std::malloc(rounded + huge + header);
+  if (!raw) throw std::bad_alloc();
+  const std::uintptr_t at = (reinterpret_cast<std::uintptr_t>(raw) + header + huge - 1) / huge * huge;
+  void* block = reinterpret_cast<void*>(at);
+  static_cast<void**>(block)[-1] = raw;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(block, rounded, MADV_HUGEPAGE);
+#endif
+  return block;
+}
+
+void free_huge_block(void* block) noexcept {
+  if (block) std::free(static_cast<void**>(block)[-1]);
 }
 
 unsigned long long available_memory_bytes() {

@@ -2,17 +2,15 @@
 // Storage for the solvers' big per-pixel vectors (internal header).
 //
 // A 2048 x 2048 solve allocates ~30 vectors of 32 MiB. With 4 KiB pages every first touch is a
-// page fault, which costs more than the arithmetic; this allocator aligns blocks of 4 MiB and
-// more to 2 MiB and asks Linux for transparent huge pages (madvise), which makes first touches
-// ~20x cheaper where THP is in "madvise" mode and changes nothing elsewhere.
+// page fault, which costs more than the arithmetic; blocks of 4 MiB and more come from
+// allocate_huge_block (2 MiB aligned, transparent huge pages where Linux has them in "madvise"
+// mode: first touches ~20x cheaper), smaller ones from malloc.
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
+#include "mock3d/core/memory.h"
 
 namespace mock3d::modeling::detail {
 
@@ -23,23 +21,19 @@ struct LargeAllocator {
   template <class U>
   LargeAllocator(const LargeAllocator<U>&) noexcept {}
 
+  static constexpr std::size_t kHugeFrom = std::size_t(4) << 20;  ///< bytes from which blocks are huge
   T* allocate(std::size_t n) {
+    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
     const std::size_t bytes = n * sizeof(T);
-    constexpr std::size_t huge = std::size_t(2) << 20;
-    if (bytes < 2 * huge) {
-      void* p = std::malloc(bytes ? bytes : 1);
-      if (!p) throw std::bad_alloc();
-      return static_cast<T*>(p);
-    }
-    const std::size_t rounded = (bytes + huge - 1) / huge * huge;
-    void* p = std::aligned_alloc(huge, rounded);
+    if (bytes >= kHugeFrom) return static_cast<T*>(allocate_huge_block(bytes));
+    void* p = std::malloc(bytes ? bytes : 1);
     if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, rounded, MADV_HUGEPAGE);
-#endif
     return static_cast<T*>(p);
   }
-  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) >= kHugeFrom) free_huge_block(p);
+    else std::free(p);
+  }
   template <class U>
   bool operator==(const LargeAllocator<U>&) const noexcept { return true; }
   template <class U>

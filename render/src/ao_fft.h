@@ -12,13 +12,9 @@
 // sigma = M / 2. Samples beyond the image count as outside. Each correlation is a product of
 // spectra (FFTW, single precision, zero-padded so nothing wraps), so the cost does not depend on
 // M: 3 forward and 4 inverse transforms of the padded image, the kernels' spectra cached.
-#include <algorithm>
-#include <cstdlib>
-#include <new>
+#include <cstddef>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
+#include "mock3d/core/memory.h"
 
 namespace mock3d::render {
 
@@ -28,16 +24,8 @@ namespace mock3d::render {
 template <class T>
 struct HugeBuffer {
   T* data = nullptr;
-  explicit HugeBuffer(std::size_t n) {
-    constexpr std::size_t huge = std::size_t(2) << 20;
-    const std::size_t bytes = (std::max<std::size_t>(n * sizeof(T), 1) + huge - 1) / huge * huge;
-    data = static_cast<T*>(std::aligned_alloc(huge, bytes));
-    if (!data) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(data, bytes, MADV_HUGEPAGE);
-#endif
-  }
-  ~HugeBuffer() { std::free(data); }
+  explicit HugeBuffer(std::size_t n) : data(static_cast<T*>(allocate_huge_block(n * sizeof(T)))) {}
+  ~HugeBuffer() { free_huge_block(data); }
   HugeBuffer(const HugeBuffer&) = delete;
   HugeBuffer& operator=(const HugeBuffer&) = delete;
   T& operator[](std::size_t i) { return data[i]; }

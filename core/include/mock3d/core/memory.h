@@ -1,5 +1,6 @@
 #pragma once
 // Process-wide memory policy for applications that render.
+#include <cstddef>
 #include <string>
 
 namespace mock3d {
@@ -13,6 +14,18 @@ namespace mock3d {
 /// until it exits. Call once, early in main(); calling again is harmless. Returns false where the
 /// C library offers no such control (the policy is then the library's default).
 bool keep_freed_memory();
+
+/// A block of at least `bytes`, aligned to 2 MiB and marked for transparent huge pages where
+/// Linux offers them (madvise), for the big per-pixel buffers whose first touches would
+/// otherwise cost more than the arithmetic on them; throws std::bad_alloc. Free it with
+/// free_huge_block. It is carved out of an ordinary malloc block rather than taken from
+/// aligned_alloc: glibc 2.36 (Debian 12) does not hand freed chunks back out to later aligned
+/// requests, so a process that solved a 1 MP Poisson problem again and again grew its heap by
+/// ~80 MB per solve and faulted every one of those pages in afresh (measured here; ~30% of the
+/// solve's time).
+void* allocate_huge_block(std::size_t bytes);
+/// Frees a block of allocate_huge_block (null: nothing).
+void free_huge_block(void* block) noexcept;
 
 /// The memory the machine can give this process now (MemAvailable of /proc/meminfo), in bytes;
 /// 0 when it cannot be read.
