@@ -177,7 +177,7 @@ void run_diagnose(const DiagnoseArgs& a) {
   write_image(staged("height.png"), modeling::height_preview(written.height, coverage));
   // The height source: Z = 2 v - 1 with v = (F - F_min) / (2 s1), so that the renderer's absolute
   // height s1 (Z + 1) is F - F_min in scene units.
-  double f_lo = INFINITY, f_hi = -INFINITY;
+  double f_lo = HUGE_VAL, f_hi = -HUGE_VAL;
   for (int v = 0; v < coverage.height; ++v)
     for (int u = 0; u < coverage.width; ++u)
       if (coverage.at(u, v) > 0.0f) {

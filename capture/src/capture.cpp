@@ -195,7 +195,7 @@ Image smooth_fill(const Image& mask, const Image& dist, const Image& normal, con
   for (int v = 0; v < mask.height; ++v)
     for (int u = 0; u < mask.width; ++u) {
       if (!inside(mask, u, v) || decided.at(u, v) > 0) continue;
-      double x = f.at(u, v, 0), y = f.at(u, v, 1);
+      double x = double(f.at(u, v, 0)), y = double(f.at(u, v, 1));
       const double l = std::sqrt(x * x + y * y);
       if (l > 1.0) {
         x /= l;
@@ -350,8 +350,8 @@ Capture capture_red_green(const Image& photo, const CaptureOptions& o, const Cal
     for (int v = 0; v < h; ++v)
       for (int u = 0; u < w; ++u)
         if (inside(mask, u, v)) {
-          reds.push_back(photo.at(u, v, 0));
-          greens.push_back(photo.at(u, v, 1));
+          reds.push_back(double(photo.at(u, v, 0)));
+          greens.push_back(double(photo.at(u, v, 1)));
         }
     const auto [r0, r1] = robust_range(reds);
     const auto [g0, g1] = robust_range(greens);
@@ -384,8 +384,8 @@ Capture capture_red_green(const Image& photo, const CaptureOptions& o, const Cal
       for (int u = 0; u < w; ++u) {
         if (!inside(mask, u, v)) continue;
         const std::size_t i = std::size_t(v) * std::size_t(w) + std::size_t(u);
-        const double a = (to_linear(photo.at(u, v, 0)) - cal->ambient) / ir;
-        const double b = (to_linear(photo.at(u, v, 1)) - cal->ambient) / ig;
+        const double a = (to_linear(double(photo.at(u, v, 0))) - cal->ambient) / ir;
+        const double b = (to_linear(double(photo.at(u, v, 1))) - cal->ambient) / ig;
         lit[i] = {a, b};
         if (a < kDark || b < kDark) continue;  // faces away from a light: decided by the fill below
         count[i] = two_light_normals(lr, lg, std::min(a, 1.0), std::min(b, 1.0), cand[i].data());
@@ -457,7 +457,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
       for (std::size_t k = 0; k < m; ++k) {
         double y = 0;
         for (int c = 0; c < 3; ++c) {
-          const double e = photos[k].at(u, v, c);
+          const double e = double(photos[k].at(u, v, c));
           if (e >= kSaturated) saturated |= std::uint64_t(1) << k;
           y += (c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722) * to_linear(e);
         }
@@ -466,7 +466,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
         y_max = std::max(y_max, y);
       }
       for (std::size_t k = 0; k < m; ++k) {
-        const double y = lum[p * m + k];
+        const double y = double(lum[p * m + k]);
         const bool ok = m < 4 || (!(saturated >> k & 1u) && y >= kDark * glm::length(L[k]) && y >= kShadowOfBrightest * y_max);
         usable[p * m + k] = ok;
         n_usable += ok;
@@ -546,7 +546,7 @@ Capture capture_lights(const std::vector<Image>& photos, const std::vector<Fitte
         for (std::size_t k = 0; k < m; ++k) {
           const double s = glm::dot(n, L[k]);
           if (!usable[p * m + k] || s <= 0) continue;
-          num += (to_linear(photos[k].at(u, v, c)) - ambient) * s;
+          num += (to_linear(double(photos[k].at(u, v, c))) - ambient) * s;
           den += s * s;
         }
         const double rho = den > 0 ? num / den : mean_albedo;

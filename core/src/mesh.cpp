@@ -101,7 +101,7 @@ MeshFit fit_to_unit_cube(const MeshBounds& bounds, const BakeFrame& frame) {
   const glm::dvec3 extent(frame.width / s, frame.height / s, 1.0);
   const glm::dvec3 size = bounds.size();
   const double flat = 1e-12 * std::max({size.x, size.y, size.z});
-  double scale = INFINITY;
+  double scale = HUGE_VAL;
   for (int a = 0; a < 3; ++a) {
     const double room = extent[a] - 2.0 * frame.margin;
     if (room <= 0.0) fail("bake frame", "the margin leaves no room on axis " + std::string(1, "xyz"[a]));

@@ -63,7 +63,7 @@ void attach_displacement(ShapeMap& shape, const Image& d, DisplacementMode mode,
   for (int v = 0; v < d.height; ++v)
     for (int u = 0; u < d.width; ++u) {
       // The rule the GPU's decode pass applies to the same sample (shape.glsl).
-      shape.displacement.at(u, v) = float(glsl::decode_height(d.at(u, v, 0), mode == DisplacementMode::Absolute ? 2 : 1));
+      shape.displacement.at(u, v) = float(glsl::decode_height(double(d.at(u, v, 0)), mode == DisplacementMode::Absolute ? 2 : 1));
     }
   shape.displacement_mode = mode;
 }

@@ -195,7 +195,7 @@ Mesh icosphere(double radius, int subdivisions, const glm::dvec3& centre) {
 
 double icosphere_inradius(double radius, int subdivisions) {
   const Mesh m = icosphere(1.0, subdivisions);
-  double r = INFINITY;
+  double r = HUGE_VAL;
   for (std::size_t f = 0; f < m.faces.size(); ++f) {
     const glm::dvec3 n = face_normal(m, f);
     r = std::min(r, std::abs(glm::dot(n, m.positions[m.faces[f][0]])));

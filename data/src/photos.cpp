@@ -112,7 +112,7 @@ March make_march(const glm::dvec3& l, const Image& height, double s) {
   March m;
   const double horizontal = std::hypot(l.x, l.y);
   m.epsilon = 0.5 / s;
-  m.top = *std::max_element(height.pixels.begin(), height.pixels.end());
+  m.top = double(*std::max_element(height.pixels.begin(), height.pixels.end()));
   if (horizontal < 1e-9) {
     m.overhead = true;
     return m;
@@ -127,7 +127,7 @@ March make_march(const glm::dvec3& l, const Image& height, double s) {
 /// is blocked where the bilinear height minus the offset rises above it.
 bool light_reaches(const Image& height, int u, int v, const March& m) {
   if (m.overhead) return true;
-  const double h0 = height.at(u, v);
+  const double h0 = double(height.at(u, v));
   for (int k = 1;; ++k) {
     const double pu = u + 0.5 + k * m.du, pv = v + 0.5 + k * m.dv;
     if (pu < 0 || pv < 0 || pu > height.width || pv > height.height) return true;

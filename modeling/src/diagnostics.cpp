@@ -217,7 +217,7 @@ Image curl_preview(const Image& curl, const Image& coverage, double scale) {
 }
 
 Image height_preview(const Image& height, const Image& coverage) {
-  double lo = INFINITY, hi = -INFINITY;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (int v = 0; v < height.height; ++v)
     for (int u = 0; u < height.width; ++u)
       if (coverage.at(u, v, 0) > 0.0f) {

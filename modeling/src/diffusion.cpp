@@ -142,7 +142,7 @@ DiffusionProblem DiffusionBuilder::build(bool biharmonic) const {
   };
 
   // Pins: the nearest crossing within kPinDistance (harmonic) or every constrained side (bi-harmonic).
-  Vec pin_distance(n, INFINITY);
+  Vec pin_distance(n, HUGE_VAL);
   auto pin = [&](std::size_t i, double distance, const double* value) {
     if (!p.domain[i] || !(distance < pin_distance[i])) return;
     pin_distance[i] = distance;
@@ -424,7 +424,7 @@ int local_presolve(const DiffusionProblem& p, const Reduced& r, std::vector<Vec>
       emax = std::max(emax, e[i]);
     }
   }
-  double bmin = INFINITY;
+  double bmin = HUGE_VAL;
   for (double b : bnorm) bmin = std::min(bmin, std::sqrt(b));
   if (!(emax > 0) || !(bmin > 0)) return 0;
   // The window: where the residual is within 1e-4 (squared: 1e-8) of its largest, grown.
@@ -475,7 +475,7 @@ int local_presolve(const DiffusionProblem& p, const Reduced& r, std::vector<Vec>
         for (int k = 0; k < K; ++k) b[std::size_t(k)][li] += q.w * x[std::size_t(k)][j];
       }
     }
-  double blocal = INFINITY;
+  double blocal = HUGE_VAL;
   for (int k = 0; k < K; ++k) {
     double sum = 0;
     for (std::size_t li = 0; li < ln; ++li) {

@@ -36,7 +36,7 @@ struct TileGrid {
       }
       t.area2 = cross2(glm::dvec2(t.p[1] - t.p[0]), glm::dvec2(t.p[2] - t.p[0]));
       if (std::abs(t.area2) < 1e-300) continue;  // edge-on: covers no sample
-      double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+      double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
       for (const glm::dvec3& p : t.p) {  // pixel footprint, one pixel of slack for sample offsets
         u0 = std::min(u0, p.x * s), u1 = std::max(u1, p.x * s);
         v0 = std::min(v0, h - p.y * s), v1 = std::max(v1, h - p.y * s);
@@ -65,7 +65,7 @@ SampleResult cast(const TileGrid& grid, const std::vector<std::uint32_t>& bin, c
                   const BakeOptions& options, std::vector<double>& depths) {
   SampleResult r;
   depths.clear();
-  double front = -INFINITY;
+  double front = -HUGE_VAL;
   glm::dvec3 front_normal(0.0);
   double front_facing = 1.0;
   for (std::uint32_t i : bin) {

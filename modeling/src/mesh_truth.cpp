@@ -91,7 +91,7 @@ std::uint32_t MeshRayTracer::build(std::vector<std::uint32_t>& order, std::uint3
                                    const std::vector<glm::dvec3>& centroids, const std::vector<Tri>& all) {
   const auto index = std::uint32_t(nodes_.size());
   nodes_.push_back({});
-  glm::dvec3 lo(INFINITY), hi(-INFINITY), clo(INFINITY), chi(-INFINITY);
+  glm::dvec3 lo(HUGE_VAL), hi(-HUGE_VAL), clo(HUGE_VAL), chi(-HUGE_VAL);
   for (std::uint32_t i = begin; i < end; ++i) {
     const Tri& t = all[order[i]];
     for (const glm::dvec3& p : {t.a, t.a + t.e1, t.a + t.e2}) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -184,7 +184,7 @@ MeshTruth mesh_truth(const Mesh& fitted, const std::vector<Light>& lights, const
   parallel_rows(h, options.threads, [&](int v) {
     for (int u = 0; u < w; ++u) {
       const glm::dvec3 o((u + 0.5) / S, (h - v - 0.5) / S, 4.0);
-      const auto hit = tracer.nearest(o, view, 0.0, INFINITY);
+      const auto hit = tracer.nearest(o, view, 0.0, HUGE_VAL);
       if (!hit) continue;
       const auto& face = fitted.faces[hit->face];
       const glm::dvec3 a = fitted.positions[face[0]], b = fitted.positions[face[1]], c = fitted.positions[face[2]];

@@ -140,7 +140,7 @@ std::vector<Polyline> closed_outline(const std::vector<Polyline>& polylines) {
 }
 
 PixelBox outline_box(const std::vector<Polyline>& closed, int width, int height, int margin) {
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
   for (const Polyline& p : closed)
     for (const glm::dvec2& q : p.points) {
       x0 = std::min(x0, q.x);
@@ -182,8 +182,8 @@ std::vector<std::uint8_t> fill_centres(const std::vector<Polyline>& closed, cons
 std::vector<float> distance_to_curve(const std::vector<Polyline>& polylines, const PixelBox& box) {
   const int w = box.width(), h = box.height();
   const std::size_t n = std::size_t(std::max(w, 0)) * std::size_t(std::max(h, 0));
-  std::vector<glm::dvec2> nearest(n, glm::dvec2(INFINITY));
-  std::vector<double> dist(n, INFINITY);
+  std::vector<glm::dvec2> nearest(n, glm::dvec2(HUGE_VAL));
+  std::vector<double> dist(n, HUGE_VAL);
   auto centre = [&](int u, int v) { return glm::dvec2(box.u0 + u + 0.5, box.v0 + v + 0.5); };
   // Seeds: the exact nearest point of each segment for the centres within a pixel of it.
   for_each_segment(polylines, [&](glm::dvec2 p0, glm::dvec2 p1, glm::dvec2, glm::dvec2, double, int) {

@@ -508,7 +508,7 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
       Image field(w, h, 2), cov(w, h, 1);
       for (std::size_t k = 0; k < n; ++k) {
         if (!r.g->inside[k]) continue;
-        const double mx = nx[k], my = ny[k], nz = std::sqrt(std::max(1.0 - mx * mx - my * my, 0.05 * 0.05));
+        const double mx = double(nx[k]), my = double(ny[k]), nz = std::sqrt(std::max(1.0 - mx * mx - my * my, 0.05 * 0.05));
         field.pixels[2 * k] = float(-mx / nz);
         field.pixels[2 * k + 1] = float(-my / nz);
         cov.pixels[k] = 1.0f;
@@ -577,7 +577,7 @@ std::vector<float> SketchSolver::Impl::solve_thickness(int region, const std::ve
 
 std::vector<float> SketchSolver::Impl::blur_widths(const std::vector<int>& curves, int region, const std::string& name) {
   const Sketch& s = *sketch;
-  double lo = INFINITY, hi = 0;
+  double lo = HUGE_VAL, hi = 0;
   for (int i : curves) {
     lo = std::min(lo, s.curves[std::size_t(i)].blur);
     hi = std::max(hi, s.curves[std::size_t(i)].blur);
@@ -763,9 +763,9 @@ void SketchSolver::Impl::run(const Sketch& s) {
     const float a = acc_a[i];
     double mx = 0, my = 0, t = 0;
     if (a > 0) {
-      mx = acc_x[i] / a;
-      my = acc_y[i] / a;
-      t = acc_t[i] / a;
+      mx = double(acc_x[i] / a);
+      my = double(acc_y[i] / a);
+      t = double(acc_t[i] / a);
     }
     const double l = std::sqrt(mx * mx + my * my);
     if (l > 1.0) {

@@ -92,7 +92,7 @@ void variable_blur(std::vector<std::vector<float>>& planes, int w, int h, const 
     std::size_t l = 0;
     double f = 0;
     if (levels.size() > 1) {
-      const double x = width[i];
+      const double x = double(width[i]);
       while (l + 2 < levels.size() && levels[l + 1] <= x) ++l;
       f = std::clamp((x - levels[l]) / (levels[l + 1] - levels[l]), 0.0, 1.0);
     }

@@ -84,7 +84,7 @@ void set4(Image& im, int u, int v, vec4 x) {
 // Bilinear lookup at a texture coordinate (u right, v down in [0, 1]), clamp to edge: GL_LINEAR.
 vec4 sample_uv(const Image& im, vec2 uv) {
   vec4 r;
-  for (int c = 0; c < 4; ++c) r[c] = im.bilinear(float(uv.x * im.width), float(uv.y * im.height), c);
+  for (int c = 0; c < 4; ++c) r[c] = glsl::real(im.bilinear(float(uv.x * im.width), float(uv.y * im.height), c));
   return r;
 }
 
@@ -314,7 +314,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
       for (int u = 0; u < w; ++u) {
         const vec3 n(P.normal.at(u, v, 0), P.normal.at(u, v, 1), P.normal.at(u, v, 2));
         const vec3 p = glsl::diffuse_point_position(glsl::pixel_to_scene(vec2(u + 0.5, v + 0.5), size), at_surface ? 1 : 0,
-                                                    place.centre, place.en, P.geo.at(u, v, 3), disp, L.shadow.displacement_scale);
+                                                    place.centre, place.en, double(P.geo.at(u, v, 3)), disp, L.shadow.displacement_scale);
         const double ca = use_ao ? glsl::ao_term(double(P.ao.at(u, v)), L.ao.gain, mode == 0) : 1.0;
         vec4 c(0.0);
         double sum = 0;
@@ -350,7 +350,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
     parallel_rows(h, threads, [&](int v) {
       for (int u = 0; u < w; ++u) {
         const vec4 here = px4(behind, u, v);
-        const double cov = P.aux.at(u, v, 0);
+        const double cov = double(P.aux.at(u, v, 0));
         if (cov <= 0) {
           set4(next, u, v, here);
           continue;
@@ -363,7 +363,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
         vec4 seen = here;
         if (reflect || refract) {
           const vec2 nxy(P.aux.at(u, v, 2), P.aux.at(u, v, 3));
-          const double T = P.geo.at(u, v, 2);
+          const double T = double(P.geo.at(u, v, 2));
           const vec2 p = glsl::pixel_to_scene(vec2(u + 0.5, v + 0.5), size);
           vec4 refracted = here;
           const int is_card = place.card ? 1 : 0;

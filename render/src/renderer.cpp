@@ -411,7 +411,7 @@ Image Renderer::render(const RenderOptions& options) {
           if (cov.pixels[p] <= 0.0f) continue;
           // The front surface's depth, as the depth order ranks it (layer_depth.frag).
           const double plane = glsl::card_depth(glsl::vec2((x + 0.5) / So, (h - y - 0.5) / So), g.card_c, g.card_n);
-          const double d = glsl::layer_front(plane, geo.pixels[p * 4 + 3], disp, l.shadow.displacement_scale);
+          const double d = glsl::layer_front(plane, double(geo.pixels[p * 4 + 3]), disp, l.shadow.displacement_scale);
           if (d < best[p]) continue;  // equal: the later layer is in front
           best[p] = d;
           for (int c = 0; c < v.channels; ++c) out.pixels[p * std::size_t(v.channels) + std::size_t(c)] = v.pixels[p * std::size_t(v.channels) + std::size_t(c)];

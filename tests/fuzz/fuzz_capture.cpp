@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (float v : c.shape.pixels)
       if (!std::isfinite(v)) fuzz::finding("a captured shape map holds a non-finite value");
     for (std::size_t p = 0; p < c.normal.pixel_count(); ++p) {
-      const double x = c.normal.pixels[3 * p], y = c.normal.pixels[3 * p + 1], z = c.normal.pixels[3 * p + 2];
+      const double x = double(c.normal.pixels[3 * p]), y = double(c.normal.pixels[3 * p + 1]), z = double(c.normal.pixels[3 * p + 2]);
       if (!(std::abs(x * x + y * y + z * z - 1.0) < 1e-3)) fuzz::finding("a captured normal is not of unit length");
     }
   });
