@@ -153,6 +153,56 @@ int exr_type_size(const std::string& type) {
   return 0;
 }
 
+// The attribute types OpenEXR reads by their own structure rather than by the size declared for
+// them: a channel list up to its terminating empty name, a preview by its width and height, a
+// string vector by each string's length. Their structure must fill the declared size exactly, or
+// OpenEXR loses its place in the header as it would for a fixed-size type declaring another size.
+// Other types: a float vector must be whole floats, an ID manifest must hold its 4-byte length.
+void check_exr_value(Reader& r, const std::string& name, const std::string& type, std::uint64_t size, std::uint64_t at) {
+  const std::string what = "EXR attribute " + name + " at byte " + std::to_string(at);
+  auto inexact = [&](const std::string& part) {
+    r.refuse(what + " of type " + type + " declares " + std::to_string(size) + " bytes; " + part + " (corrupt file)");
+  };
+  const std::string inner = "EXR attribute " + name;
+  if (type == "chlist") {
+    const std::uint64_t old = r.enter(size, what);
+    for (int c = 0;; ++c) {
+      if (r.left() == 0) inexact("its channels run past them without the list's terminator");
+      const std::string channel = exr_cstring(r, inner + ", a channel name");
+      if (channel.empty()) break;
+      if (c >= 1024) r.refuse(what + " lists more than 1024 channels (corrupt file)");
+      const std::string of = inner + ", channel " + channel;
+      const std::int64_t pixel_type = r.sint(4, of);
+      r.skip(4, of);  // pLinear and 3 reserved bytes
+      const std::int64_t xs = r.sint(4, of), ys = r.sint(4, of);
+      if (pixel_type < 0 || pixel_type > 2 || xs < 1 || ys < 1)
+        r.refuse(what + ": channel " + channel + " has pixel type " + std::to_string(pixel_type) + " and sampling " + std::to_string(xs) +
+                 "x" + std::to_string(ys) + " (types 0-2 and samplings of 1 or more exist; corrupt file)");
+    }
+    if (r.left() != 0) inexact("its channels end " + std::to_string(r.left()) + " bytes before them");
+    r.leave(old);
+  } else if (type == "preview") {
+    const std::uint64_t old = r.enter(size, what);
+    const std::uint64_t w = r.uint(4, inner + ", its width"), h = r.uint(4, inner + ", its height");
+    if (w * h * 4 != r.left()) inexact("a " + std::to_string(w) + "x" + std::to_string(h) + " preview takes " + std::to_string(8 + 4 * w * h));
+    r.leave(old);
+  } else if (type == "stringvector") {
+    const std::uint64_t old = r.enter(size, what);
+    while (r.left() > 0) {
+      const std::int64_t n = r.sint(4, inner + ", a string's length");
+      if (n < 0 || std::uint64_t(n) > r.left()) inexact("one of its strings declares " + std::to_string(n) + " of the " + std::to_string(r.left()) + " left");
+      r.skip(std::uint64_t(n), what);
+    }
+    r.leave(old);
+  } else if (type == "floatvector" && size % 4 != 0) {
+    inexact("a float vector holds whole 4-byte floats");
+  } else if (type == "idmanifest" && size < 4) {
+    inexact("an ID manifest starts with its 4-byte length");
+  } else {
+    r.skip(size, what);
+  }
+}
+
 void check_exr(Reader& r, const ImageLimits& limits) {
   r.skip(4, "EXR magic");
   const std::uint64_t version = r.uint(4, "EXR version");
@@ -193,7 +243,7 @@ void check_exr(Reader& r, const ImageLimits& limits) {
                    std::to_string(file_size) + " bytes (corrupt file)");
         data_window = true;
       } else {
-        r.skip(std::uint64_t(size), "EXR attribute " + name);
+        check_exr_value(r, name, type, std::uint64_t(size), at);
       }
     }
     if (!data_window) r.refuse("EXR header has no dataWindow (corrupt file)");
@@ -247,6 +297,11 @@ void check_psd(Reader& r, const ImageLimits& limits) {
   if (mode > 9 || mode == 5 || mode == 6) r.refuse("PSD header: colour mode " + std::to_string(mode) + " is none Photoshop defines");
   auto row_bytes = [&](std::uint64_t w) { return depth == 1 ? (w + 7) / 8 : w * (depth / 8); };
   const int colour = mode == 1 ? 1 : (mode == 3 || mode == 9) ? 3 : mode == 4 ? 4 : 0;  // colour channels a layer needs
+  // The merged image has the header's channels; OpenImageIO reads the mode's colour channels from
+  // it whatever their count (an RGB header of 1 channel crashed its PSD reader).
+  if (channels < std::uint64_t(colour))
+    r.refuse("PSD header: " + std::to_string(channels) + " channel" + (channels == 1 ? "" : "s") + " for a colour mode of " +
+             std::to_string(colour) + " (corrupt file)");
 
   const std::uint64_t colour_data = r.uint(4, "PSD colour mode data");
   r.skip(colour_data, "PSD colour mode data");

@@ -7,7 +7,9 @@
 // falls back from):
 //   PNG  every chunk's length fits in the file; IHDR comes first and holds 13 bytes;
 //   EXR  every header attribute fits, and one of a fixed-size type (v2f, box2i, ...) declares that
-//        size (OpenEXR reads the type's size whatever is declared, and then loses its place); the
+//        size (OpenEXR reads the type's size whatever is declared, and then loses its place); a
+//        channel list, preview or string vector (which OpenEXR reads by their own structure) fills
+//        its declared size exactly, with valid channels; the
 //        data window is within the limits and no taller than the file's offset table could
 //        describe (32 lines per chunk, 8 bytes an offset);
 //   PSD  every section, resource, layer record, channel and the merged image data fit in their

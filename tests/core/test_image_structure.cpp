@@ -130,6 +130,46 @@ TEST(ImageStructure, ExrHeadersAreWalkedBeforeOpenExrSizesAnything) {
                {"short.exr: EXR attribute screenWindowCenter at byte 64 of type v2f declares 0 bytes; the type holds 8 (corrupt file)"});
   const auto slow = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/image/exr_attribute_size_unlike_its_type.exr");
   expect_error([&] { read_image_memory(slow, "slow.exr", data_options()); }, {"slow.exr: EXR attribute", "the type holds"});
+  // Types OpenEXR reads by their own structure, not by their declared size: a channel list runs to
+  // its empty name, a preview is its width x height, a string vector its strings' lengths.
+  auto header_with = [](const char* name, const char* type, std::vector<std::uint8_t> value, std::int32_t size) {
+    std::vector<std::uint8_t> b = exr_header(3, 3);
+    b.pop_back();  // the terminator
+    b.insert(b.end(), name, name + std::strlen(name) + 1);
+    b.insert(b.end(), type, type + std::strlen(type) + 1);
+    for (int s = 0; s < 32; s += 8) b.push_back(std::uint8_t(std::uint32_t(size) >> s));
+    b.insert(b.end(), value.begin(), value.end());
+    b.push_back(0);
+    return b;
+  };
+  const std::vector<std::uint8_t> channel_r = {'R', 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};  // half, 1x1
+  std::vector<std::uint8_t> chlist = channel_r;
+  chlist.push_back(0);
+  std::vector<std::uint8_t> padded = chlist;
+  padded.insert(padded.end(), {0, 0});
+  std::vector<std::uint8_t> bad_type = chlist;
+  bad_type[2] = 7;
+  const std::vector<std::uint8_t> preview = {200, 0, 0, 0, 100, 0, 0, 0};  // 200x100 and no pixels
+  const std::vector<std::uint8_t> strings = {3, 0, 0, 0, 'a', 'b', 'c', 0xff, 0xff, 0xff, 0x7f};
+  const std::vector<std::pair<std::vector<std::uint8_t>, std::string>> cases = {
+      {header_with("channels", "chlist", chlist, 17), "channels, channel R at byte 98 needs 4 bytes but 3 remain"},
+      {header_with("channels", "chlist", padded, 21), "channels at byte 64 of type chlist declares 21 bytes; its channels end 2 bytes before them"},
+      {header_with("channels", "chlist", bad_type, 19), "channel R has pixel type 7 and sampling 1x1"},
+      {header_with("preview", "preview", preview, 8), "preview at byte 64 of type preview declares 8 bytes; a 200x100 preview takes 80008"},
+      {header_with("tags", "stringvector", strings, 11), "tags at byte 64 of type stringvector declares 11 bytes; one of its strings declares 2147483647 of the 0 left"},
+      {header_with("weights", "floatvector", {0, 0, 0, 0, 0, 0}, 6), "a float vector holds whole 4-byte floats"}};
+  for (const auto& [bytes, why] : cases) expect_error([&] { read_image_memory(bytes, "x.exr", data_options()); }, {"x.exr: EXR attribute ", why});
+  // What fills its size exactly still opens (and then fails for its missing pixels, past the walk).
+  for (const auto& ok : {header_with("channels", "chlist", chlist, 19), header_with("tags", "stringvector", {3, 0, 0, 0, 'a', 'b', 'c'}, 7)})
+    try {
+      read_image_memory(ok, "ok.exr", data_options());
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find("EXR attribute"), std::string::npos) << e.what();
+    }
+  // The fuzzer's input: a channel list whose channels (one sampled 0x1) ran past its 73 declared
+  // bytes, after which OpenEXR read a 1.6 GB attribute size (3.6 s under the sanitizers).
+  const auto lost = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/image/exr_channel_list_unlike_its_size.exr");
+  expect_error([&] { read_image_memory(lost, "lost.exr", data_options()); }, {"lost.exr: EXR attribute channels at byte 46: channel G has pixel type 1 and sampling 0x1"});
   // The fuzzer's input: a data window of 2^31 rows.
   const auto found = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/image/exr_data_window_allocation.exr");
   expect_error([&] { read_image_memory(found, "found.exr", data_options()); }, {"found.exr: EXR"});
@@ -179,6 +219,14 @@ TEST(ImageStructure, PsdLayerRecordsNeedTheirColourChannelsOnceAndDataThatFits) 
   expect_error([&] { read_psd_bytes(cut, "cut.psd"); }, {"cut.psd: PSD image data: raw data of", "needed (truncated or corrupt file)"});
   const auto found = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/psd/psd_declared_sizes_allocation.psd");
   expect_error([&] { read_psd_bytes(found, "found.psd"); }, {"found.psd: PSD"});
+  // The merged image's channels are the header's: an RGB header of 1 channel crashed OpenImageIO's
+  // PSD reader (SEGV in read_channel_row, the psd fuzzer's input).
+  std::vector<std::uint8_t> one = ok;
+  one[12] = 0;
+  one[13] = 1;
+  expect_error([&] { read_psd_bytes(one, "one.psd"); }, {"one.psd: PSD header: 1 channel for a colour mode of 3 (corrupt file)"});
+  const auto crash = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/psd/psd_rgb_header_of_one_channel.psd");
+  expect_error([&] { read_psd_bytes(crash, "crash.psd"); }, {"crash.psd: PSD header: 1 channel for a colour mode of 3"});
 }
 
 TEST(ImageStructure, PremultipliedColourOverItsAlphaReadsAtMostOne) {
