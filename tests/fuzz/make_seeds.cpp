@@ -170,6 +170,21 @@ void layered() {
   write_openraster(tmp, ora);
   put("ora", "with_scene.ora", file_bytes(tmp));
   fs::remove(tmp);
+  // The same documents as member lists (fuzz_ora.cpp zips them), which mutations reach inside.
+  const std::vector<std::string> members = ora_member_names(ora.layers);
+  auto member = [](const std::string& name, const std::vector<std::uint8_t>& bytes) {
+    return "--member " + name + "\n" + std::string(bytes.begin(), bytes.end()) + "\n";
+  };
+  std::string list = "--member mimetype\n" + std::string(kOraMimetype) + "\n--member stack.xml\n" + ora_stack_xml(ora, members) + "\n";
+  for (std::size_t k = 0; k < members.size(); ++k) list += member(members[k], ora.layers[k].png);
+  list += member("mergedimage.png", ora.merged_png);
+  put("ora", "three_layers.members", list);
+  put("ora", "with_scene.members", list + member(kOraSceneMember, ora.extra[0].second));
+  put("ora", "groups.members",
+      "--member mimetype\nimage/openraster\n--member stack.xml\n<?xml version='1.0'?>\n<image w=\"12\" h=\"10\"><stack>"
+      "<stack name=\"ball\"><layer name=\"shape\" src=\"data/a.png\" x=\"-2\" y=\"3\" opacity=\"0.5\"/>"
+      "<layer name=\"dark\" src=\"data/a.png\" visibility=\"hidden\"/></stack></stack></image>\n" +
+          member("data/a.png", ora.layers[0].png));
 }
 
 void meshes() {
