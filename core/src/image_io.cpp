@@ -160,6 +160,20 @@ void check_limits(const std::string& path, const ImageHeader& h, const ImageLimi
                    "; refused before reading (scale it down first)");
 }
 
+// Integer samples are unsigned (docs/conventions.md: an integer file's range is [0, 1]): OpenImageIO
+// reads signed ones (a TIFF's SampleFormat 2) into [-1, 1], which no map of mock3d means.
+void check_unsigned_or_float(const OIIO::ImageSpec& spec, const std::string& path) {
+  auto is_signed = [](OIIO::TypeDesc t) {
+    return t.basetype == OIIO::TypeDesc::INT8 || t.basetype == OIIO::TypeDesc::INT16 || t.basetype == OIIO::TypeDesc::INT32 ||
+           t.basetype == OIIO::TypeDesc::INT64;
+  };
+  bool any = is_signed(spec.format);
+  for (const OIIO::TypeDesc& t : spec.channelformats) any = any || is_signed(t);
+  if (any)
+    fail(path, std::string("signed integer samples (") + spec.format.c_str() +
+                   "); mock3d reads unsigned 8-, 16- or 32-bit samples and float ones: save the image in one of those");
+}
+
 }  // namespace
 
 ImageHeader probe_image(const std::string& path) {
@@ -178,6 +192,7 @@ namespace {
 Image read_open_input(OIIO::ImageInput& in, const std::string& path, const ReadOptions& options, int subimage = 0) {
   const ImageHeader h = header_of(in);
   check_limits(path, h, options.limits);  // before any allocation of pixels
+  check_unsigned_or_float(in.spec(), path);
 
   Image image;
   image.width = h.width;

@@ -11,6 +11,7 @@
 
 #include "core/core_test_util.h"
 #include "mock3d/core/image_io.h"
+#include "mock3d/core/text_file.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -268,6 +269,47 @@ void zero_byte_file_is_refused() {
   const std::string path = test::temp_dir() + "/empty.png";
   test::write_bytes(path, {});
   expect_error([&] { read_image(path); }, {path});
+}
+
+// A 2x1 grey TIFF of 8-bit samples 128 and 255, SampleFormat 1 (unsigned) or 2 (signed), built by
+// hand from the TIFF 6.0 layout: header, one IFD of ten entries, then the strip.
+std::vector<std::uint8_t> grey_tiff(int sample_format) {
+  std::vector<std::uint8_t> b = {'I', 'I', 42, 0, 8, 0, 0, 0};
+  auto le = [&](std::uint32_t v, int bytes) {
+    for (int k = 0; k < bytes; ++k) b.push_back(std::uint8_t(v >> (8 * k)));
+  };
+  const std::uint32_t strip = 8 + 2 + 10 * 12 + 4;
+  const std::pair<int, std::uint32_t> entries[] = {{256, 2}, {257, 1}, {258, 8}, {259, 1}, {262, 1},
+                                                   {273, strip}, {277, 1}, {278, 1}, {279, 2}, {339, std::uint32_t(sample_format)}};
+  le(10, 2);
+  for (const auto& [tag, value] : entries) {
+    le(std::uint32_t(tag), 2);
+    le(tag == 273 || tag == 279 ? 4 : 3, 2);  // LONG for the strip's offset and size, SHORT else
+    le(1, 4);
+    le(value, 4);
+  }
+  le(0, 4);  // no next IFD
+  b.push_back(128);
+  b.push_back(255);
+  return b;
+}
+
+// Found by the image fuzzer: a TIFF of signed samples read into [-1, 1].
+TEST(ImageIo, SignedIntegerSamplesAreRefused) {
+  ReadOptions data;
+  data.role = ImageRole::Data;
+  const Image grey = read_image_memory(grey_tiff(1), "unsigned.tif", data);
+  ASSERT_EQ(grey.width, 2);
+  EXPECT_FLOAT_EQ(grey.at(0, 0), 128.0f / 255.0f);
+  EXPECT_FLOAT_EQ(grey.at(1, 0), 1.0f);
+  expect_error([&] { read_image_memory(grey_tiff(2), "signed.tif", data); },
+               {"signed.tif: signed integer samples (int8); mock3d reads unsigned 8-, 16- or 32-bit samples and float ones"});
+  const std::string path = test::temp_dir() + "/signed.tif";
+  const std::vector<std::uint8_t> bytes = grey_tiff(2);
+  write_text_file(path, std::string(bytes.begin(), bytes.end()));
+  expect_error([&] { read_image(path); }, {path + ": signed integer samples (int8)"});
+  const auto found = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/image/tiff_signed_samples.tif");
+  expect_error([&] { read_image_memory(found, "found.tif", data); }, {"found.tif: signed integer samples"});
 }
 
 TEST(ImageIo, UnreadableFilesAreNamed) {
