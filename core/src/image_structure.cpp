@@ -324,7 +324,14 @@ void check_psd(Reader& r, const ImageLimits& limits) {
     const std::uint64_t info = r.uint(len_bytes, "PSD layer information");
     const std::uint64_t old_info = r.enter(info, "PSD layer information");
     if (info > 0) {
-      const std::int64_t count = std::abs(r.sint(2, "PSD layer count"));
+      const std::int64_t signed_count = r.sint(2, "PSD layer count");
+      const std::int64_t count = std::abs(signed_count);
+      // A negative count says the merged image's first extra channel is its alpha: OpenImageIO
+      // then reads one channel more than the mode's from it (and crashed when the header had none).
+      if (signed_count < 0 && channels < std::uint64_t(std::max(colour, 1)) + 1)
+        r.refuse("PSD header: " + std::to_string(channels) + " channel" + (channels == 1 ? "" : "s") +
+                 ", but its negative layer count gives the merged image an alpha channel: " +
+                 std::to_string(std::max(colour, 1) + 1) + " or more needed (corrupt file)");
       if (count > 1024 * 4) r.refuse("PSD file declares " + std::to_string(count) + " layers");
       struct Channel {
         std::int64_t id;

@@ -227,6 +227,19 @@ TEST(ImageStructure, PsdLayerRecordsNeedTheirColourChannelsOnceAndDataThatFits) 
   expect_error([&] { read_psd_bytes(one, "one.psd"); }, {"one.psd: PSD header: 1 channel for a colour mode of 3 (corrupt file)"});
   const auto crash = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/psd/psd_rgb_header_of_one_channel.psd");
   expect_error([&] { read_psd_bytes(crash, "crash.psd"); }, {"crash.psd: PSD header: 1 channel for a colour mode of 3"});
+  // A negative layer count gives the merged image an alpha channel, which OpenImageIO then reads:
+  // an RGB header of 3 channels with it crashed the reader too (the psd fuzzer's second input).
+  const auto alpha = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/psd/psd_merged_alpha_without_its_channel.psd");
+  expect_error([&] { read_psd_bytes(alpha, "alpha.psd"); },
+               {"alpha.psd: PSD header: 3 channels, but its negative layer count gives the merged image an alpha channel: 4 or more needed"});
+  std::vector<std::uint8_t> positive = alpha;
+  positive[0x2a] = 0;  // the same file with a layer count of +3 gets past the walk
+  positive[0x2b] = 3;
+  try {
+    read_psd_bytes(positive, "positive.psd");
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find("alpha channel"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ImageStructure, PremultipliedColourOverItsAlphaReadsAtMostOne) {
