@@ -19,7 +19,7 @@ bool keep_freed_memory();
 /// Linux offers them (madvise), for the big per-pixel buffers whose first touches would
 /// otherwise cost more than the arithmetic on them; throws std::bad_alloc. Free it with
 /// free_huge_block. It is carved out of an ordinary malloc block rather than taken from
-/// aligned_alloc: glibc 2.36 (Debian 12) does not hand freed chunks back out to later aligned
+/// aligned_alloc: glibc 2.36 (Debian 12) seldom hands freed chunks back out to later aligned
 /// requests, so a process that solved a 1 MP Poisson problem again and again grew its heap by
 /// ~80 MB per solve and faulted every one of those pages in afresh (measured here; ~30% of the
 /// solve's time).
