@@ -295,6 +295,11 @@ void check_psd(Reader& r, const ImageLimits& limits) {
   check_size(r, "PSD canvas", std::int64_t(width), std::int64_t(height), limits);
   if (depth != 1 && depth != 8 && depth != 16 && depth != 32) r.refuse("PSD header: depth " + std::to_string(depth) + " (1, 8, 16 or 32)");
   if (mode > 9 || mode == 5 || mode == 6) r.refuse("PSD header: colour mode " + std::to_string(mode) + " is none Photoshop defines");
+  // Bitmap images are 1 bit a sample and nothing else is: OpenImageIO's bitmap conversion crashed
+  // on a bitmap header of depth 8 (a null pointer in bitmap_to_rgb).
+  if ((mode == 0) != (depth == 1))
+    r.refuse("PSD header: " + std::string(mode == 0 ? "bitmap mode" : "colour mode " + std::to_string(mode)) + " at depth " +
+             std::to_string(depth) + " (bitmap images are 1 bit a sample, the other modes 8, 16 or 32; corrupt file)");
   auto row_bytes = [&](std::uint64_t w) { return depth == 1 ? (w + 7) / 8 : w * (depth / 8); };
   const int colour = mode == 1 ? 1 : (mode == 3 || mode == 9) ? 3 : mode == 4 ? 4 : 0;  // colour channels a layer needs
   // The merged image has the header's channels; OpenImageIO reads the mode's colour channels from

@@ -232,6 +232,14 @@ TEST(ImageStructure, PsdLayerRecordsNeedTheirColourChannelsOnceAndDataThatFits) 
   const auto alpha = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/psd/psd_merged_alpha_without_its_channel.psd");
   expect_error([&] { read_psd_bytes(alpha, "alpha.psd"); },
                {"alpha.psd: PSD header: 3 channels, but its negative layer count gives the merged image an alpha channel: 4 or more needed"});
+  // Bitmap mode is 1 bit a sample: a bitmap header of depth 8 crashed the reader (a null pointer in
+  // bitmap_to_rgb, the psd fuzzer's third input), and 1 bit is bitmap mode's alone.
+  const auto bitmap = test::read_bytes(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/psd/psd_bitmap_mode_of_8_bits.psd");
+  expect_error([&] { read_psd_bytes(bitmap, "bitmap.psd"); }, {"bitmap.psd: PSD header: bitmap mode at depth 8 (bitmap images are 1 bit a sample"});
+  std::vector<std::uint8_t> one_bit = ok;
+  one_bit[22] = 0;
+  one_bit[23] = 1;  // depth 1, RGB mode
+  expect_error([&] { read_psd_bytes(one_bit, "one_bit.psd"); }, {"one_bit.psd: PSD header: colour mode 3 at depth 1"});
   std::vector<std::uint8_t> positive = alpha;
   positive[0x2a] = 0;  // the same file with a layer count of +3 gets past the walk
   positive[0x2b] = 3;
