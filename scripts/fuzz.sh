@@ -90,6 +90,8 @@ fi
 failed=0
 for name in "${harnesses[@]}"; do
   log="$build/logs/$name.log"
+  # A report while a harness runs keeps that harness's row of its last finished run.
+  if [ "$report_only" = 1 ] && [ "$log" -nt "$build/logs/$name.result" ] && [ -f "$build/logs/$name.row" ]; then continue; fi
   read -r status secs <"$build/logs/$name.result"
   execs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | tail -1 | awk '{print $2}' || true)
   rss=$(grep -oE 'stat::peak_rss_mb: *[0-9]+' "$log" | tail -1 | awk '{print $2}' || true)
