@@ -132,11 +132,9 @@ void check_stl_structure(const std::string& path) {
   while (lead < got && std::isspace(static_cast<unsigned char>(head[lead]))) ++lead;
   const bool solid = got - lead >= 5 && std::string_view(head + lead, 5) == "solid";
   if (!solid && ext != ".stl") return;
-  if (size >= 84) {
-    std::uint32_t count = 0;
-    for (int k = 3; k >= 0; --k) count = (count << 8) | std::uint8_t(head[80 + k]);
-    if (84 + 50ull * count == size) return;  // binary, as assimp reads it: its size is its triangle count
-  }
+  std::uint32_t count = 0;  // a binary file's triangles, from its header's last 4 bytes
+  for (int k = 3; size >= 84 && k >= 0; --k) count = (count << 8) | std::uint8_t(head[80 + k]);
+  if (size >= 84 && 84 + 50ull * count == size) return;  // binary, as assimp reads it: its size is its triangle count
   // ASCII, or a binary file whose size does not match its count.
   std::string text(std::size_t(size), '\0');
   in.seekg(0);
@@ -144,8 +142,6 @@ void check_stl_structure(const std::string& path) {
   const bool text_file = text.find('\0') == std::string::npos;  // UTF-8 names are text too
   if (!solid || !text_file) {
     if (size < 84) fail(path, "binary STL shorter than its 84-byte header (" + std::to_string(size) + " bytes)");
-    std::uint32_t count = 0;
-    for (int k = 3; k >= 0; --k) count = (count << 8) | std::uint8_t(head[80 + k]);
     fail(path, "binary STL: its header declares " + std::to_string(count) + " triangles, " + std::to_string(84 + 50ull * count) +
                    " bytes, and the file has " + std::to_string(size) + " (cut short or corrupt)");
   }

@@ -142,6 +142,19 @@ std::string import_refusal(const std::string& path) {
   return "";
 }
 
+// Each text written to DIR/badK.EXT must be refused, naming the file first and saying `why`.
+void expect_file_refusals(const std::string& dir, const std::string& ext,
+                          const std::vector<std::pair<std::string, std::string>>& cases) {
+  int k = 0;
+  for (const auto& [text, why] : cases) {
+    const std::string path = dir + "/bad" + std::to_string(k++) + ext;
+    write_text_file(path, text);
+    const std::string m = import_refusal(path);
+    EXPECT_NE(m.find(why), std::string::npos) << m;
+    EXPECT_EQ(m.rfind(path, 0), 0u) << m;
+  }
+}
+
 TEST(MeshImport, ObjPlyStlAndGltfOfOneMeshAgree) {
   const std::string dir = test::temp_dir();
   const Mesh box = data::box({-1, -0.5, 0}, {2, 0.5, 0.25});
@@ -228,14 +241,7 @@ TEST(MeshImport, MalformedPlyFilesAreRefusedBeforeAssimpReadsThem) {
        "PLY face 0 vertex_indices: a face of 0 vertices (at least 3)"},
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "PLY header without end_header"},
       {"ply\nformat ascii 1.0\nend_header\n", "PLY file without triangles: it needs a vertex element of 3 or more and a face element of 1 or more (no vertex element, no face element)"}};
-  int k = 0;
-  for (const auto& [text, why] : cases) {
-    const std::string path = dir + "/bad" + std::to_string(k++) + ".ply";
-    write_text_file(path, text);
-    const std::string m = import_refusal(path);
-    EXPECT_NE(m.find(why), std::string::npos) << m;
-    EXPECT_EQ(m.rfind(path, 0), 0u) << m;
-  }
+  expect_file_refusals(dir, ".ply", cases);
   // What the fuzzer found, and a valid binary PLY, which still reads.
   EXPECT_THROW(modeling::import_mesh(std::string(MOCK3D_SOURCE_DIR) + "/tests/fuzz/regressions/mesh/ply_assimp_hang.ply"), Error);
   std::string good = binary;
@@ -270,14 +276,7 @@ TEST(MeshImport, MalformedStlFilesAreRefusedWithTheirLine) {
       {good + "garbage\n", "line 17: STL expected \"solid\" after \"endsolid\", found \"garbage\""},
       {short_binary, "binary STL: its header declares 2 triangles, 184 bytes, and the file has 150 (cut short or corrupt)"},
       {"12345", "binary STL shorter than its 84-byte header (5 bytes)"}};
-  int k = 0;
-  for (const auto& [text, why] : cases) {
-    const std::string path = dir + "/bad" + std::to_string(k++) + ".stl";
-    write_text_file(path, text);
-    const std::string m = import_refusal(path);
-    EXPECT_NE(m.find(why), std::string::npos) << m;
-    EXPECT_EQ(m.rfind(path, 0), 0u) << m;
-  }
+  expect_file_refusals(dir, ".stl", cases);
   // What STL allows still reads: no endsolid at the end, two solids, signs and exponents, CRLF
   // line ends, a UTF-8 name, and a binary file whose header starts with "solid".
   std::string crlf = "solid W\xc3\xbcrfel\r\n" + facet + "endsolid\r\n";
@@ -343,13 +342,7 @@ TEST(MeshImport, GltfFilesWithSizesIndicesOrFilesTheyDoNotHaveAreRefused) {
       {edited("\"componentType\":5125", "\"componentType\":5126"), "glTF meshes[0].primitives[0].indices: an index accessor must be a SCALAR"},
       {cyclic, "glTF nodes[0]: is its own ancestor (a cycle of children)"},
       {edited("\"mesh\":0", "\"mesh\":3"), "glTF nodes[0].mesh: 3 names none of the 1"}};
-  int k = 0;
-  for (const auto& [text, why] : cases) {
-    const std::string path = dir + "/bad" + std::to_string(k++) + ".gltf";
-    write_text_file(path, text);
-    const std::string m = import_refusal(path);
-    EXPECT_NE(m.find(why), std::string::npos) << m;
-  }
+  expect_file_refusals(dir, ".gltf", cases);
   // An index past the positions, in the buffer's own bytes.
   Mesh past = box;
   past.faces[3][2] = 99;
