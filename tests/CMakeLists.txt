@@ -25,6 +25,9 @@ function(mock3d_add_tests name folder)
     target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/render/src)  # white-box tests
     target_link_libraries(test_${name} PRIVATE PkgConfig::EPOXY)
   endif()
+  if(name STREQUAL "modeling")
+    target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/modeling/src)  # white-box tests
+  endif()
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -164,13 +164,23 @@ void BasicMultigrid<Real, K>::sweep(Level& l, int first) {
                        inv[i];
     }
   };
-  if (parallel_chunks(l.h, l.w) > 1) {  // a large level: each colour over the cores, one after the other
+  // A large level runs the fused pass over the cores, a band of rows each, except each band's
+  // first and last rows' second colour: those read the first colour of the neighbouring bands'
+  // edge rows (not yet updated there), and run after every band is done, as a serial pass would
+  // order them.
+  const int chunks = parallel_chunks(l.h, l.w);
+  if (chunks > 1 && l.h >= 4 * chunks) {
     parallel_rows(l.h, l.w, [&](int, int v0, int v1) {
-      for (int v = v0; v < v1; ++v) relax_row(v, first);
+      for (int v = v0; v < v1; ++v) {
+        relax_row(v, first);
+        if (v - 1 > v0) relax_row(v - 1, 1 - first);
+      }
     });
-    parallel_rows(l.h, l.w, [&](int, int v0, int v1) {
-      for (int v = v0; v < v1; ++v) relax_row(v, 1 - first);
-    });
+    for (int c = 0; c < chunks; ++c) {  // parallel_rows' bands
+      const int v0 = int((long long)l.h * c / chunks), v1 = int((long long)l.h * (c + 1) / chunks);
+      relax_row(v0, 1 - first);
+      relax_row(v1 - 1, 1 - first);
+    }
     return;
   }
   for (int v = 0; v <= l.h; ++v) {

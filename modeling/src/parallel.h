@@ -1,11 +1,16 @@
 #pragma once
 // Splitting per-pixel loops over the machine's cores (internal header): rows [0, n) in one chunk
-// per core, each on a thread of its own; small ranges run inline. The chunks are fixed by n and
-// the core count alone, and every row is computed by the same code, so results do not depend on
-// the scheduling: a sum over rows must be combined per chunk in chunk order by the caller.
+// per core, each on a worker of a pool kept for the process; small ranges run inline. The chunks
+// are fixed by n and the core count alone, and every row is computed by the same code, so results
+// do not depend on the scheduling: a sum over rows must be combined per chunk in chunk order by
+// the caller.
 #include <algorithm>
 #include <array>
+#include <condition_variable>
 #include <cstdlib>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <utility>
 #include <thread>
 #include <vector>
@@ -32,6 +37,95 @@ inline int parallel_chunks(int n, long long row_cost) {
   return std::max(1, std::min(int(hw), n));
 }
 
+/// Runs task(1) .. task(n - 1) on worker threads and task(0) on the caller, and returns when all
+/// are done. The workers are started once and kept (a solve calls this a few hundred times, and a
+/// thread's start costs about as much as relaxing a 256 x 256 level). A call from a worker, or
+/// while another thread's call holds the pool, gets threads of its own.
+class WorkerPool {
+ public:
+  static WorkerPool& shared() {
+    static WorkerPool pool;
+    return pool;
+  }
+  void run(int n, const std::function<void(int)>& task) {
+    if (n <= 1) {
+      if (n == 1) task(0);
+      return;
+    }
+    std::unique_lock<std::mutex> busy(call_, std::try_to_lock);
+    if (in_worker() || !busy.owns_lock()) return run_on_new_threads(n, task);
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      while (int(workers_.size()) < n - 1) {
+        const int id = int(workers_.size()) + 1;
+        workers_.emplace_back([this, id] { work(id); });
+      }
+      task_ = &task;
+      tasks_ = n;
+      pending_ = n - 1;
+      ++generation_;
+    }
+    wake_.notify_all();
+    std::exception_ptr failed;
+    try {
+      task(0);
+    } catch (...) {
+      failed = std::current_exception();  // the workers still hold `task`: wait for them first
+    }
+    std::unique_lock<std::mutex> lock(m_);
+    done_.wait(lock, [this] { return pending_ == 0; });
+    task_ = nullptr;
+    if (failed) std::rethrow_exception(failed);
+  }
+  ~WorkerPool() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : workers_) t.join();
+  }
+
+ private:
+  static bool& in_worker() {
+    static thread_local bool flag = false;
+    return flag;
+  }
+  static void run_on_new_threads(int n, const std::function<void(int)>& task) {
+    std::vector<std::thread> threads;
+    threads.reserve(std::size_t(n - 1));
+    for (int c = 1; c < n; ++c) threads.emplace_back([&task, c] { task(c); });
+    task(0);
+    for (std::thread& t : threads) t.join();
+  }
+  void work(int id) {
+    in_worker() = true;
+    unsigned long long seen = 0;
+    for (;;) {
+      const std::function<void(int)>* task = nullptr;
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+        if (id >= tasks_) continue;  // a call with fewer tasks than workers
+        task = task_;
+      }
+      (*task)(id);
+      std::lock_guard<std::mutex> lock(m_);
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+  std::mutex call_;  ///< held for the whole of a call that uses the workers
+  std::mutex m_;
+  std::condition_variable wake_, done_;
+  std::vector<std::thread> workers_;
+  const std::function<void(int)>* task_ = nullptr;
+  int tasks_ = 0, pending_ = 0;
+  unsigned long long generation_ = 0;
+  bool stop_ = false;
+};
+
 /// Calls f(chunk, begin, end) for consecutive row ranges covering [0, n), concurrently.
 template <class F>
 void parallel_rows(int n, long long row_cost, F&& f) {
@@ -40,12 +134,9 @@ void parallel_rows(int n, long long row_cost, F&& f) {
     f(0, 0, n);
     return;
   }
-  std::vector<std::thread> threads;
-  threads.reserve(std::size_t(chunks - 1));
-  for (int c = 1; c < chunks; ++c)
-    threads.emplace_back([&f, c, n, chunks] { f(c, int((long long)n * c / chunks), int((long long)n * (c + 1) / chunks)); });
-  f(0, 0, int((long long)n / chunks));
-  for (std::thread& t : threads) t.join();
+  WorkerPool::shared().run(chunks, [&](int c) {
+    f(c, int((long long)n * c / chunks), int((long long)n * (c + 1) / chunks));
+  });
 }
 
 /// For sums that must not depend on the machine: [0, n) in `blocks` fixed ranges (by n alone),
@@ -59,13 +150,9 @@ void parallel_blocks(int n, long long row_cost, int blocks, F&& f) {
     for (int b = 0; b < blocks; ++b) f(b, range(b).first, range(b).second);
     return;
   }
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      for (int b = t; b < blocks; b += threads) f(b, range(b).first, range(b).second);
-    });
-  for (int b = 0; b < blocks; b += threads) f(b, range(b).first, range(b).second);
-  for (std::thread& th : pool) th.join();
+  WorkerPool::shared().run(threads, [&](int t) {
+    for (int b = t; b < blocks; b += threads) f(b, range(b).first, range(b).second);
+  });
 }
 
 /// Sums that do not depend on the machine: f(begin, end) returns the N partial sums of one block
