@@ -9,6 +9,7 @@ add_library(mock3d_render
   src/glfw_context.cpp
   src/plan.cpp
   src/light_lines.cpp
+  src/line_sweep.cpp
   src/reference.cpp
   src/pass_context.cpp
   src/pass_decode.cpp

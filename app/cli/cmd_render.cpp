@@ -10,6 +10,7 @@
 #include "progress.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/image_io.h"
+#include "mock3d/render/light_lines.h"
 #include "mock3d/render/plan.h"
 #include "mock3d/core/memory.h"
 #include "mock3d/core/light_path.h"
@@ -236,6 +237,9 @@ void run_render(const RenderArgs& a) {
       if (p.name == "ambient_occlusion" && p.layer >= 0 &&
           render::ambient_occlusion_by_fft(scene.layers[std::size_t(p.layer)], img.width, img.height, context->is_software()))
         reason += "; summed by FFT on the CPU (no GPU: the same A, at a cost that does not grow with the window)";
+      if (p.name == "shadow" && p.layer >= 0 && scene.layers[std::size_t(p.layer)].shadow.method == ShadowMethod::Lines &&
+          render::shadow_lines_on_cpu(context->is_software()))
+        reason += "; light lines sampled, summed and marched on the CPU (no GPU: loops along each line), gathered on the device";
       if (first)
         std::fprintf(stderr, "  %-18s %8.2f ms %2d run%s  %s\n", p.name.c_str(), t.gpu_ms, t.runs, t.runs == 1 ? " " : "s", reason.c_str());
       else

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 // line_grid.glsl in double (glsl_math.h): the grid is built by the functions the stages use.
 #include "mock3d/core/glsl_math.h"
@@ -128,6 +130,13 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, i
   LineGrid g = grid_frame(light, box, width, height, step, max_size);
   if (g.kind >= 0) add_rects(g);
   return g;
+}
+
+bool shadow_lines_on_cpu(bool software_device) {
+  const char* e = std::getenv("MOCK3D_SHADOW_LINES");
+  if (e && std::string(e) == "device") return false;
+  if (e && std::string(e) == "cpu") return true;
+  return software_device;
 }
 
 int line_pyramid_levels(int samples) {

@@ -2,11 +2,13 @@
 // pixel marching its own ray (`rays`, shadow.frag) or the `lines` method: heights sampled along a
 // grid of light lines, prefix-scanned into shells, an interval pyramid marched per line, and the
 // result gathered back onto the pixels, with exact marches where the gather cannot interpolate
-// (lines.glsl, shadow_lines.glsl, light_lines.h). Light-dependent; a light that only rises or
-// sinks reuses its lines' shells.
+// (lines.glsl, shadow_lines.glsl, light_lines.h). On a software device the grid's steps 1-4 run
+// as loops along the lines on the CPU (line_sweep.h) and only the gather and the exact marches
+// on the device. Light-dependent; a light that only rises or sinks reuses its lines' shells.
 #include <algorithm>
 #include <array>
 
+#include "line_sweep.h"
 #include "mock3d/render/light_lines.h"
 #include "pass_context.h"
 
@@ -36,6 +38,8 @@ class ShadowPass final : public LayerPass {
 
   void scene_changed() override {
     for (std::string& k : grid.shell_key) k.clear();  // built from the old scene's shapes
+    for (std::string& k : sweep_key) k.clear();
+    texels.clear();
   }
   void release_targets(TexturePool& pool) override { pool.give(std::move(shadow_depth)); }
 
@@ -129,6 +133,7 @@ class ShadowPass final : public LayerPass {
     };
     upload_rects(G);  // every stage draws only the texels the lines use
     auto draw = [&](Program& p) { draw_rects(p, 1.0f, G.samples, G.lines); };
+    if (shadow_lines_on_cpu(ctx.context.is_software())) return sweep_line_grid(ctx, k, G, light, s, disp, n2min, box, g, shell_key);
     // Steps 1-3 depend on the light's foot or direction, not on its height or elevation.
     const bool shell_cached = grid.shell_key[k] == shell_key;
     if (shell_cached) ctx.stats.line_shells_reused += 1;
@@ -223,8 +228,57 @@ class ShadowPass final : public LayerPass {
     });
   }
 
+  // Steps 1-4 of light k's grid on the CPU (line_sweep.h), the march uploaded into grid.result[k]
+  // for the gather: the layer's decoded textures read back once per decode, the shells kept
+  // while only the light's height changes.
+  void sweep_line_grid(PassContext& ctx, int k, const LineGrid& G, const Light& light, const Shadow& s, int disp,
+                       float n2min, const std::array<double, 4>& box, const LayerGpu& g, const std::string& shell_key) {
+    LayerTexels& t = layer_texels(ctx, g);
+    const LineSweepSettings settings{s, disp, double(n2min), box};
+    const bool shell_cached = sweep_key[k] == shell_key;
+    if (shell_cached) ctx.stats.line_shells_reused += 1;
+    else ctx.stats.line_shells_built += 1;
+    sweep_key[k] = shell_key;
+    if (!shell_cached) ctx.stage("shadow: shells on the CPU", [&] { sweeps[k].build_shells(G, t, settings); });
+    ctx.stage("shadow: march on the CPU", [&] { sweeps[k].march(G, light, t, settings, sweep_result); });
+    ctx.stage("shadow: march upload", [&] {
+      glBindTexture(GL_TEXTURE_2D, grid.result[k].id());
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, G.samples, G.lines, GL_RGBA, GL_FLOAT, sweep_result.data());
+      glBindTexture(GL_TEXTURE_2D, 0);
+      check_gl("uploading the light lines' march");
+    });
+  }
+
+  // The layer's g_aux and g_geo on the CPU, read back when its decode changed.
+  LayerTexels& layer_texels(PassContext& ctx, const LayerGpu& g) {
+    const std::size_t i = layer_slot;
+    if (texels.size() <= i) texels.resize(i + 1);
+    auto& [key, t] = texels[i];
+    if (key == g.key_decode && !key.empty()) return t;
+    ctx.stage("shadow: read back the layer", [&] {
+      GLint w = 0, h = 0;
+      glBindTexture(GL_TEXTURE_2D, g.g_aux.id());
+      glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_WIDTH, &w);
+      glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_HEIGHT, &h);
+      t.w = w;
+      t.h = h;
+      t.aux.resize(std::size_t(w) * std::size_t(h) * 4);
+      t.geo.resize(t.aux.size());
+      glPixelStorei(GL_PACK_ALIGNMENT, 4);
+      glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, t.aux.data());
+      glBindTexture(GL_TEXTURE_2D, g.g_geo.id());
+      glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, t.geo.data());
+      glBindTexture(GL_TEXTURE_2D, 0);
+      check_gl("reading back the decoded layer");
+    });
+    key = g.key_decode;
+    return t;
+  }
+
   void run(PassContext& ctx, const LayerPassInput& in) override {
     const std::size_t i = in.index;
+    layer_slot = i;
     const int w = in.w, h = in.h;
     const std::vector<Light>& lights = in.lights;
     const Layer& layer = in.layer;
@@ -379,6 +433,15 @@ class ShadowPass final : public LayerPass {
     /// rises or sinks reuses the shell and re-runs only the pyramid and the march.
     std::string shell_key[kMaxLights];
   } grid;
+
+  // The CPU's steps 1-4 (software devices): per light its grid's shells and what they were
+  // built from (as shell_key), the last march's result for upload, and each layer's decoded
+  // textures with the decode they came from.
+  LineSweep sweeps[kMaxLights];
+  std::string sweep_key[kMaxLights];
+  std::vector<float> sweep_result;
+  std::vector<std::pair<std::string, LayerTexels>> texels;
+  std::size_t layer_slot = 0;  ///< the layer being run (its slot in `texels`)
 
   Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers
   // The current light's grid rectangles for rects.vert: two triangles each, corners in texels.

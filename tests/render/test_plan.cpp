@@ -9,6 +9,7 @@
 #include "mock3d/render/renderer.h"
 #include "render/render_test_util.h"
 #include "support/gl_fixture.h"
+#include "support/test_support.h"
 
 namespace mock3d {
 namespace {
@@ -95,7 +96,8 @@ TEST(Cache, MovingTheLightReRunsNoAoAndNoDecode) {
 // The `lines` shadows' shell along the light lines depends on where the lines run (a point
 // light's foot, a directional light's azimuth), not on how high the light is: a light that only
 // rises reuses it, and renders what a fresh renderer renders, bit for bit. Moving the foot builds
-// it again; a second light keeps its own.
+// it again; a second light keeps its own. The same whether the grid's steps run on the device or
+// on the CPU.
 TEST(Cache, RaisingALightReusesItsLineShellAndMatchesAFreshRender) {
   Fixture f = make(false, true, false, false);
   f.scene.layers[0].shadow.step = 1.0 / 64;
@@ -104,8 +106,10 @@ TEST(Cache, RaisingALightReusesItsLineShellAndMatchesAFreshRender) {
   Light sun;
   sun.type = LightType::Directional;
   sun.direction = {-0.6, 0.3, 0.5};
+  for (const char* stages : {"device", "cpu"})  // the grid's steps 1-4 as device passes, and on the CPU
   for (const Light& first : {point, sun}) {
-    SCOPED_TRACE(first.type == LightType::Point ? "point light" : "directional light");
+    SCOPED_TRACE(std::string(first.type == LightType::Point ? "point light" : "directional light") + ", steps 1-4: " + stages);
+    test::ScopedEnv env("MOCK3D_SHADOW_LINES", stages);
     render::Renderer r(test::gl_context());
     r.set_scene(f.scene, f.assets);
     r.render({0, 0, std::vector<Light>{first}, render::View::Shadow});

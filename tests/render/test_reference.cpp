@@ -45,8 +45,13 @@ class GpuVsReference : public ::testing::TestWithParam<int> {};
 // pixels fails.
 constexpr double kMean = 3e-6, kP99 = 4e-5, kMax = 5e-6;
 
-// Parameter: light (0 point, 1 directional) + 2 x shadow method (0 lines, 1 rays).
+// Parameter: light (0 point, 1 directional) + 2 x shadow method (0 lines, 1 rays, 2 lines with
+// their grid's steps 1-4 as device passes where this machine would run them on the CPU, or the
+// other way round: both ways are checked on every machine).
 TEST_P(GpuVsReference, EveryPassAgrees) {
+  const bool software = test::gl_context().is_software();
+  const char* other = software ? "device" : "cpu";
+  test::ScopedEnv stages("MOCK3D_SHADOW_LINES", GetParam() / 2 == 2 ? other : nullptr);
   Light light;
   if (GetParam() % 2 == 0) {
     light.position = {0.15, 0.85, 0.4};
@@ -55,7 +60,7 @@ TEST_P(GpuVsReference, EveryPassAgrees) {
     light.direction = {-0.6, 0.3, 0.5};
   }
   Scene scene = full_scene(light);
-  scene.layers[0].shadow.method = GetParam() / 2 == 0 ? ShadowMethod::Lines : ShadowMethod::Rays;
+  scene.layers[0].shadow.method = GetParam() / 2 == 1 ? ShadowMethod::Rays : ShadowMethod::Lines;
   const Image shape = data::rasterise_shape(data::torus(0.28, 0.14), 64, 64, {0.5, 0.5}, 2);
   SceneAssets assets = test::assets_for(scene, shape);
   assets.background = data::background_image(64, 64);
@@ -85,12 +90,15 @@ TEST_P(GpuVsReference, EveryPassAgrees) {
   EXPECT_LT(c_p99, kP99) << "composite";
 }
 
-INSTANTIATE_TEST_SUITE_P(LightsAndMethods, GpuVsReference, ::testing::Values(0, 1, 2, 3));
+INSTANTIATE_TEST_SUITE_P(LightsAndMethods, GpuVsReference, ::testing::Values(0, 1, 2, 3, 4, 5));
 
 // Several lights share the renderer's line-grid targets: a later light with a larger grid must
 // not lose an earlier light's result (c_S of every light against the reference). A lost result
 // would fall back to per-pixel rays, ~5e-4 away on average; the same computation is ~1e-7 away.
 TEST(GpuVsReference, LinesWithLightsOfDifferentGridSizes) {
+  for (const char* stages : {"device", "cpu"}) {
+  SCOPED_TRACE(std::string("grid steps 1-4: ") + stages);
+  test::ScopedEnv env("MOCK3D_SHADOW_LINES", stages);
   Light small;  // directional: about as many texels as the box
   small.type = LightType::Directional;
   small.direction = {-0.6, 0.3, 0.5};
@@ -117,6 +125,7 @@ TEST(GpuVsReference, LinesWithLightsOfDifferentGridSizes) {
       }
     EXPECT_LT(test::mean_abs_diff(a, b), 1e-4) << "light " << k;
     EXPECT_LT(test::percentile_abs_diff(a, b, 0.99), 5e-3) << "light " << k;
+  }
   }
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -122,6 +123,17 @@ double kendall_tau(const std::vector<double>& x, const std::vector<double>& y) {
   const double n0 = double(concordant + discordant);
   const double denom = std::sqrt((n0 + double(tx)) * (n0 + double(ty)));
   return denom > 0 ? double(concordant - discordant) / denom : 0.0;
+}
+
+ScopedEnv::ScopedEnv(const char* name, const char* value) : name_(name) {
+  if (const char* v = std::getenv(name)) had_ = true, old_ = v;
+  if (value) setenv(name, value, 1);
+  else unsetenv(name);
+}
+
+ScopedEnv::~ScopedEnv() {
+  if (had_) setenv(name_.c_str(), old_.c_str(), 1);
+  else unsetenv(name_.c_str());
 }
 
 }  // namespace mock3d::test

@@ -39,4 +39,17 @@ Image downsample(const Image& image, int factor);
 /// Kendall's tau-b rank correlation of two equally long sequences.
 double kendall_tau(const std::vector<double>& x, const std::vector<double>& y);
 
+/// Sets environment variable `name` to `value` for its lifetime (null: unset), then restores it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value);
+  ~ScopedEnv();
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  std::string name_, old_;
+  bool had_ = false;
+};
+
 }  // namespace mock3d::test

@@ -37,6 +37,12 @@ constexpr int kMaxLineGrid = 8192;
 LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box_px, int width, int height, double step,
                          int max_size = kMaxLineGrid);
 
+/// Whether the renderer runs the grid's steps 1-4 (samples, scan, shell, march) on the CPU
+/// (render/src/line_sweep.h) rather than as device passes: on a software device (llvmpipe), where
+/// they cost less as loops along each line, and on a GPU not. MOCK3D_SHADOW_LINES=device or =cpu
+/// forces either (the tests run both on one machine).
+bool shadow_lines_on_cpu(bool software_device);
+
 /// Levels of the block pyramid the GPU march skips with: log2 of the samples, at most 15.
 int line_pyramid_levels(int samples);
 /// Column where block level `level` (1-based) starts among the block levels. The renderer's

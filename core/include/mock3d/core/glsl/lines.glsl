@@ -28,24 +28,31 @@
 // status 1 in the domain, 0 outside it, -1 where no ray goes on (off the image, outside the
 // domain's box, past the light). head = 1 where a line's height restarts (the sample is the first
 // inside the domain, or outside it), the increment being then the stretch from the silhouette.
-vec4 line_sample(LineFrame F, ivec2 t, ShadowParams P, OUT(vec4) surf) {
-  surf = vec4(0.0, 1.0, 0.0, 0.0);
+// In two parts, so that a loop along a line (the CPU's, render/src/line_sweep.h) can hand each
+// sample's surface on to the next instead of sampling it twice: line_sample_pos, where the sample
+// lies, and line_sample_from, the rest from its surface and the previous sample's.
+
+// The unit step toward the light along line j, in pixels.
+vec2 line_step_dir(LineFrame F, real j) { return F.kind == 0 ? vec2(F.a.z, F.a.w) : -fan_dir(F, j); }
+
+// Where grid sample t lies (pixels), its line's step being u (line_step_dir); false where no ray
+// goes on: past the light, off the image, outside the domain's box.
+bool line_sample_pos(LineFrame F, ivec2 t, vec2 u, ShadowParams P, OUT(vec2) pos) {
   real i = real(t.x);
-  real j = real(t.y);
-  vec2 u = F.kind == 0 ? vec2(F.a.z, F.a.w) : -fan_dir(F, j);  // pixel-space unit step toward the light
-  vec2 pos = F.kind == 0 ? line_position(F, i, j) : vec2(F.a.x, F.a.y) - u * line_radius_px(F, i);
+  pos = F.kind == 0 ? line_position(F, i, real(t.y)) : vec2(F.a.x, F.a.y) - u * line_radius_px(F, i);
   bool past_light = F.kind != 0 && line_radius_px(F, i) < 0.0;
-  if (past_light || !in_grid(pos) || !in_box(pos, P.box)) return vec4(0.0, 1.0, -1.0, 0.0);
-  if (!inside_at(pos)) return vec4(0.0, 1.0, 0.0, 0.0);
+  return !(past_light || !in_grid(pos) || !in_box(pos, P.box));
+}
+
+// Step 1 of a sample in the domain, at `pos` with surface `cur`, from the previous sample on its
+// line at prev_pos: `prev_in` when that one lies in the domain too, its surface then `prev`.
+vec4 line_sample_from(vec2 pos, vec2 u, Surface cur, bool prev_in, Surface prev, vec2 prev_pos, ShadowParams P,
+                      OUT(vec4) surf) {
   vec2 dir = vec2(u.x, -u.y);  // line_dir_scene
-  real jz = jump_z(P);
-  Surface cur = sample_surface(pos, jz, 0.25);
   surf = vec4(cur.t, cur.nz, 0.0, 0.0);
-  vec2 prev_pos = pos - u * F.b.x;  // line_position(F, i - 1, j)
   real inc = 0.0;
   real head = 0.0;
-  if (t.x > 0 && in_grid(prev_pos) && inside_at(prev_pos)) {
-    Surface prev = sample_surface(prev_pos, jz, 0.25);
+  if (prev_in) {
     inc = P.s0 * 0.5 * dot(prev.g + cur.g, dir) * P.step;
     if (P.disp_mode == 1) inc = inc + P.s1 * quantise_jump(cur.z - prev.z, P.quantum);
   } else {
@@ -53,6 +60,21 @@ vec4 line_sample(LineFrame F, ivec2 t, ShadowParams P, OUT(vec4) surf) {
     head = 1.0;
   }
   return vec4(inc, head, 1.0, absolute_height(cur.z, cur.t, P));
+}
+
+vec4 line_sample(LineFrame F, ivec2 t, ShadowParams P, OUT(vec4) surf) {
+  surf = vec4(0.0, 1.0, 0.0, 0.0);
+  vec2 u = line_step_dir(F, real(t.y));
+  vec2 pos;
+  if (!line_sample_pos(F, t, u, P, pos)) return vec4(0.0, 1.0, -1.0, 0.0);
+  if (!inside_at(pos)) return vec4(0.0, 1.0, 0.0, 0.0);
+  real jz = jump_z(P);
+  Surface cur = sample_surface(pos, jz, 0.25);
+  vec2 prev_pos = pos - u * F.b.x;  // line_position(F, i - 1, j)
+  bool prev_in = t.x > 0 && in_grid(prev_pos) && inside_at(prev_pos);
+  Surface prev = cur;
+  if (prev_in) prev = sample_surface(prev_pos, jz, 0.25);
+  return line_sample_from(pos, u, cur, prev_in, prev, prev_pos, P, surf);
 }
 
 // Step 2: the segmented sum of (value, head) pairs, left before right. A head on the right

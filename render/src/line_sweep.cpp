@@ -1,0 +1,178 @@
+#include "line_sweep.h"
+
+#include <algorithm>
+#include <functional>
+#include <thread>
+
+#include "mock3d/core/glsl_math.h"
+#include <glm/gtc/type_ptr.hpp>
+
+namespace mock3d::glsl {
+namespace {
+
+// What the shared functions read, for the sweep running on this thread.
+struct SweepView {
+  const render::LayerTexels* layer = nullptr;
+  const double* bounds = nullptr;   // (hi, lo, front, status) per sample, samples per line
+  const double* pyramid = nullptr;  // (A, B) pairs, `stride` per line
+  int samples = 0, stride = 0;
+  int offset[16] = {};              // where each pyramid level starts in a line's pairs
+};
+thread_local SweepView g_view;
+
+ivec2 grid_size() { return ivec2(g_view.layer->w, g_view.layer->h); }
+vec4 texel_of(const std::vector<float>& px, ivec2 t) {
+  const render::LayerTexels& l = *g_view.layer;
+  const std::size_t i = (std::size_t(std::clamp(t.y, 0, l.h - 1)) * std::size_t(l.w) + std::size_t(std::clamp(t.x, 0, l.w - 1))) * 4;
+  return vec4(px[i], px[i + 1], px[i + 2], px[i + 3]);
+}
+vec4 texel_geo(ivec2 t) { return texel_of(g_view.layer->geo, t); }
+vec4 texel_aux(ivec2 t) { return texel_of(g_view.layer->aux, t); }
+vec4 line_bounds_at(ivec2 t) {
+  const double* b = g_view.bounds + (std::size_t(t.y) * std::size_t(g_view.samples) + std::size_t(t.x)) * 4;
+  return vec4(b[0], b[1], b[2], b[3]);
+}
+vec4 line_result_at(ivec2) { return vec4(0.0); }  // step 5's, which runs on the device
+vec2 line_block_at(int level, int block, int line) {
+  const double* p = g_view.pyramid + (std::size_t(line) * std::size_t(g_view.stride) + std::size_t(g_view.offset[level] + block)) * 2;
+  return vec2(p[0], p[1]);
+}
+
+#define INOUT(T) T&
+#define OUT(T) T&
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include "mock3d/core/glsl/effects.glsl"
+#include "mock3d/core/glsl/lines.glsl"
+#pragma GCC diagnostic pop
+#undef INOUT
+#undef OUT
+
+LineFrame frame_of(const render::LineGrid& G) {
+  return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
+          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
+}
+
+ShadowParams params_of(const render::LineSweepSettings& s) {
+  const Shadow& h = s.shadow;
+  return {h.normal_scale, h.displacement_scale, h.thickness_scale, h.film, s.n2_min, h.quantum, h.step, h.max_steps,
+          s.disp, h.back == BackSide::Mirror ? 1 : 0, h.back_mirror, vec4(s.box[0], s.box[1], s.box[2], s.box[3]),
+          h.thickness_lift};
+}
+
+}  // namespace
+}  // namespace mock3d::glsl
+
+namespace mock3d::render {
+namespace {
+
+// Lines 0 .. n-1 over the threads, interleaved (lines differ in length: a fan's are longest
+// through the light's foot).
+void for_lines(int n, int threads, const std::function<void(int)>& line) {
+  const int t = std::max(1, std::min(threads > 0 ? threads : int(std::thread::hardware_concurrency()), 64));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < t; ++k)
+    pool.emplace_back([&, k] {
+      for (int j = k; j < n; j += t) line(j);
+    });
+  for (int j = 0; j < n; j += t) line(j);
+  for (std::thread& th : pool) th.join();
+}
+
+}  // namespace
+
+void LineSweep::build_shells(const LineGrid& G, const LayerTexels& layer, const LineSweepSettings& s, int threads) {
+  samples_ = G.samples;
+  lines_ = G.lines;
+  first_.assign(std::size_t(lines_), samples_);
+  for (const auto& r : G.rects)
+    for (int j = r[1]; j < r[3]; ++j) first_[std::size_t(j)] = std::min(first_[std::size_t(j)], r[0]);
+  // Samples before a line's first drawn one stop rays (no march reads them: it runs toward the light).
+  bounds_.resize(std::size_t(samples_) * std::size_t(lines_) * 4);
+  const glsl::LineFrame F = glsl::frame_of(G);
+  const glsl::ShadowParams P = glsl::params_of(s);
+  for_lines(lines_, threads, [&](int j) {
+    glsl::g_view = {};
+    glsl::g_view.layer = &layer;
+    double* row = bounds_.data() + std::size_t(j) * std::size_t(samples_) * 4;
+    const int i0 = first_[std::size_t(j)];
+    for (int i = 0; i < i0; ++i) {
+      double* b = row + std::size_t(i) * 4;
+      b[0] = -1.0e30, b[1] = 1.0e30, b[2] = 0.0, b[3] = -1.0;
+    }
+    // Steps 1-3: each sample's increment (line_sample, its surface sampled once and handed on to
+    // the next sample), their running segmented sum (what the device's scan passes compute), and
+    // the shell. Nothing before a line's first drawn sample counts: it lies outside the box, or is
+    // the line's first.
+    const double jz = glsl::jump_z(P);
+    const glsl::vec2 u = glsl::line_step_dir(F, double(j));
+    glsl::vec2 sum(0.0, 0.0);
+    bool prev_in = false;
+    glsl::Surface prev = glsl::surface_from(glsl::vec4(0.0, 0.0, -1.0, 0.0));
+    for (int i = i0; i < samples_; ++i) {
+      glsl::vec4 surf(0.0, 1.0, 0.0, 0.0), x(0.0, 1.0, -1.0, 0.0);
+      glsl::vec2 pos;
+      const bool goes_on = glsl::line_sample_pos(F, glsl::ivec2(i, j), u, P, pos);
+      // As line_sample judges the sample before: in the domain whether or not rays stop there.
+      const bool in_domain = glsl::in_grid(pos) && glsl::inside_at(pos);
+      const glsl::Surface cur = in_domain ? glsl::sample_surface(pos, jz, 0.25) : prev;
+      if (goes_on && !in_domain) x = glsl::vec4(0.0, 1.0, 0.0, 0.0);
+      if (goes_on && in_domain) x = glsl::line_sample_from(pos, u, cur, prev_in, prev, pos - u * F.b.x, P, surf);
+      prev = cur;
+      prev_in = in_domain;
+      sum = glsl::scan_combine(sum, glsl::vec2(x.x, x.y));
+      const glsl::vec4 b = glsl::line_shell(sum.x, x, surf, P);
+      double* o = row + std::size_t(i) * 4;
+      o[0] = b.x, o[1] = b.y, o[2] = b.z, o[3] = b.w;
+    }
+  });
+}
+
+void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& layer, const LineSweepSettings& s,
+                      std::vector<float>& result, int threads) {
+  const int levels = line_pyramid_levels(samples_);
+  int offset[16] = {};
+  for (int l = 1; l <= levels; ++l) offset[l] = samples_ + line_pyramid_offset(samples_, l);
+  stride_ = samples_ + line_pyramid_offset(samples_, levels + 1);
+  pyramid_.resize(std::size_t(stride_) * std::size_t(lines_) * 2);
+  result.resize(std::size_t(samples_) * std::size_t(lines_) * 4);
+  const glsl::LineFrame F = glsl::frame_of(G);
+  const glsl::ShadowParams P = glsl::params_of(s);
+  const int type = light.type == LightType::Point ? 0 : 1;
+  const glsl::vec3 v = light.type == LightType::Point ? light.position : light.direction;
+  for_lines(lines_, threads, [&](int j) {
+    glsl::SweepView& view = glsl::g_view;
+    view = {&layer, bounds_.data(), pyramid_.data(), samples_, stride_, {}};
+    std::copy(offset, offset + 16, view.offset);
+    const int i0 = first_[std::size_t(j)];
+    float* o = result.data() + std::size_t(j) * std::size_t(samples_) * 4;
+    std::fill(o, o + std::size_t(i0) * 4, 0.0f);  // undrawn: invalid
+    if (i0 >= samples_) return;
+    double* pyr = pyramid_.data() + std::size_t(j) * std::size_t(stride_) * 2;
+    // Level 0, each sample's interval; then each level's blocks from the level below
+    // (lines_pyramid.frag, in one pass along the line).
+    for (int i = 0; i < samples_; ++i) {
+      const glsl::vec2 iv = glsl::line_interval(F, glsl::ivec2(i, j), glsl::line_bounds_at(glsl::ivec2(i, j)), type, v, P);
+      pyr[std::size_t(i) * 2] = iv.x, pyr[std::size_t(i) * 2 + 1] = iv.y;
+    }
+    for (int l = 1; l <= levels; ++l) {
+      const int below = (samples_ + (1 << (l - 1)) - 1) >> (l - 1), blocks = (samples_ + (1 << l) - 1) >> l;
+      const double* in = pyr + std::size_t(offset[l - 1]) * 2;
+      double* out = pyr + std::size_t(offset[l]) * 2;
+      for (int b = 0; b < blocks; ++b) {
+        glsl::vec2 iv(1.0e30, -1.0e30);
+        for (int d = 0; d <= 1; ++d)
+          if (2 * b + d < below) iv = glsl::interval_union(iv, glsl::vec2(in[std::size_t(2 * b + d) * 2], in[std::size_t(2 * b + d) * 2 + 1]));
+        out[std::size_t(b) * 2] = iv.x, out[std::size_t(b) * 2 + 1] = iv.y;
+      }
+    }
+    // Step 4: every drawn sample's march, skipping with the pyramid.
+    for (int i = i0; i < samples_; ++i) {
+      const glsl::vec4 r = glsl::line_march(F, glsl::ivec2(i, j), type, v, P, levels);
+      float* x = o + std::size_t(i) * 4;
+      x[0] = float(r.x), x[1] = float(r.y), x[2] = float(r.z), x[3] = float(r.w);
+    }
+  });
+}
+
+}  // namespace mock3d::render
