@@ -144,19 +144,41 @@ struct Config {
   const char* name;
   bool ao, shadow, optics;
   ShadowMethod method;
+  bool other_stages = false;  ///< the `lines` grid's steps 1-4 where this device would not run them (MOCK3D_SHADOW_LINES)
+};
+
+// Sets MOCK3D_SHADOW_LINES for its lifetime (null: leaves it), then restores it.
+struct LineStagesOverride {
+  std::string old;
+  bool had = false, set = false;
+  explicit LineStagesOverride(const char* value) {
+    if (!value) return;
+    if (const char* e = std::getenv("MOCK3D_SHADOW_LINES")) had = true, old = e;
+    setenv("MOCK3D_SHADOW_LINES", value, 1);
+    set = true;
+  }
+  ~LineStagesOverride() {
+    if (!set) return;
+    if (had) setenv("MOCK3D_SHADOW_LINES", old.c_str(), 1);
+    else unsetenv("MOCK3D_SHADOW_LINES");
+  }
 };
 
 // What each effect costs at each size, cold and after a light move (table rows).
 std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::vector<int>& sizes, int repeats,
-                                               const std::string& tmp_dir) {
+                                               const std::string& tmp_dir, bool software) {
   std::vector<std::vector<std::string>> rows;
   const ShadowMethod lines = ShadowMethod::Lines, rays = ShadowMethod::Rays;
+  // Without a GPU the line grid's steps run on the CPU by default: the extra row runs them as
+  // device passes (and on a GPU, on the CPU), to show what the choice buys.
+  const char* other = software ? "full stack, line-grid steps as device passes" : "full stack, line-grid steps on the CPU";
   const Config configs[] = {{"diffuse only", false, false, false, lines},
                             {"+ ambient occlusion", true, false, false, lines},
                             {"+ shadows", false, true, false, lines},
                             {"+ shadows, `rays` method", false, true, false, rays},
                             {"+ reflection, refraction, Fresnel, gloss, translucency", false, false, true, lines},
                             {"full stack", true, true, true, lines},
+                            {other, true, true, true, lines, true},
                             {"full stack, `rays` shadows", true, true, true, rays}};
   for (int n : sizes) {
     double base = 0;
@@ -165,6 +187,7 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
       median_render_ms(r, b, 1, true, false);
     }
     for (const Config& c : configs) {
+      const LineStagesOverride stages(c.other_stages ? (software ? "device" : "cpu") : nullptr);
       Bench b = torus_scene(n);
       Layer& l = b.scene.layers[0];
       l.ao.enabled = c.ao;
@@ -264,7 +287,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cost_only > 0) {
-    const std::vector<std::vector<std::string>> rows = cost_rows(r, {cost_only}, repeats, cost_tmp_dir());
+    const std::vector<std::vector<std::string>> rows = cost_rows(r, {cost_only}, repeats, cost_tmp_dir(), context->is_software());
     std::printf("%s", bench::markdown_table(cost_header(), rows).c_str());
     // The last line, for whoever reruns it (the performance issue's figures): integer medians.
     for (const auto& row : rows)
@@ -443,7 +466,7 @@ int main(int argc, char** argv) {
         "moves it only up (the shadows' light lines and their shell come from the cache too; the block pyramid and the "
         "march re-run). Shadows use the "
         "default `lines` method unless the row says `rays`. Ratios to the diffuse-only render are at the same size.\n\n";
-  rows = cost_rows(r, sizes, repeats, cost_tmp_dir());
+  rows = cost_rows(r, sizes, repeats, cost_tmp_dir(), context->is_software());
   md += bench::markdown_table(cost_header(), rows);
   md += "\n";
   for (int n : sizes) {  // the two ratios the cache and the planner are for, spelled out
@@ -459,11 +482,20 @@ int main(int argc, char** argv) {
               "light %.2f; a diffuse-only scene costs %.2f of the full stack cold, %.2f per light move.\n",
               n, full_move / full_cold, full_move / full_files, full_raised / full_cold, diffuse_cold / full_cold,
               diffuse_move / full_move);
+    const bool soft = context->is_software();
+    const char* other = soft ? "full stack, line-grid steps as device passes" : "full stack, line-grid steps on the CPU";
+    md += fmt("- %d^2: the `lines` grid's steps 1-4 %s: a light move on the full stack costs %.0f ms, against %.0f ms %s "
+              "(%.2f); cold %.0f against %.0f ms.\n",
+              n, soft ? "on the CPU (the default without a GPU)" : "as device passes (the default on a GPU)", full_move,
+              value(other, 4), soft ? "as device passes" : "on the CPU", full_move / std::max(value(other, 4), 1e-9), full_cold,
+              value(other, 3));
   }
 
   // 6. Where the time goes: passes and the steps inside them (RenderOptions::profile).
   md += "\n### Where the time goes\n\nFull stack (AO, shadows, optics) on the torus; each step finished before the next "
-        "(`--profile N` prints this at one size). Indented rows are steps of the pass above them.\n\n";
+        "(`--profile N` prints this at one size). Indented rows are steps of the pass above them; without a GPU the "
+        "`lines` grid's steps run on the CPU (its shells, its march, the march's upload; the layer's read-back once per "
+        "decode).\n\n";
   {
     std::vector<std::string> header = {"step"};
     std::vector<std::vector<std::pair<std::string, double>>> columns;
