@@ -104,6 +104,7 @@ class ShadowPass final : public LayerPass {
   // Builds light k's grid and marches it (lines.glsl steps 1-4) into grid.result[k].
   void run_line_grid(PassContext& ctx, int k, const LineGrid& G, const Light& light, const Shadow& s, int disp, float n2min,
                      const std::array<double, 4>& box, const LayerGpu& g, const std::string& shell_key) {
+    if (shadow_lines_on_cpu(ctx.context.is_software())) return sweep_line_grid(ctx, k, G, light, s, disp, n2min, box, g, shell_key);
     const int type = light.type == LightType::Point ? 0 : 1;
     const glm::dvec3 v = light.type == LightType::Point ? light.position : light.direction;
     const int levels = line_pyramid_levels(G.samples);
@@ -133,7 +134,6 @@ class ShadowPass final : public LayerPass {
     };
     upload_rects(G);  // every stage draws only the texels the lines use
     auto draw = [&](Program& p) { draw_rects(p, 1.0f, G.samples, G.lines); };
-    if (shadow_lines_on_cpu(ctx.context.is_software())) return sweep_line_grid(ctx, k, G, light, s, disp, n2min, box, g, shell_key);
     // Steps 1-3 depend on the light's foot or direction, not on its height or elevation.
     const bool shell_cached = grid.shell_key[k] == shell_key;
     if (shell_cached) ctx.stats.line_shells_reused += 1;
