@@ -6,16 +6,10 @@
 #include <string>
 
 // line_grid.glsl in double (glsl_math.h): the grid is built by the functions the stages use.
-#include "mock3d/core/glsl_math.h"
-#include <glm/gtc/type_ptr.hpp>
+#include "cpu_lines.h"
 
 namespace mock3d::render {
 namespace {
-glsl::LineFrame frame_of(const LineGrid& G) {
-  return {G.kind, glsl::vec4(G.a[0], G.a[1], G.a[2], G.a[3]), glsl::vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
-          glsl::vec4(G.box[0], G.box[1], G.box[2], G.box[3]), glsl::ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
-}
-
 // The first sample of line j (continuous) inside the box; 1e300 when the line misses it.
 double entry_sample(const LineGrid& g, const glsl::LineFrame& F, double j) {
   if (g.kind == 0) {  // p(i) = o + i hs e + j hl e_perp against the box's two slabs
@@ -42,7 +36,7 @@ double entry_sample(const LineGrid& g, const glsl::LineFrame& F, double j) {
 // LineGrid::rects: chunks of 8 lines, each from 3 samples before the earliest entry into the box
 // of any line within 3 lines of the chunk (sampled every quarter line) to the grid's end.
 void add_rects(LineGrid& g) {
-  const glsl::LineFrame F = frame_of(g);
+  const glsl::LineFrame F = glsl::frame_of(g);
   constexpr int kChunk = 8;
   for (int j0 = 0; j0 < g.lines; j0 += kChunk) {
     const int j1 = std::min(j0 + kChunk, g.lines);
@@ -104,9 +98,9 @@ LineGrid grid_frame(const Light& light, const std::array<double, 4>& box, int wi
   g.a = {cu, cv, double(first), double(edges)};
   g.box = box;
   g.samples = int(samples);
-  const glsl::mat4 c = glsl::fan_chain(frame_of(g));
+  const glsl::mat4 c = glsl::fan_chain(glsl::frame_of(g));
   for (int k = 0; k < 16; ++k) g.chain[std::size_t(k)] = c[k / 4][k % 4];
-  const double chain = glsl::chain_span(frame_of(g));  // the lines' parameter J over the chain (edge_lines)
+  const double chain = glsl::chain_span(glsl::frame_of(g));  // the lines' parameter J over the chain (edge_lines)
   if (edges == 4) {
     const double lines = std::min(std::ceil(chain / hl), double(max_size));
     g.b = {hs, chain / lines, r0, 0.0};

@@ -1,11 +1,8 @@
 #include "line_sweep.h"
 
 #include <algorithm>
-#include <functional>
-#include <thread>
 
-#include "mock3d/core/glsl_math.h"
-#include <glm/gtc/type_ptr.hpp>
+#include "cpu_lines.h"
 
 namespace mock3d::glsl {
 namespace {
@@ -48,11 +45,6 @@ vec2 line_block_at(int level, int block, int line) {
 #undef INOUT
 #undef OUT
 
-LineFrame frame_of(const render::LineGrid& G) {
-  return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
-          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
-}
-
 ShadowParams params_of(const render::LineSweepSettings& s) {
   const Shadow& h = s.shadow;
   return {h.normal_scale, h.displacement_scale, h.thickness_scale, h.film, s.n2_min, h.quantum, h.step, h.max_steps,
@@ -64,22 +56,6 @@ ShadowParams params_of(const render::LineSweepSettings& s) {
 }  // namespace mock3d::glsl
 
 namespace mock3d::render {
-namespace {
-
-// Lines 0 .. n-1 over the threads, interleaved (lines differ in length: a fan's are longest
-// through the light's foot).
-void for_lines(int n, int threads, const std::function<void(int)>& line) {
-  const int t = std::max(1, std::min(threads > 0 ? threads : int(std::thread::hardware_concurrency()), 64));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < t; ++k)
-    pool.emplace_back([&, k] {
-      for (int j = k; j < n; j += t) line(j);
-    });
-  for (int j = 0; j < n; j += t) line(j);
-  for (std::thread& th : pool) th.join();
-}
-
-}  // namespace
 
 void LineSweep::build_shells(const LineGrid& G, const LayerTexels& layer, const LineSweepSettings& s, int threads) {
   samples_ = G.samples;
@@ -91,7 +67,7 @@ void LineSweep::build_shells(const LineGrid& G, const LayerTexels& layer, const 
   bounds_.resize(std::size_t(samples_) * std::size_t(lines_) * 4);
   const glsl::LineFrame F = glsl::frame_of(G);
   const glsl::ShadowParams P = glsl::params_of(s);
-  for_lines(lines_, threads, [&](int j) {
+  parallel_rows(lines_, threads, [&](int j) {
     glsl::g_view = {};
     glsl::g_view.layer = &layer;
     double* row = bounds_.data() + std::size_t(j) * std::size_t(samples_) * 4;
@@ -140,7 +116,7 @@ void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& 
   const glsl::ShadowParams P = glsl::params_of(s);
   const int type = light.type == LightType::Point ? 0 : 1;
   const glsl::vec3 v = light.type == LightType::Point ? light.position : light.direction;
-  for_lines(lines_, threads, [&](int j) {
+  parallel_rows(lines_, threads, [&](int j) {
     glsl::SweepView& view = glsl::g_view;
     view = {&layer, bounds_.data(), pyramid_.data(), samples_, stride_, {}};
     std::copy(offset, offset + 16, view.offset);

@@ -101,10 +101,12 @@ class ShadowPass final : public LayerPass {
     }
   }
 
-  // Builds light k's grid and marches it (lines.glsl steps 1-4) into grid.result[k].
-  void run_line_grid(PassContext& ctx, int k, const LineGrid& G, const Light& light, const Shadow& s, int disp, float n2min,
-                     const std::array<double, 4>& box, const LayerGpu& g, const std::string& shell_key) {
-    if (shadow_lines_on_cpu(ctx.context.is_software())) return sweep_line_grid(ctx, k, G, light, s, disp, n2min, box, g, shell_key);
+  // Builds light k's grid over layer `layer` and marches it (lines.glsl steps 1-4) into grid.result[k].
+  void run_line_grid(PassContext& ctx, std::size_t layer, int k, const LineGrid& G, const Light& light, const Shadow& s,
+                     int disp, float n2min, const std::array<double, 4>& box, const LayerGpu& g,
+                     const std::string& shell_key) {
+    if (shadow_lines_on_cpu(ctx.context.is_software()))
+      return sweep_line_grid(ctx, layer, k, G, light, s, disp, n2min, box, g, shell_key);
     const int type = light.type == LightType::Point ? 0 : 1;
     const glm::dvec3 v = light.type == LightType::Point ? light.position : light.direction;
     const int levels = line_pyramid_levels(G.samples);
@@ -231,9 +233,9 @@ class ShadowPass final : public LayerPass {
   // Steps 1-4 of light k's grid on the CPU (line_sweep.h), the march uploaded into grid.result[k]
   // for the gather: the layer's decoded textures read back once per decode, the shells kept
   // while only the light's height changes.
-  void sweep_line_grid(PassContext& ctx, int k, const LineGrid& G, const Light& light, const Shadow& s, int disp,
+  void sweep_line_grid(PassContext& ctx, std::size_t layer, int k, const LineGrid& G, const Light& light, const Shadow& s, int disp,
                        float n2min, const std::array<double, 4>& box, const LayerGpu& g, const std::string& shell_key) {
-    LayerTexels& t = layer_texels(ctx, g);
+    LayerTexels& t = layer_texels(ctx, layer, g);
     const LineSweepSettings settings{s, disp, double(n2min), box};
     const bool shell_cached = sweep_key[k] == shell_key;
     if (shell_cached) ctx.stats.line_shells_reused += 1;
@@ -250,9 +252,8 @@ class ShadowPass final : public LayerPass {
     });
   }
 
-  // The layer's g_aux and g_geo on the CPU, read back when its decode changed.
-  LayerTexels& layer_texels(PassContext& ctx, const LayerGpu& g) {
-    const std::size_t i = layer_slot;
+  // Layer i's g_aux and g_geo on the CPU, read back when its decode changed.
+  LayerTexels& layer_texels(PassContext& ctx, std::size_t i, const LayerGpu& g) {
     if (texels.size() <= i) texels.resize(i + 1);
     auto& [key, t] = texels[i];
     if (key == g.key_decode && !key.empty()) return t;
@@ -278,7 +279,6 @@ class ShadowPass final : public LayerPass {
 
   void run(PassContext& ctx, const LayerPassInput& in) override {
     const std::size_t i = in.index;
-    layer_slot = i;
     const int w = in.w, h = in.h;
     const std::vector<Light>& lights = in.lights;
     const Layer& layer = in.layer;
@@ -360,7 +360,7 @@ class ShadowPass final : public LayerPass {
                                   s.thickness_scale, s.film, double(int(s.back)), s.back_mirror, s.thickness_lift};
         for (const auto* arr : {&G.a, &G.b, &G.box}) kv.insert(kv.end(), arr->begin(), arr->end());
         kv.insert(kv.end(), G.chain.begin(), G.chain.end());
-        run_line_grid(ctx, int(k), G, lights[k], s, disp, float(layer.shape_options.n2_min), box, g, g.key_decode + key_of(kv));
+        run_line_grid(ctx, i, int(k), G, lights[k], s, disp, float(layer.shape_options.n2_min), box, g, g.key_decode + key_of(kv));
       }
       // The gather, light by light into channel k: interpolation everywhere, marking in the depth
       // buffer where a pixel needs its own march; then those marches, the depth test culling the rest.
@@ -436,12 +436,11 @@ class ShadowPass final : public LayerPass {
 
   // The CPU's steps 1-4 (software devices): per light its grid's shells and what they were
   // built from (as shell_key), the last march's result for upload, and each layer's decoded
-  // textures with the decode they came from.
+  // textures with the decode they came from (by the layer's index).
   LineSweep sweeps[kMaxLights];
   std::string sweep_key[kMaxLights];
   std::vector<float> sweep_result;
   std::vector<std::pair<std::string, LayerTexels>> texels;
-  std::size_t layer_slot = 0;  ///< the layer being run (its slot in `texels`)
 
   Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers
   // The current light's grid rectangles for rects.vert: two triangles each, corners in texels.

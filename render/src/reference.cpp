@@ -10,6 +10,7 @@
 
 #include "mock3d/core/colour.h"
 #include "mock3d/core/error.h"
+#include "cpu_lines.h"
 #include "mock3d/core/glsl_math.h"
 #include <glm/gtc/type_ptr.hpp>
 
@@ -65,16 +66,6 @@ using glsl::ivec2;
 using glsl::vec2;
 using glsl::vec3;
 using glsl::vec4;
-
-void parallel_rows(int h, int threads, const std::function<void(int)>& row) {
-  const int n = std::max(1, threads > 0 ? threads : int(std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n; ++t)
-    pool.emplace_back([&, t] {
-      for (int v = t; v < h; v += n) row(v);
-    });
-  for (auto& th : pool) th.join();
-}
 
 vec4 px4(const Image& im, int u, int v) { return vec4(im.at(u, v, 0), im.at(u, v, 1), im.at(u, v, 2), im.at(u, v, 3)); }
 void set4(Image& im, int u, int v, vec4 x) {
@@ -133,11 +124,6 @@ Image premultiplied(const Image& in, BlendSpace blend) {
 
 int wrap_code(Wrap w) { return w == Wrap::Clamp ? 0 : w == Wrap::Mirror ? 1 : 2; }
 
-glsl::LineFrame glsl_frame(const LineGrid& G) {
-  return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
-          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
-}
-
 // lines.glsl steps 1-4 on the CPU: samples, a sequential segmented sum along each line, the
 // shell, and every sample's march (no skipping: the oracle of the GPU's skipping march).
 glsl::LineArrays line_arrays(const LineGrid& G, const Light& light, const glsl::ShadowParams& SP,
@@ -148,7 +134,7 @@ glsl::LineArrays line_arrays(const LineGrid& G, const Light& light, const glsl::
   const std::size_t n = std::size_t(A.w) * std::size_t(A.h);
   A.bounds.assign(n, vec4(0.0));
   A.result.assign(n, vec4(0.0));
-  const glsl::LineFrame F = glsl_frame(G);
+  const glsl::LineFrame F = glsl::frame_of(G);
   const int type = light.type == LightType::Point ? 0 : 1;
   const vec3 v = light.type == LightType::Point ? light.position : light.direction;
   parallel_rows(A.h, threads, [&](int j) {
@@ -292,7 +278,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
             vec3 len;
             if (grids[k].kind >= 0) {
               glsl::g_lines = &arrays[k];
-              len = glsl::lines_shadow(px, glsl_frame(grids[k]), ray, SP, s.gain, glsl::kLinesEdge);
+              len = glsl::lines_shadow(px, glsl::frame_of(grids[k]), ray, SP, s.gain, glsl::kLinesEdge);
             } else {
               len = glsl::march_shadow(px, ray, SP);
             }

@@ -17,6 +17,7 @@
 #include "mock3d/core/glsl_math.h"
 #include <glm/gtc/type_ptr.hpp>
 #include "mock3d/render/light_lines.h"
+#include "cpu_lines.h"
 
 namespace mock3d::glsl {
 namespace {
@@ -47,11 +48,6 @@ vec2 line_block_at(int level, int block, int line) {
 #pragma GCC diagnostic pop
 #undef INOUT
 #undef OUT
-
-LineFrame frame_of(const render::LineGrid& G) {
-  return {G.kind, vec4(G.a[0], G.a[1], G.a[2], G.a[3]), vec4(G.b[0], G.b[1], G.b[2], G.b[3]),
-          vec4(G.box[0], G.box[1], G.box[2], G.box[3]), ivec2(G.samples, G.lines), glm::make_mat4(G.chain.data())};
-}
 
 Light point(double x, double y, double z) {
   Light l;
