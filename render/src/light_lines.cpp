@@ -7,6 +7,7 @@
 
 // line_grid.glsl in double (glsl_math.h): the grid is built by the functions the stages use.
 #include "cpu_lines.h"
+#include "mock3d/core/error.h"
 
 namespace mock3d::render {
 namespace {
@@ -128,9 +129,10 @@ LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box, i
 
 bool shadow_lines_on_cpu(bool software_device) {
   const char* e = std::getenv("MOCK3D_SHADOW_LINES");
-  if (e && std::string(e) == "device") return false;
-  if (e && std::string(e) == "cpu") return true;
-  return software_device;
+  if (!e || !*e) return software_device;
+  const std::string v = e;
+  if (v != "device" && v != "cpu") fail("MOCK3D_SHADOW_LINES", "\"" + v + "\" is not one of device, cpu (or unset it)");
+  return v == "cpu";
 }
 
 int line_pyramid_levels(int samples) {

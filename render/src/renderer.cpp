@@ -4,6 +4,8 @@
 // LayerPass (pass_context.h); this file owns the scene, the output targets and the loop.
 #include "mock3d/render/renderer.h"
 
+#include "mock3d/render/light_lines.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -214,7 +216,10 @@ struct Renderer::Impl {
   }
 };
 
-Renderer::Renderer(GLContext& context) : impl_(std::make_unique<Impl>(context)) {}
+Renderer::Renderer(GLContext& context) {
+  shadow_lines_on_cpu(context.is_software());  // a bad MOCK3D_SHADOW_LINES is refused before anything is allocated
+  impl_ = std::make_unique<Impl>(context);
+}
 Renderer::~Renderer() = default;
 
 const RenderStats& Renderer::stats() const { return impl_->ctx.stats; }

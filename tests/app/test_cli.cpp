@@ -330,6 +330,23 @@ TEST(Cli, ExistingOutputSurvivesAFailedRender) {
   EXPECT_EQ(files_in(dir + "/out").size(), files.size() + 1);
 }
 
+// MOCK3D_SHADOW_LINES names where the `lines` shadows' grid steps run; a value it does not know
+// is refused in one line naming it, and the existing output is kept.
+TEST(Cli, AnUnknownShadowLinesPlacementIsRefused) {
+  const std::string dir = test::temp_dir();
+  write_image(dir + "/ball.png", data::rasterise_shape(data::sphere(0.35), 64, 64, {0.5, 0.5}, 2));
+  write_text_file(dir + "/scene.json", R"({"format": "mock3d-scene/1", "light": {"type": "point", "position": [0.1, 0.9, 0.5]},
+    "layers": [{"shape": "ball.png", "shadow": {"thickness_scale": 0.3}}]})");
+  const std::string out = dir + "/out.png";
+  for (const char* placement : {"device", "cpu"})
+    ASSERT_EQ(test::run_shell(std::string("MOCK3D_SHADOW_LINES=") + placement + " '" + MOCK3D_CLI + "' render '" + dir +
+                              "/scene.json' -o '" + out + "'").status, 0) << placement;
+  const auto before = bytes_of(out);
+  const auto r = test::run_shell("MOCK3D_SHADOW_LINES=gpu '" + std::string(MOCK3D_CLI) + "' render '" + dir + "/scene.json' -o '" + out + "'");
+  expect_one_line_failure(r, {"MOCK3D_SHADOW_LINES", "\"gpu\" is not one of device, cpu"});
+  EXPECT_EQ(bytes_of(out), before);
+}
+
 TEST(Cli, NanPixelsWarnAndRender) {
   const std::string dir = test::temp_dir();
   Image shape = data::rasterise_shape(data::sphere(0.35), 32, 32, {0.5, 0.5}, 1);
