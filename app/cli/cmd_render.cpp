@@ -239,7 +239,7 @@ void run_render(const RenderArgs& a) {
         reason += "; summed by FFT on the CPU (no GPU: the same A, at a cost that does not grow with the window)";
       if (p.name == "shadow" && p.layer >= 0 && scene.layers[std::size_t(p.layer)].shadow.method == ShadowMethod::Lines &&
           render::shadow_lines_on_cpu(context->is_software()))
-        reason += "; light lines sampled, summed and marched on the CPU (no GPU: loops along each line), gathered on the device";
+        reason += "; light lines sampled, summed, marched and gathered on the CPU (no GPU: loops along each line, exact marches per marked pixel)";
       if (first)
         std::fprintf(stderr, "  %-18s %8.2f ms %2d run%s  %s\n", p.name.c_str(), t.gpu_ms, t.runs, t.runs == 1 ? " " : "s", reason.c_str());
       else

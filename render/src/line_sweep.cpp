@@ -1,6 +1,7 @@
 #include "line_sweep.h"
 
 #include <algorithm>
+#include <thread>
 
 #include "cpu_lines.h"
 
@@ -14,6 +15,7 @@ struct SweepView {
   const double* pyramid = nullptr;  // (A, B) pairs, `stride` per line
   int samples = 0, stride = 0;
   int offset[16] = {};              // where each pyramid level starts in a line's pairs
+  const render::LineSweep* sweep = nullptr;  // step 4's result, for step 5
 };
 thread_local SweepView g_view;
 
@@ -29,7 +31,10 @@ vec4 line_bounds_at(ivec2 t) {
   const double* b = g_view.bounds + (std::size_t(t.y) * std::size_t(g_view.samples) + std::size_t(t.x)) * 4;
   return vec4(b[0], b[1], b[2], b[3]);
 }
-vec4 line_result_at(ivec2) { return vec4(0.0); }  // step 5's, which runs on the device
+vec4 line_result_at(ivec2 t) {
+  const float* r = g_view.sweep->result_at(t.x, t.y);
+  return vec4(r[0], r[1], r[2], r[3]);
+}
 vec2 line_block_at(int level, int block, int line) {
   const double* p = g_view.pyramid + (std::size_t(line) * std::size_t(g_view.stride) + std::size_t(g_view.offset[level] + block)) * 2;
   return vec2(p[0], p[1]);
@@ -104,25 +109,24 @@ void LineSweep::build_shells(const LineGrid& G, const LayerTexels& layer, const 
   });
 }
 
-void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& layer, const LineSweepSettings& s,
-                      std::vector<float>& result, int threads) {
+void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& layer, const LineSweepSettings& s, int threads) {
   const int levels = line_pyramid_levels(samples_);
   int offset[16] = {};
   for (int l = 1; l <= levels; ++l) offset[l] = samples_ + line_pyramid_offset(samples_, l);
   stride_ = samples_ + line_pyramid_offset(samples_, levels + 1);
   pyramid_.resize(std::size_t(stride_) * std::size_t(lines_) * 2);
-  result.resize(std::size_t(samples_) * std::size_t(lines_) * 4);
+  tiles_x_ = (samples_ + kTile - 1) / kTile;
+  result_.resize(std::size_t(tiles_x_) * std::size_t((lines_ + kTile - 1) / kTile) * kTile * kTile * 4);
   const glsl::LineFrame F = glsl::frame_of(G);
   const glsl::ShadowParams P = glsl::params_of(s);
   const int type = light.type == LightType::Point ? 0 : 1;
   const glsl::vec3 v = light.type == LightType::Point ? light.position : light.direction;
   parallel_rows(lines_, threads, [&](int j) {
     glsl::SweepView& view = glsl::g_view;
-    view = {&layer, bounds_.data(), pyramid_.data(), samples_, stride_, {}};
+    view = {&layer, bounds_.data(), pyramid_.data(), samples_, stride_, {}, nullptr};
     std::copy(offset, offset + 16, view.offset);
     const int i0 = first_[std::size_t(j)];
-    float* o = result.data() + std::size_t(j) * std::size_t(samples_) * 4;
-    std::fill(o, o + std::size_t(i0) * 4, 0.0f);  // undrawn: invalid
+    for (int i = 0; i < i0; ++i) std::fill_n(result_.data() + result_index(i, j), 4, 0.0f);  // undrawn: invalid
     if (i0 >= samples_) return;
     double* pyr = pyramid_.data() + std::size_t(j) * std::size_t(stride_) * 2;
     // Level 0, each sample's interval; then each level's blocks from the level below
@@ -145,8 +149,98 @@ void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& 
     // Step 4: every drawn sample's march, skipping with the pyramid.
     for (int i = i0; i < samples_; ++i) {
       const glsl::vec4 r = glsl::line_march(F, glsl::ivec2(i, j), type, v, P, levels);
-      float* x = o + std::size_t(i) * 4;
+      float* x = result_.data() + result_index(i, j);
       x[0] = float(r.x), x[1] = float(r.y), x[2] = float(r.z), x[3] = float(r.w);
+    }
+  });
+}
+
+std::size_t LineGather::interpolate(const std::vector<LineGatherLight>& lights, const LayerTexels& layer,
+                                    const LineSweepSettings& s, int w, int h, int threads) {
+  const std::size_t n = std::size_t(w) * std::size_t(h) * 4;
+  w_ = w;
+  shadow_.assign(n, 1.0f);
+  detail_.assign(n, 0.0f);
+  const glsl::ShadowParams P = glsl::params_of(s);
+  const double gain = s.shadow.gain;
+  struct Each {
+    int k;
+    glsl::LineFrame F;
+    const LineSweep* sweep;
+  };
+  std::vector<Each> todo;
+  for (std::size_t k = 0; k < lights.size() && k < 4; ++k) {
+    const LineGatherLight& L = lights[k];
+    if (!L.grid || L.grid->kind < 0) continue;
+    const bool point = L.light->type == LightType::Point;
+    const glm::dvec3 v = point ? L.light->position : L.light->direction;
+    rays_[k] = {point ? 0 : 1, {v.x, v.y, v.z}};
+    todo.push_back({int(k), glsl::frame_of(*L.grid), L.sweep});
+  }
+  const int t = std::clamp(threads > 0 ? threads : int(std::thread::hardware_concurrency()), 1, 64);
+  marks_.resize(std::size_t(t));
+  for (auto& m : marks_) m.clear();
+  if (todo.empty()) return 0;
+  const glsl::vec2 size(layer.w, layer.h);
+  parallel_rows(h, t, [&](int y) {
+    glsl::SweepView& view = glsl::g_view;
+    view = {};
+    view.layer = &layer;
+    std::vector<Mark>& marks = marks_[std::size_t(y % t)];  // parallel_rows: thread y mod t
+    float* srow = shadow_.data() + std::size_t(y) * std::size_t(w) * 4;
+    float* drow = detail_.data() + std::size_t(y) * std::size_t(w) * 4;
+    for (int x = 0; x < w; ++x) {
+      const glsl::vec2 px(x + 0.5, y + 0.5);
+      if (!glsl::inside_at(px)) {  // lines_interpolate's l = 0: c_S 1, detail 0, as filled
+        continue;
+      }
+      const glsl::vec2 p = glsl::pixel_to_scene(px, size);
+      for (const Each& e : todo) {
+        view.sweep = e.sweep;
+        const Ray& r = rays_[e.k];
+        glsl::vec3 l;
+        const int path = glsl::lines_interpolate(px, e.F, glsl::light_ray(p, r.type, glsl::vec3(r.v[0], r.v[1], r.v[2])), P,
+                                                 gain, glsl::kLinesEdge, l);
+        if (path != 0) {
+          marks.push_back({y * w + x, e.k, path, l.y, l.z});
+          continue;
+        }
+        srow[std::size_t(x) * 4 + std::size_t(e.k)] = float(glsl::shadow_term(glsl::vec2(l.x, l.y), P.film, gain));
+        if (e.k == 0) {
+          float* d = drow + std::size_t(x) * 4;
+          d[0] = float(l.z), d[1] = float(l.x), d[2] = float(l.y);
+        }
+      }
+    }
+  });
+  std::size_t marked = 0;
+  for (const auto& m : marks_) marked += m.size();
+  return marked;
+}
+
+void LineGather::march(const LayerTexels& layer, const LineSweepSettings& s, int threads) {
+  const glsl::ShadowParams P = glsl::params_of(s);
+  const double gain = s.shadow.gain;
+  std::vector<const Mark*> all;
+  for (const auto& m : marks_)
+    for (const Mark& k : m) all.push_back(&k);
+  const glsl::vec2 size(layer.w, layer.h);
+  constexpr int kChunk = 64;  // marks in a row of work, interleaved over the threads
+  parallel_rows(int((all.size() + kChunk - 1) / kChunk), threads, [&](int c) {
+    glsl::g_view = {};
+    glsl::g_view.layer = &layer;
+    const std::size_t end = std::min(all.size(), std::size_t(c + 1) * kChunk);
+    for (std::size_t q = std::size_t(c) * kChunk; q < end; ++q) {
+      const Mark& m = *all[q];
+      const int x = m.pixel % w_, y = m.pixel / w_;
+      const glsl::vec2 px(x + 0.5, y + 0.5);
+      const Ray& r = rays_[m.light];
+      const glsl::LightRay ray = glsl::light_ray(glsl::pixel_to_scene(px, size), r.type, glsl::vec3(r.v[0], r.v[1], r.v[2]));
+      const glsl::vec3 l = m.path == 1 ? glsl::march_shadow(px, ray, P)
+                                       : glsl::vec3(glsl::march_from(px, ray, P, m.h0, true).x, m.l_cast, m.h0);
+      const std::size_t o = std::size_t(m.pixel) * 4;
+      shadow_[o + std::size_t(m.light)] = float(glsl::shadow_term(glsl::vec2(l.x, l.y), P.film, gain));
+      if (m.light == 0) detail_[o] = float(l.z), detail_[o + 1] = float(l.x), detail_[o + 2] = float(l.y);
     }
   });
 }

@@ -2,9 +2,9 @@
 // pixel marching its own ray (`rays`, shadow.frag) or the `lines` method: heights sampled along a
 // grid of light lines, prefix-scanned into shells, an interval pyramid marched per line, and the
 // result gathered back onto the pixels, with exact marches where the gather cannot interpolate
-// (lines.glsl, shadow_lines.glsl, light_lines.h). On a software device the grid's steps 1-4 run
-// as loops along the lines on the CPU (line_sweep.h) and only the gather and the exact marches
-// on the device. Light-dependent; a light that only rises or sinks reuses its lines' shells.
+// (lines.glsl, shadow_lines.glsl, light_lines.h). On a software device every step of it runs on
+// the CPU (line_sweep.h) and the result is uploaded; only a light without a grid marches on the
+// device. Light-dependent; a light that only rises or sinks reuses its lines' shells.
 #include <algorithm>
 #include <array>
 
@@ -230,9 +230,9 @@ class ShadowPass final : public LayerPass {
     });
   }
 
-  // Steps 1-4 of light k's grid on the CPU (line_sweep.h), the march uploaded into grid.result[k]
-  // for the gather: the layer's decoded textures read back once per decode, the shells kept
-  // while only the light's height changes.
+  // Steps 1-4 of light k's grid on the CPU (line_sweep.h), kept in sweeps[k] for the CPU's
+  // gather: the layer's decoded textures read back once per decode, the shells kept while only
+  // the light's height changes.
   void sweep_line_grid(PassContext& ctx, std::size_t layer, int k, const LineGrid& G, const Light& light, const Shadow& s, int disp,
                        float n2min, const std::array<double, 4>& box, const LayerGpu& g, const std::string& shell_key) {
     LayerTexels& t = layer_texels(ctx, layer, g);
@@ -242,13 +242,28 @@ class ShadowPass final : public LayerPass {
     else ctx.stats.line_shells_built += 1;
     sweep_key[k] = shell_key;
     if (!shell_cached) ctx.stage("shadow: shells on the CPU", [&] { sweeps[k].build_shells(G, t, settings); });
-    ctx.stage("shadow: march on the CPU", [&] { sweeps[k].march(G, light, t, settings, sweep_result); });
-    ctx.stage("shadow: march upload", [&] {
-      glBindTexture(GL_TEXTURE_2D, grid.result[k].id());
+    ctx.stage("shadow: march on the CPU", [&] { sweeps[k].march(G, light, t, settings); });
+  }
+
+  // Step 5 of every light with a grid on the CPU, uploaded into the layer's shadow and detail
+  // targets (lights without one keep c_S = 1 there, for the device's exact pass to overwrite).
+  void gather_on_cpu(PassContext& ctx, std::size_t layer, const std::vector<LineGrid>& grids, const std::vector<Light>& lights,
+                     const Shadow& s, int disp, float n2min, const std::array<double, 4>& box, LayerGpu& g, int w, int h) {
+    LayerTexels& t = layer_texels(ctx, layer, g);
+    std::vector<LineGatherLight> each(lights.size());
+    for (std::size_t k = 0; k < lights.size(); ++k)
+      if (grids[k].kind >= 0) each[k] = {&grids[k], &lights[k], &sweeps[k]};
+    const LineSweepSettings settings{s, disp, double(n2min), box};
+    ctx.stage("shadow: gather on the CPU", [&] { gather.interpolate(each, t, settings, w, h); });
+    ctx.stage("shadow: exact marches on the CPU", [&] { gather.march(t, settings); });
+    ctx.stage("shadow: upload", [&] {
       glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, G.samples, G.lines, GL_RGBA, GL_FLOAT, sweep_result.data());
+      for (auto [tex, px] : {std::pair{&g.t_shadow, &gather.shadow()}, std::pair{&g.t_detail, &gather.detail()}}) {
+        glBindTexture(GL_TEXTURE_2D, tex->id());
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, px->data());
+      }
       glBindTexture(GL_TEXTURE_2D, 0);
-      check_gl("uploading the light lines' march");
+      check_gl("uploading the shadows");
     });
   }
 
@@ -351,9 +366,10 @@ class ShadowPass final : public LayerPass {
         need_w = std::max(need_w, G.samples + line_pyramid_offset(G.samples, line_pyramid_levels(G.samples) + 1));
         need_h = std::max(need_h, G.lines);
       }
+      const bool on_cpu = shadow_lines_on_cpu(ctx.context.is_software());
       for (std::size_t k = 0; k < lights.size(); ++k) {
         if (grids[k].kind < 0) continue;
-        ensure_grid(need_w, need_h, int(k));
+        if (!on_cpu) ensure_grid(need_w, need_h, int(k));
         const LineGrid& G = grids[k];
         std::vector<double> kv = {double(i), double(G.kind), double(G.samples), double(G.lines), s.step, s.normal_scale,
                                   s.displacement_scale, s.quantum, double(disp), layer.shape_options.n2_min,
@@ -363,14 +379,19 @@ class ShadowPass final : public LayerPass {
         run_line_grid(ctx, i, int(k), G, lights[k], s, disp, float(layer.shape_options.n2_min), box, g, g.key_decode + key_of(kv));
       }
       // The gather, light by light into channel k: interpolation everywhere, marking in the depth
-      // buffer where a pixel needs its own march; then those marches, the depth test culling the rest.
+      // buffer where a pixel needs its own march; then those marches, the depth test culling the
+      // rest. On the CPU path all of it for the lights with a grid, uploaded.
+      if (on_cpu) gather_on_cpu(ctx, i, grids, lights, s, disp, float(layer.shape_options.n2_min), box, g, w, h);
       g.fb_shadow.bind();
-      const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
-      glClearBufferfv(GL_COLOR, 0, one);
-      glClearBufferfv(GL_COLOR, 1, zero);
+      if (!on_cpu) {
+        const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
+        glClearBufferfv(GL_COLOR, 0, one);
+        glClearBufferfv(GL_COLOR, 1, zero);
+      }
       glEnable(GL_DEPTH_TEST);
       for (std::size_t k = 0; k < lights.size(); ++k) {
         const LineGrid& G = grids[k];
+        if (on_cpu && G.kind >= 0) continue;
         const Light& light = lights[k];
         const glm::dvec3 to_light = light.type == LightType::Point ? light.position : light.direction;
         const int type = light.type == LightType::Point ? 0 : 1;
@@ -439,7 +460,7 @@ class ShadowPass final : public LayerPass {
   // textures with the decode they came from (by the layer's index).
   LineSweep sweeps[kMaxLights];
   std::string sweep_key[kMaxLights];
-  std::vector<float> sweep_result;
+  LineGather gather;  // the CPU's step 5, for upload
   std::vector<std::pair<std::string, LayerTexels>> texels;
 
   Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers

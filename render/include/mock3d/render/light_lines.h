@@ -37,9 +37,10 @@ constexpr int kMaxLineGrid = 8192;
 LineGrid light_line_grid(const Light& light, const std::array<double, 4>& box_px, int width, int height, double step,
                          int max_size = kMaxLineGrid);
 
-/// Whether the renderer runs the grid's steps 1-4 (samples, scan, shell, march) on the CPU
-/// (render/src/line_sweep.h) rather than as device passes: on a software device (llvmpipe), where
-/// they cost less as loops along each line, and on a GPU not. MOCK3D_SHADOW_LINES=device or =cpu
+/// Whether the renderer runs the `lines` method's steps (the grid's samples, scan, shell and
+/// march, and the gather with its exact marches) on the CPU (render/src/line_sweep.h) rather than
+/// as device passes: on a software device (llvmpipe), where they cost less as loops along each
+/// line and per marked pixel, and on a GPU not. MOCK3D_SHADOW_LINES=device or =cpu
 /// forces either (the tests run both on one machine); any other value is an Error naming it.
 bool shadow_lines_on_cpu(bool software_device);
 
