@@ -35,6 +35,13 @@ Image prepare_colour(const Image& in, BlendSpace blend) {
   return img;
 }
 
+// What the behind_mips pass leaves set on a texture whose mips it built.
+void set_mip_filtering(const Texture& t) {
+  glBindTexture(GL_TEXTURE_2D, t.id());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+}
+
 }  // namespace
 
 int RenderStats::runs(const std::string& pass) const {
@@ -69,6 +76,10 @@ struct Renderer::Impl {
   int out_w = 0, out_h = 0;
   Texture ping, pong;
   Framebuffer fb_ping, fb_pong;
+  /// What ping still holds from the last render: the first layer's composite reads the background
+  /// there and writes into pong, so with one layer (and no depth order) a light move finds the
+  /// background, and its mips, already in ping.
+  enum class PingHolds { Nothing, Background, BackgroundMips } ping_holds = PingHolds::Nothing;
   Texture depths;  ///< a billboard scene's depth description (composite_in_depth_order)
   Texture frame;   ///< the last iteration's picture, for reflections between cards
   Framebuffer fb_frame;
@@ -85,6 +96,7 @@ struct Renderer::Impl {
 
   // Every texture of the layers and the output targets back to the pool.
   void pool_targets() {
+    ping_holds = PingHolds::Nothing;
     ctx.pool.give(std::move(ping));
     ctx.pool.give(std::move(pong));
     for (auto& p : passes) p->release_targets(ctx.pool);
@@ -169,6 +181,7 @@ struct Renderer::Impl {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         draw_background(w, h, fb_ping);
+        ping_holds = PingHolds::Nothing;  // the composites below write into ping too
         in_ping = true;
       }
       order.frame = it > 0 ? &frame : nullptr;
@@ -295,6 +308,7 @@ void Renderer::set_parameters(const Scene& scene) {
   check_billboards(scene, m.scene_w, m.scene_h);
   const bool env_mips = m.plan.environment_mips;
   m.scene = scene;
+  m.ping_holds = Impl::PingHolds::Nothing;  // the plan may change what is drawn into ping
   // Re-plan from what the uploaded layers know of their control images.
   std::vector<bool> controls_opaque;
   for (const LayerGpu& g : m.layers) controls_opaque.push_back(g.controls_opaque);
@@ -336,7 +350,12 @@ Image Renderer::render(const RenderOptions& options) {
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
 
-  m.draw_background(w, h, m.fb_ping);
+  if (m.ping_holds == Impl::PingHolds::Nothing) {
+    m.draw_background(w, h, m.fb_ping);
+    m.ping_holds = Impl::PingHolds::Background;
+  } else {
+    m.ctx.reused("background");
+  }
   bool in_ping = true;
 
   for (std::size_t i = 0; i < m.layers.size(); ++i)
@@ -354,10 +373,22 @@ Image Renderer::render(const RenderOptions& options) {
     LayerPassInput in{i, m.scene.layers[i], m.layers[i], w, h, lights, in_ping ? &m.ping : &m.pong, in_ping ? &m.fb_pong : &m.fb_ping};
     in.scene_layers = &m.scene.layers;
     in.gpu_layers = &m.layers;
+    const bool on_ping = in_ping;  // this pass reads ping (composite: writes pong)
+    if (planned.name == "behind_mips" && on_ping && m.ping_holds == Impl::PingHolds::BackgroundMips) {
+      set_mip_filtering(m.ping);  // the last render built them; the composite may have set other filters
+      m.ctx.reused(planned.name);
+      continue;
+    }
     pass->run(m.ctx, in);
+    if (planned.name == "behind_mips" && on_ping && m.ping_holds == Impl::PingHolds::Background)
+      m.ping_holds = Impl::PingHolds::BackgroundMips;
+    if (planned.name == "composite" && !on_ping) m.ping_holds = Impl::PingHolds::Nothing;  // it wrote into ping
     if (planned.name == "composite") in_ping = !in_ping;
   }
-  if (m.plan.depth_order) m.composite_in_depth_order(w, h, lights, in_ping);
+  if (m.plan.depth_order) {
+    m.ping_holds = Impl::PingHolds::Nothing;
+    m.composite_in_depth_order(w, h, lights, in_ping);
+  }
 
   const auto t_read = Clock::now();
   // One layer's pass view (not the composite): where the layer lacks the pass, AO 0, c_S 1, heights 0.

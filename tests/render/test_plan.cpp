@@ -146,6 +146,62 @@ TEST(Cache, RaisingALightReusesItsLineShellAndMatchesAFreshRender) {
   }
 }
 
+// On a light move a one-layer scene's background, and the mips translucency blurs it through,
+// are still in the target the composite read them from: neither is drawn again, and the picture
+// is a fresh renderer's, bit for bit. set_parameters draws it again. With a second layer, whose
+// composite writes into that target, it is drawn at every render.
+TEST(Cache, ALightMoveKeepsTheBackgroundAndItsMipsAndMatchesAFreshRender) {
+  Fixture f = make(false, true, false, true, 0.5);
+  f.scene.layers[0].refraction.translucency = 1.0;
+  Image bg(32, 32, 4, 1.0f, Encoding::SRGB);  // a checker with ramps: a stale or unblurred background shows
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      bg.at(x, y, 0) = float(x) / 31.0f;
+      bg.at(x, y, 1) = float(y) / 31.0f;
+      bg.at(x, y, 2) = float((x / 4 + y / 4) % 2);
+    }
+  f.assets.background = bg;
+  Light moved;
+  moved.position = {0.1, 0.2, 0.5};
+  auto fresh_render = [&](const Fixture& x) {
+    render::Renderer fresh(test::gl_context());
+    fresh.set_scene(x.scene, x.assets);
+    return fresh.render({0, 0, std::vector<Light>{moved}, render::View::Composite});
+  };
+  auto expect_same = [](const Image& a, const Image& b) {
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    for (std::size_t i = 0; i < b.pixels.size(); ++i) ASSERT_EQ(a.pixels[i], b.pixels[i]) << "value " << i;
+  };
+  {
+    render::Renderer r(test::gl_context());
+    r.set_scene(f.scene, f.assets);
+    r.render();
+    EXPECT_EQ(r.stats().runs("background"), 1);
+    EXPECT_EQ(r.stats().runs("behind_mips"), 1);
+    const Image kept = r.render({0, 0, std::vector<Light>{moved}, render::View::Composite});
+    EXPECT_EQ(r.stats().runs("background"), 0);
+    EXPECT_EQ(r.stats().reused("background"), 1);
+    EXPECT_EQ(r.stats().runs("behind_mips"), 0);
+    EXPECT_EQ(r.stats().reused("behind_mips"), 1);
+    EXPECT_EQ(r.stats().runs("shadow"), 1);
+    expect_same(kept, fresh_render(f));
+    r.set_parameters(f.scene);
+    expect_same(r.render({0, 0, std::vector<Light>{moved}, render::View::Composite}), fresh_render(f));
+    EXPECT_EQ(r.stats().runs("background"), 1);
+    EXPECT_EQ(r.stats().runs("behind_mips"), 1);
+  }
+  Fixture two = f;
+  two.scene.layers.push_back(f.scene.layers[0]);
+  two.assets.layers.push_back(f.assets.layers[0]);
+  render::Renderer r(test::gl_context());
+  r.set_scene(two.scene, two.assets);
+  r.render();
+  const Image again = r.render({0, 0, std::vector<Light>{moved}, render::View::Composite});
+  EXPECT_EQ(r.stats().runs("background"), 1);
+  EXPECT_EQ(r.stats().runs("behind_mips"), 2);
+  expect_same(again, fresh_render(two));
+}
+
 // set_scene keeps the old scene's textures for the next: a scene of the same size allocates
 // nothing, and what it renders is what a fresh renderer renders (no old contents leak through).
 TEST(Cache, ASceneOfTheSameSizeReusesTheLastScenesTextures) {
