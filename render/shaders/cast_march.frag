@@ -21,6 +21,7 @@ uniform float u_p_s1;
 uniform vec3 u_c_centre;     // the occluder's plane, rectangle (output pixels) and shell
 uniform vec3 u_c_normal;
 uniform vec4 u_c_rect;
+uniform vec2 u_c_depths;     // (lowest back, highest front) the occluder's shell can have over its rectangle
 uniform int u_c_disp;
 uniform float u_c_s1;
 uniform float u_c_s2;
@@ -53,15 +54,16 @@ void main() {
     }
     vec3 d = normalize(to_light);
     float inside = 0.0;
-    // Only the stretch of the ray over the occluder's rectangle can meet its shell: march from
-    // the step where the ray enters it to the one where it leaves (the same samples as a march
-    // from the start, without the ones that cannot count).
-    vec2 r0 = vec2(u_c_rect.x / S, (u_size.y - u_c_rect.y - u_c_rect.w) / S);  // the rectangle, scene units
-    vec2 r1 = r0 + u_c_rect.zw / S;
+    // Only the stretch of the ray over the occluder's rectangle, and between the depths its shell
+    // can reach there, can meet the shell: march from the step where the ray enters that box to
+    // the one where it leaves (the same samples as a march from the start, without the ones that
+    // cannot count).
+    vec3 r0 = vec3(u_c_rect.x / S, (u_size.y - u_c_rect.y - u_c_rect.w) / S, u_c_depths.x);  // the box, scene units
+    vec3 r1 = vec3(r0.xy + u_c_rect.zw / S, u_c_depths.y);
     float t_in = 0.0, t_out = 1.0e30;
-    for (int a = 0; a < 2; ++a) {
-      float o = (a == 0) ? X.x : X.y, v = (a == 0) ? d.x : d.y;
-      float lo = (a == 0) ? r0.x : r0.y, hi = (a == 0) ? r1.x : r1.y;
+    for (int a = 0; a < 3; ++a) {
+      float o = X[a], v = d[a];
+      float lo = r0[a], hi = r1[a];
       if (abs(v) < 1.0e-9) {
         if (o < lo || o > hi) {
           t_out = -1.0;

@@ -4,11 +4,36 @@
 // multiplied by 1 / (1 + g L) (cast_combine.frag). Light-dependent; every layer's geometry is
 // its own decode's, so nothing is lost where layers hide each other.
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include "pass_context.h"
 
 namespace mock3d::render {
 namespace {
+
+// The lowest back and highest front the shell of layer `c` (card centre and normal in c, its
+// map rectangle `rect` in output pixels) can have (layer_front, layer_back): its plane's depth at
+// the rectangle's corners, raised by an absolute displacement s1 (Z + 1), Z in [-1, 1], and its
+// back s2 T below, T in [0, 1]; padded for the shader's float arithmetic.
+std::array<double, 2> shell_depths(const LayerGpu& c, const std::array<float, 4>& rect, int w, int h, const Layer& layer) {
+  const double S = double(std::max(w, h));
+  const double rx = double(rect[0]), ry = double(rect[1]), rw = double(rect[2]), rh = double(rect[3]);
+  const double x0 = rx / S, y0 = (h - ry - rh) / S, x1 = x0 + rw / S, y1 = y0 + rh / S;
+  double lo = 1.0e30, hi = -1.0e30;
+  for (const double x : {x0, x1})
+    for (const double y : {y0, y1}) {
+      const double z = c.card_c.z - (c.card_n.x * (x - c.card_c.x) + c.card_n.y * (y - c.card_c.y)) / c.card_n.z;
+      lo = std::min(lo, z), hi = std::max(hi, z);
+    }
+  const bool absolute = displacement_code(layer, bool(c.displacement)) == 2;
+  const double s1 = layer.shadow.displacement_scale, s2 = layer.shadow.thickness_scale;
+  if (absolute) lo += std::min(0.0, 2.0 * s1), hi += std::max(0.0, 2.0 * s1);
+  lo -= std::max(0.0, s2);
+  const double pad = 1.0e-4 * (1.0 + std::abs(lo) + std::abs(hi));
+  if (!(std::isfinite(lo) && std::isfinite(hi) && pad < 1.0)) return {-1.0e30, 1.0e30};  // a card seen edge on: no bound
+  return {lo - pad, hi + pad};
+}
 
 class CastShadowPass final : public LayerPass {
  public:
@@ -59,6 +84,8 @@ class CastShadowPass final : public LayerPass {
         march.set("u_c_centre", float(c.card_c.x), float(c.card_c.y), float(c.card_c.z));
         march.set("u_c_normal", float(c.card_n.x), float(c.card_n.y), float(c.card_n.z));
         march.set("u_c_rect", rect[0], rect[1], rect[2], rect[3]);
+        const std::array<double, 2> depths = shell_depths(c, rect, in.w, in.h, layers[j]);
+        march.set("u_c_depths", float(depths[0]), float(depths[1]));
         march.set("u_c_disp", displacement_code(layers[j], bool(c.displacement)));
         march.set("u_c_s1", float(layers[j].shadow.displacement_scale));
         march.set("u_c_s2", float(layers[j].shadow.thickness_scale));

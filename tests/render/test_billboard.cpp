@@ -397,6 +397,49 @@ FloorShadow floor_shadow(const Light& light) {
   return out;
 }
 
+// The march through an occluder's shell covers the depths its shell can reach, its absolute
+// displacement included: the card above (front 0.7, back 0.65), placed at depth 0.5 and raised
+// by an absolute displacement s1 (Z + 1) = 0.2, casts the same shadow onto the backdrop.
+TEST(BillboardRender, ACardRaisedByAnAbsoluteDisplacementCastsAsOnePlacedAtItsHeight) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {0.5, 0.0, 1.0};
+  Scene s = test::one_layer_scene(l);
+  Layer backdrop = s.layers[0], card = s.layers[0];
+  backdrop.shadow.enabled = true;
+  backdrop.shadow.film = 0.0;
+  backdrop.shadow.gain = 30.0;
+  backdrop.shadow.step = 1.0 / 512;
+  card.shadow.thickness_scale = 0.1;
+  Billboard b;
+  b.centre = {0.4, 0.5, 0.7};
+  b.size = {0.2, 0.2};
+  b.centre_given = b.size_given = true;
+  card.billboard = b;
+  s.layers = {backdrop, card};
+  auto shadow_view = [](const Scene& x, const SceneAssets& a) {
+    render::Renderer r(test::gl_context());
+    r.set_scene(x, a);
+    return r.render({0, 0, std::nullopt, render::View::Shadow});
+  };
+  const Image placed = shadow_view(s, crossing_assets(s));
+  Scene raised = s;
+  raised.layers[1].billboard->centre.z = 0.5;
+  raised.layers[1].displacement = "(generated)";
+  raised.layers[1].displacement_mode = DisplacementMode::Absolute;
+  raised.layers[1].shadow.displacement_scale = 0.1;
+  SceneAssets a = crossing_assets(raised);
+  attach_displacement(a.layers[1].shape, Image(16, 16, 1, 1.0f, Encoding::Data), DisplacementMode::Absolute);  // Z = 1
+  const Image got = shadow_view(raised, a);
+  ASSERT_EQ(got.pixels.size(), placed.pixels.size());
+  int shadowed = 0;
+  for (std::size_t p = 0; p < placed.pixel_count(); ++p) {
+    shadowed += placed.pixels[p * 4] < 0.5f;
+    ASSERT_NEAR(got.pixels[p * 4], placed.pixels[p * 4], 1e-5) << "pixel " << p;
+  }
+  EXPECT_GT(shadowed, 300);  // the shadow (about 22 x 20 pixels) is there to compare
+}
+
 TEST(BillboardRender, AnUprightCardsShadowOnATiltedFloorIsItsOutlineProjectedAlongTheLight) {
   const glm::dvec3 along(-1, 0, 0), up = glm::normalize(glm::dvec3(0.0, 1.5, 1.0));  // the floor's in-plane x and its normal
   double last = 1e9;
