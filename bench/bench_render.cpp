@@ -144,7 +144,7 @@ struct Config {
   const char* name;
   bool ao, shadow, optics;
   ShadowMethod method;
-  bool other_stages = false;  ///< the `lines` grid's steps 1-4 where this device would not run them (MOCK3D_SHADOW_LINES)
+  bool other_stages = false;  ///< the `lines` shadows where this device would not run them (MOCK3D_SHADOW_LINES)
 };
 
 // Sets MOCK3D_SHADOW_LINES for its lifetime (null: leaves it), then restores it.
@@ -171,7 +171,7 @@ std::vector<std::vector<std::string>> cost_rows(render::Renderer& r, const std::
   const ShadowMethod lines = ShadowMethod::Lines, rays = ShadowMethod::Rays;
   // Without a GPU the line grid's steps run on the CPU by default: the extra row runs them as
   // device passes (and on a GPU, on the CPU), to show what the choice buys.
-  const char* other = software ? "full stack, line-grid steps as device passes" : "full stack, line-grid steps on the CPU";
+  const char* other = software ? "full stack, `lines` shadows as device passes" : "full stack, `lines` shadows on the CPU";
   const Config configs[] = {{"diffuse only", false, false, false, lines},
                             {"+ ambient occlusion", true, false, false, lines},
                             {"+ shadows", false, true, false, lines},
@@ -483,8 +483,8 @@ int main(int argc, char** argv) {
               n, full_move / full_cold, full_move / full_files, full_raised / full_cold, diffuse_cold / full_cold,
               diffuse_move / full_move);
     const bool soft = context->is_software();
-    const char* other = soft ? "full stack, line-grid steps as device passes" : "full stack, line-grid steps on the CPU";
-    md += fmt("- %d^2: the `lines` grid's steps 1-4 %s: a light move on the full stack costs %.0f ms, against %.0f ms %s "
+    const char* other = soft ? "full stack, `lines` shadows as device passes" : "full stack, `lines` shadows on the CPU";
+    md += fmt("- %d^2: the `lines` shadows %s: a light move on the full stack costs %.0f ms, against %.0f ms %s "
               "(%.2f); cold %.0f against %.0f ms.\n",
               n, soft ? "on the CPU (the default without a GPU)" : "as device passes (the default on a GPU)", full_move,
               value(other, 4), soft ? "as device passes" : "on the CPU", full_move / std::max(value(other, 4), 1e-9), full_cold,
@@ -494,8 +494,8 @@ int main(int argc, char** argv) {
   // 6. Where the time goes: passes and the steps inside them (RenderOptions::profile).
   md += "\n### Where the time goes\n\nFull stack (AO, shadows, optics) on the torus; each step finished before the next "
         "(`--profile N` prints this at one size). Indented rows are steps of the pass above them; without a GPU the "
-        "`lines` grid's steps run on the CPU (its shells, its march, the march's upload; the layer's read-back once per "
-        "decode).\n\n";
+        "`lines` shadows run on the CPU (the grid's shells and march, the gather and its exact marches, the upload of "
+        "c_S; the layer's read-back once per decode).\n\n";
   {
     std::vector<std::string> header = {"step"};
     std::vector<std::vector<std::pair<std::string, double>>> columns;
