@@ -379,10 +379,10 @@ Image Renderer::render(const RenderOptions& options) {
       m.ctx.reused(planned.name);
       continue;
     }
+    if (planned.name == "composite" && !on_ping) m.ping_holds = Impl::PingHolds::Nothing;  // it writes into ping
     pass->run(m.ctx, in);
     if (planned.name == "behind_mips" && on_ping && m.ping_holds == Impl::PingHolds::Background)
       m.ping_holds = Impl::PingHolds::BackgroundMips;
-    if (planned.name == "composite" && !on_ping) m.ping_holds = Impl::PingHolds::Nothing;  // it wrote into ping
     if (planned.name == "composite") in_ping = !in_ping;
   }
   if (m.plan.depth_order) {
