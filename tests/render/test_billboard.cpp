@@ -279,12 +279,9 @@ TEST(BillboardRender, OnlyScenesWithCardsPlanADepthOrder) {
   EXPECT_LT(out.at(20, 50, 0), 0.01f);
 }
 
-// A small card in front of a backdrop, a directional light toward (0.5, 0, 1): the card's shell
-// (depths 0.65 to 0.7) seen from the backdrop's plane z = 0 along the light lies over
-// x + 0.5 z in [0.3, 0.5], y in [0.4, 0.6]: its shadow on the backdrop covers x in
-// [0.3 - 0.35, 0.5 - 0.325] and y in [0.4, 0.6], and where every depth of the shell is crossed
-// the ray's length inside is 0.05 |d| / d_z.
-TEST(BillboardRender, ACardCastsItsShellsShadowOntoTheBackdrop) {
+// The scene of the two tests below: a backdrop receiving shadows and a 0.2 x 0.2 card at depth
+// 0.7 whose shell is 0.05 deep (T = 0.5), under a directional light toward (0.5, 0, 1).
+Scene card_over_backdrop() {
   Light l;
   l.type = LightType::Directional;
   l.direction = {0.5, 0.0, 1.0};
@@ -302,6 +299,17 @@ TEST(BillboardRender, ACardCastsItsShellsShadowOntoTheBackdrop) {
   b.centre_given = b.size_given = true;
   card.billboard = b;
   s.layers = {backdrop, card};
+  return s;
+}
+
+// A small card in front of a backdrop, a directional light toward (0.5, 0, 1): the card's shell
+// (depths 0.65 to 0.7) seen from the backdrop's plane z = 0 along the light lies over
+// x + 0.5 z in [0.3, 0.5], y in [0.4, 0.6]: its shadow on the backdrop covers x in
+// [0.3 - 0.35, 0.5 - 0.325] and y in [0.4, 0.6], and where every depth of the shell is crossed
+// the ray's length inside is 0.05 |d| / d_z.
+TEST(BillboardRender, ACardCastsItsShellsShadowOntoTheBackdrop) {
+  const Scene s = card_over_backdrop();
+  const Light l = s.lights[0];
   SceneAssets a = crossing_assets(s);
   render::Renderer r(test::gl_context());
   r.set_scene(s, a);
@@ -401,22 +409,7 @@ FloorShadow floor_shadow(const Light& light) {
 // displacement included: the card above (front 0.7, back 0.65), placed at depth 0.5 and raised
 // by an absolute displacement s1 (Z + 1) = 0.2, casts the same shadow onto the backdrop.
 TEST(BillboardRender, ACardRaisedByAnAbsoluteDisplacementCastsAsOnePlacedAtItsHeight) {
-  Light l;
-  l.type = LightType::Directional;
-  l.direction = {0.5, 0.0, 1.0};
-  Scene s = test::one_layer_scene(l);
-  Layer backdrop = s.layers[0], card = s.layers[0];
-  backdrop.shadow.enabled = true;
-  backdrop.shadow.film = 0.0;
-  backdrop.shadow.gain = 30.0;
-  backdrop.shadow.step = 1.0 / 512;
-  card.shadow.thickness_scale = 0.1;
-  Billboard b;
-  b.centre = {0.4, 0.5, 0.7};
-  b.size = {0.2, 0.2};
-  b.centre_given = b.size_given = true;
-  card.billboard = b;
-  s.layers = {backdrop, card};
+  const Scene s = card_over_backdrop();
   auto shadow_view = [](const Scene& x, const SceneAssets& a) {
     render::Renderer r(test::gl_context());
     r.set_scene(x, a);
