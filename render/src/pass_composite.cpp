@@ -128,7 +128,22 @@ class CompositePass final : public LayerPass {
       composite.texture("t_shade", g.t_shade.id());
       composite.texture("g_aux", g.g_aux.id());
       composite.texture("t_behind", behind.id());
+      // Off its maps' rectangle a layer has no coverage and the composite is what is behind: a
+      // card copies that and shades only the pixels whose centres can fall on its rectangle.
+      const int x0 = std::max(0, int(std::floor(rect[0])) - 1), y0 = std::max(0, int(std::floor(rect[1])) - 1);
+      const int x1 = std::min(w, int(std::ceil(rect[0] + rect[2])) + 1), y1 = std::min(h, int(std::ceil(rect[1] + rect[3])) + 1);
+      const bool part = in.behind_fb && (x1 - x0) * (y1 - y0) < w * h * 3 / 4;
+      if (part) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, in.behind_fb->id());
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.id());
+        glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        target.bind();
+        if (x1 <= x0 || y1 <= y0) return;  // the rectangle lies off the output
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(x0, y0, x1 - x0, y1 - y0);
+      }
       composite.draw();
+      if (part) glDisable(GL_SCISSOR_TEST);
     });
   }
 };

@@ -138,6 +138,7 @@ struct LayerPassInput {
   const std::vector<Light>& lights;
   const Texture* behind = nullptr;       ///< composite, behind_mips: what is behind the layer
   const Framebuffer* target = nullptr;   ///< composite: where the layer goes over `behind`
+  const Framebuffer* behind_fb = nullptr;  ///< composite: `behind` attached (a card copies it past its rectangle)
   const DepthOrder* order = nullptr;     ///< composite in a billboard scene: draw only at depth rank `rank`
   int rank = -1;
   /// Every layer of the scene (the passes between layers read the others).

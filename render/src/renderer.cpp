@@ -189,6 +189,7 @@ struct Renderer::Impl {
         for (std::size_t i = 0; i < n; ++i) {
           if (rank > max_rank[i]) continue;
           LayerPassInput in{i, scene.layers[i], layers[i], w, h, lights, in_ping ? &ping : &pong, in_ping ? &fb_pong : &fb_ping};
+          in.behind_fb = in_ping ? &fb_ping : &fb_pong;
           in.order = &order;
           in.rank = rank;
           if (plan.has("behind_mips", int(i))) behind_mips->run(ctx, in);
@@ -371,6 +372,7 @@ Image Renderer::render(const RenderOptions& options) {
     if (!pass) fail("render", "the plan names a pass the renderer does not have: " + planned.name);
     const std::size_t i = std::size_t(planned.layer);
     LayerPassInput in{i, m.scene.layers[i], m.layers[i], w, h, lights, in_ping ? &m.ping : &m.pong, in_ping ? &m.fb_pong : &m.fb_ping};
+    in.behind_fb = in_ping ? &m.fb_ping : &m.fb_pong;
     in.scene_layers = &m.scene.layers;
     in.gpu_layers = &m.layers;
     const bool on_ping = in_ping;  // this pass reads ping (composite: writes pong)

@@ -914,6 +914,33 @@ TEST(BillboardExamples, TheTableTopsFloorMirrorsTheTeapotBelowItsFoot) {
   EXPECT_LT(std::abs(far), 0.002);
 }
 
+// A card shades only the pixels its rectangle can cover and copies what is behind elsewhere
+// (the test above has one inside the output): a card wholly off the output leaves the picture
+// what the background alone makes.
+TEST(BillboardRender, ACardOffTheOutputLeavesWhatIsBehind) {
+  Light l;
+  l.position = {0.2, 0.8, 0.7};
+  Scene s = test::one_layer_scene(l);
+  Billboard b;
+  b.centre = {1.6, 0.5, 0.5};
+  b.size = {0.3, 0.3};
+  b.centre_given = b.size_given = true;
+  s.layers[0].billboard = b;
+  SceneAssets a = test::assets_for(s, data::rasterise_shape(data::sphere(0.4), 32, 32, {0.5, 0.5}, 1));
+  a.width = a.height = 64;
+  a.background = data::background_image(64, 64);
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, a);
+  const Image got = r.render();
+  Image expected = a.background;  // premultiplied and opaque: the output is the background image
+  ASSERT_EQ(got.width, 64);
+  double worst = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(double(got.at(x, y, c)) - double(expected.at(x, y, c))));
+  EXPECT_LT(worst, 2e-3);  // the background's own round trip through the sRGB targets
+}
+
 TEST(BillboardRender, GpuAgreesWithTheReferenceOnATiltedCardWithEveryEffect) {
   Light l;
   l.position = {0.2, 0.8, 0.7};
