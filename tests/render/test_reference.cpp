@@ -129,6 +129,42 @@ TEST(GpuVsReference, LinesWithLightsOfDifferentGridSizes) {
   }
 }
 
+// A light without a grid (a directional light straight above: every pixel takes the closed
+// form on the device) beside one with a grid, in either order: each channel of c_S is its own
+// light's, and the detail light 0's, wherever the grid's light runs (the CPU path uploads its
+// channels, the device's exact pass then writes the other's).
+TEST(GpuVsReference, ALightWithoutAGridBesideOneWithAGrid) {
+  Light up;
+  up.type = LightType::Directional;
+  up.direction = {0, 0, 1};
+  Light point;
+  point.position = {0.2, 0.8, 0.4};
+  const Image shape = data::rasterise_shape(data::torus(0.28, 0.14), 48, 48, {0.5, 0.5}, 2);
+  for (const char* stages : {"device", "cpu"})
+    for (bool up_first : {true, false}) {
+      SCOPED_TRACE(std::string("lines on the ") + stages + (up_first ? ", the light above first" : ", the light above second"));
+      test::ScopedEnv env("MOCK3D_SHADOW_LINES", stages);
+      Scene scene = full_scene(point);
+      scene.lights = up_first ? std::vector<Light>{up, point} : std::vector<Light>{point, up};
+      const SceneAssets assets = test::assets_for(scene, shape);
+      render::Renderer r(test::gl_context());
+      r.set_scene(scene, assets);
+      std::vector<render::ReferencePasses> ref;
+      render::reference_render(scene, assets, {}, &ref, 2);
+      const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+      for (int k = 0; k < 2; ++k) {
+        Image a(cs.width, cs.height, 1), b(cs.width, cs.height, 1);
+        for (int v = 0; v < cs.height; ++v)
+          for (int u = 0; u < cs.width; ++u) a.at(u, v) = cs.at(u, v, k), b.at(u, v) = ref[0].shadow.at(u, v, k);
+        EXPECT_LT(test::mean_abs_diff(a, b), 1e-5) << "light " << k;
+        EXPECT_LT(test::percentile_abs_diff(a, b, 0.99), 1e-4) << "light " << k;
+      }
+      // The light above lights the torus: its c_S is the film's closed form, below 1 inside.
+      const int k_up = up_first ? 0 : 1;
+      EXPECT_LT(cs.at(24 + 17, 24, k_up), 0.999f);
+    }
+}
+
 }  // namespace
 }  // namespace mock3d
 
