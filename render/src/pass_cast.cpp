@@ -6,33 +6,84 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
+
+#include <glm/geometric.hpp>
 
 #include "pass_context.h"
 
 namespace mock3d::render {
 namespace {
 
-// The lowest back and highest front the shell of layer `c` (card centre and normal in c, its
-// map rectangle `rect` in output pixels) can have (layer_front, layer_back): its plane's depth at
-// the rectangle's corners, raised by an absolute displacement s1 (Z + 1), Z in [-1, 1], and its
-// back s2 T below, T in [0, 1]; padded for the shader's float arithmetic.
-std::array<double, 2> shell_depths(const LayerGpu& c, const std::array<float, 4>& rect, int w, int h, const Layer& layer) {
+// A layer's map rectangle `rect` (output pixels, rows from the top) in scene units (x0, y0, x1,
+// y1; y up), S = max(w, h) pixels a unit.
+std::array<double, 4> scene_rect(const std::array<float, 4>& rect, int w, int h) {
   const double S = double(std::max(w, h));
   const double rx = double(rect[0]), ry = double(rect[1]), rw = double(rect[2]), rh = double(rect[3]);
-  const double x0 = rx / S, y0 = (h - ry - rh) / S, x1 = x0 + rw / S, y1 = y0 + rh / S;
+  return {rx / S, (h - ry - rh) / S, (rx + rw) / S, (h - ry) / S};
+}
+
+// The depths layer `c` (card centre and normal in c) can reach over its map rectangle `rect`:
+// its plane's at the rectangle's corners; with `shell`, from its back (layer_back: s2 T below
+// the front, T in [0, 1]), else its front alone; raised by an absolute displacement s1 (Z + 1),
+// Z in [-1, 1] (layer_front). Padded for the shaders' float arithmetic; (-1e30, 1e30) for a card
+// seen edge on.
+std::array<double, 2> layer_depths(const LayerGpu& c, const std::array<float, 4>& rect, int w, int h, const Layer& layer,
+                                   bool shell) {
+  const std::array<double, 4> r = scene_rect(rect, w, h);
   double lo = 1.0e30, hi = -1.0e30;
-  for (const double x : {x0, x1})
-    for (const double y : {y0, y1}) {
+  for (const double x : {r[0], r[2]})
+    for (const double y : {r[1], r[3]}) {
       const double z = c.card_c.z - (c.card_n.x * (x - c.card_c.x) + c.card_n.y * (y - c.card_c.y)) / c.card_n.z;
       lo = std::min(lo, z), hi = std::max(hi, z);
     }
   const bool absolute = displacement_code(layer, bool(c.displacement)) == 2;
   const double s1 = layer.shadow.displacement_scale, s2 = layer.shadow.thickness_scale;
   if (absolute) lo += std::min(0.0, 2.0 * s1), hi += std::max(0.0, 2.0 * s1);
-  lo -= std::max(0.0, s2);
+  if (shell) lo -= std::max(0.0, s2);
   const double pad = 1.0e-4 * (1.0 + std::abs(lo) + std::abs(hi));
-  if (!(std::isfinite(lo) && std::isfinite(hi) && pad < 1.0)) return {-1.0e30, 1.0e30};  // a card seen edge on: no bound
+  if (!(std::isfinite(lo) && std::isfinite(hi) && pad < 1.0)) return {-1.0e30, 1.0e30};
   return {lo - pad, hi + pad};
+}
+
+// The receiver's pixels (x0, y0, x1, y1, as gl_FragCoord counts them) whose rays toward the
+// lights can cross the occluder's box (`box` in scene units, depths `depths`), the receiver's
+// front lying at depths `front` below it; none where that is not so or a light is not above the
+// box (every pixel may then reach it). A directional light's rays from depths [f0, f1] meet the
+// box's depths after t in [(z0 - f1), (z1 - f0)] / d_z, so start within the box less t d_xy; a
+// point light's, from the light through the box, land within the box's corners projected from
+// the light onto depths f0 and f1.
+std::optional<std::array<int, 4>> reaching_pixels(const std::array<double, 4>& box, const std::array<double, 2>& depths,
+                                                   const std::array<double, 2>& front, const std::vector<Light>& lights,
+                                                   int w, int h) {
+  if (!(front[1] < depths[0]) || depths[1] > 1.0e29) return std::nullopt;
+  double x0 = 1.0e30, y0 = 1.0e30, x1 = -1.0e30, y1 = -1.0e30;
+  auto add = [&](double x, double y) { x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y); };
+  for (const Light& l : lights) {
+    if (l.type == LightType::Directional) {
+      const glm::dvec3 d = glm::normalize(l.direction);
+      if (!(d.z > 1.0e-6)) return std::nullopt;
+      for (const double t : {(depths[0] - front[1]) / d.z, (depths[1] - front[0]) / d.z})
+        for (const double x : {box[0], box[2]})
+          for (const double y : {box[1], box[3]}) add(x - t * d.x, y - t * d.y);
+    } else {
+      const glm::dvec3 L = l.position;
+      if (!(L.z > depths[1] + 1.0e-6)) return std::nullopt;
+      for (const double f : front)
+        for (const double z : depths)
+          for (const double x : {box[0], box[2]})
+            for (const double y : {box[1], box[3]}) {
+              const double s = (f - L.z) / (z - L.z);
+              add(L.x + (x - L.x) * s, L.y + (y - L.y) * s);
+            }
+    }
+  }
+  const double S = double(std::max(w, h));
+  if (!(std::isfinite(x0) && std::isfinite(x1) && std::isfinite(y0) && std::isfinite(y1))) return std::nullopt;
+  const double px0 = x0 * S - 2.0, px1 = x1 * S + 2.0, py0 = h - y1 * S - 2.0, py1 = h - y0 * S + 2.0;
+  auto clampi = [](double v, int hi) { return int(std::clamp(v, 0.0, double(hi))); };
+  return std::array<int, 4>{clampi(std::floor(px0), w), clampi(std::floor(py0), h), clampi(std::ceil(px1), w),
+                            clampi(std::ceil(py1), h)};
 }
 
 class CastShadowPass final : public LayerPass {
@@ -72,6 +123,7 @@ class CastShadowPass final : public LayerPass {
       glClearBufferfv(GL_COLOR, 0, zero);
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE);
+      const std::array<double, 2> front = layer_depths(g, in.gpu.map_rect_px(in.w, in.h), in.w, in.h, in.layer, false);
       for (std::size_t j = 0; j < layers.size(); ++j) {
         if (j == in.index) continue;
         const LayerGpu& c = gpu[j];
@@ -84,7 +136,7 @@ class CastShadowPass final : public LayerPass {
         march.set("u_c_centre", float(c.card_c.x), float(c.card_c.y), float(c.card_c.z));
         march.set("u_c_normal", float(c.card_n.x), float(c.card_n.y), float(c.card_n.z));
         march.set("u_c_rect", rect[0], rect[1], rect[2], rect[3]);
-        const std::array<double, 2> depths = shell_depths(c, rect, in.w, in.h, layers[j]);
+        const std::array<double, 2> depths = layer_depths(c, rect, in.w, in.h, layers[j], true);
         march.set("u_c_depths", float(depths[0]), float(depths[1]));
         march.set("u_c_disp", displacement_code(layers[j], bool(c.displacement)));
         march.set("u_c_s1", float(layers[j].shadow.displacement_scale));
@@ -96,7 +148,17 @@ class CastShadowPass final : public LayerPass {
         march.texture("g_geo_p", g.g_geo.id());
         march.texture("g_aux_c", c.g_aux.id());
         march.texture("g_geo_c", c.g_geo.id());
+        // Only the receiver's pixels whose rays can reach the occluder's box march (the others add 0).
+        const std::optional<std::array<int, 4>> reach =
+            reaching_pixels(scene_rect(rect, in.w, in.h), depths, front, in.lights, in.w, in.h);
+        if (reach) {
+          const auto [x0, y0, x1, y1] = *reach;
+          if (x1 <= x0 || y1 <= y0) continue;
+          glEnable(GL_SCISSOR_TEST);
+          glScissor(x0, y0, x1 - x0, y1 - y0);
+        }
         march.draw();
+        glDisable(GL_SCISSOR_TEST);
       }
       glDisable(GL_BLEND);
       g.fb_cast.bind();

@@ -405,6 +405,46 @@ FloorShadow floor_shadow(const Light& light) {
   return out;
 }
 
+// The receiver's pixels that march are those whose rays can reach the occluder's box: with a
+// card off the middle and lights off its axes, the shadow on the backdrop is still where the rays
+// from the backdrop toward the light cross the card's shell (rectangle x [0.30, 0.50], y [0.60,
+// 0.80], depths [0.65, 0.70]), for a directional light and for a point light above.
+TEST(BillboardRender, AnOffCentreCardsShadowLiesWhereTheRaysCrossItsShell) {
+  Light sun;
+  sun.type = LightType::Directional;
+  sun.direction = {0.5, -0.3, 1.0};
+  Light lamp;
+  lamp.position = {0.7, 0.3, 1.6};
+  for (const Light& l : {sun, lamp}) {
+    SCOPED_TRACE(l.type == LightType::Point ? "point light" : "directional light");
+    Scene s = card_over_backdrop();
+    s.lights = {l};
+    s.layers[1].billboard->centre = {0.4, 0.7, 0.7};
+    render::Renderer r(test::gl_context());
+    r.set_scene(s, crossing_assets(s));
+    const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+    int inter = 0, uni = 0;
+    for (int v = 0; v < 100; ++v)
+      for (int u = 0; u < 100; ++u) {
+        const glm::dvec3 X((u + 0.5) / 100, 1.0 - (v + 0.5) / 100, 0.0);
+        if (X.x > 0.3 && X.x < 0.5 && X.y > 0.6 && X.y < 0.8) continue;  // the card is in front there
+        const glm::dvec3 d = l.type == LightType::Point ? l.position - X : l.direction;  // X + t d, t >= 0
+        double t0 = 0.65 / d.z, t1 = 0.70 / d.z;  // the shell's depths
+        for (int a = 0; a < 2; ++a) {
+          const double lo = a == 0 ? 0.3 : 0.6, hi = a == 0 ? 0.5 : 0.8;
+          const double ta = (lo - X[a]) / d[a], tb = (hi - X[a]) / d[a];
+          t0 = std::max(t0, std::min(ta, tb)), t1 = std::min(t1, std::max(ta, tb));
+        }
+        const bool truth = t0 < t1;
+        const bool shadowed = cs.at(u, v, 0) < 0.99f;
+        inter += truth && shadowed;
+        uni += truth || shadowed;
+      }
+    ASSERT_GT(uni, 100);
+    EXPECT_GE(double(inter) / uni, 0.9) << inter << " of " << uni;
+  }
+}
+
 // The march through an occluder's shell covers the depths its shell can reach, its absolute
 // displacement included: the card above (front 0.7, back 0.65), placed at depth 0.5 and raised
 // by an absolute displacement s1 (Z + 1) = 0.2, casts the same shadow onto the backdrop.
