@@ -19,12 +19,7 @@ class BehindMipsPass final : public LayerPass {
   const char* name() const override { return "behind_mips"; }
 
   void run(PassContext& ctx, const LayerPassInput& in) override {
-    ctx.timed(name(), [&] {
-      glBindTexture(GL_TEXTURE_2D, in.behind->id());
-      glGenerateMipmap(GL_TEXTURE_2D);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    });
+    ctx.timed(name(), [&] { in.behind->build_target_mips(); });
   }
 };
 

@@ -101,7 +101,8 @@ class ShadowPass final : public LayerPass {
     }
   }
 
-  // Builds light k's grid over layer `layer` and marches it (lines.glsl steps 1-4) into grid.result[k].
+  // Builds light k's grid over layer `layer` and marches it (lines.glsl steps 1-4): into
+  // grid.result[k] as device passes, or on the CPU into sweeps[k].
   void run_line_grid(PassContext& ctx, std::size_t layer, int k, const LineGrid& G, const Light& light, const Shadow& s,
                      int disp, float n2min, const std::array<double, 4>& box, const LayerGpu& g,
                      const std::string& shell_key) {
@@ -455,12 +456,12 @@ class ShadowPass final : public LayerPass {
     std::string shell_key[kMaxLights];
   } grid;
 
-  // The CPU's steps 1-4 (software devices): per light its grid's shells and what they were
-  // built from (as shell_key), the last march's result for upload, and each layer's decoded
-  // textures with the decode they came from (by the layer's index).
+  // The CPU's `lines` shadows (software devices): per light its grid's shells, what they were
+  // built from (as shell_key) and its march; step 5 with its result for upload; and each layer's
+  // decoded textures with the decode they came from (by the layer's index).
   LineSweep sweeps[kMaxLights];
   std::string sweep_key[kMaxLights];
-  LineGather gather;  // the CPU's step 5, for upload
+  LineGather gather;
   std::vector<std::pair<std::string, LayerTexels>> texels;
 
   Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers

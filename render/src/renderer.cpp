@@ -35,13 +35,6 @@ Image prepare_colour(const Image& in, BlendSpace blend) {
   return img;
 }
 
-// What the behind_mips pass leaves set on a texture whose mips it built.
-void set_mip_filtering(const Texture& t) {
-  glBindTexture(GL_TEXTURE_2D, t.id());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-}
-
 }  // namespace
 
 int RenderStats::runs(const std::string& pass) const {
@@ -176,10 +169,7 @@ struct Renderer::Impl {
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fb_frame.id());
         glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glBindTexture(GL_TEXTURE_2D, frame.id());
-        glGenerateMipmap(GL_TEXTURE_2D);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        frame.build_target_mips();
         draw_background(w, h, fb_ping);
         ping_holds = PingHolds::Nothing;  // the composites below write into ping too
         in_ping = true;
@@ -377,7 +367,7 @@ Image Renderer::render(const RenderOptions& options) {
     in.gpu_layers = &m.layers;
     const bool on_ping = in_ping;  // this pass reads ping (composite: writes pong)
     if (planned.name == "behind_mips" && on_ping && m.ping_holds == Impl::PingHolds::BackgroundMips) {
-      set_mip_filtering(m.ping);  // the last render built them; the composite may have set other filters
+      m.ping.filter_trilinear();  // the last render built them; the composite may have set other filters
       m.ctx.reused(planned.name);
       continue;
     }

@@ -57,6 +57,18 @@ void Texture::ensure_mipmaps() {
   check_gl("building mipmaps");
 }
 
+void Texture::build_target_mips() const {
+  glBindTexture(target_, id_);
+  glGenerateMipmap(target_);
+  filter_trilinear();
+}
+
+void Texture::filter_trilinear() const {
+  glBindTexture(target_, id_);
+  glTexParameteri(target_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(target_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+}
+
 Texture Texture::from_image(const Image& image, bool mipmaps) {
   check_size(image.width, image.height);
   Texture t;

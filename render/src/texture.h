@@ -35,6 +35,12 @@ class Texture {
   /// without one and get it when first sampled below their own resolution.
   void ensure_mipmaps();
   bool mipmapped() const { return mipmapped_; }
+  /// A render target's mip chain built again from its level 0, which was just drawn (its
+  /// contents change from render to render, unlike an image's), then filter_trilinear.
+  void build_target_mips() const;
+  /// Trilinear minification and bilinear magnification, as build_target_mips leaves them: for a
+  /// target whose levels still hold its contents after other passes set other filters.
+  void filter_trilinear() const;
   /// Storage for the mip levels exists (allocated with the texture, or by an earlier mip build),
   /// whether or not they hold the current contents.
   bool has_levels() const { return has_levels_; }

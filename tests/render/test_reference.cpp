@@ -95,6 +95,14 @@ INSTANTIATE_TEST_SUITE_P(LightsAndMethods, GpuVsReference, ::testing::Values(0, 
 // Several lights share the renderer's line-grid targets: a later light with a larger grid must
 // not lose an earlier light's result (c_S of every light against the reference). A lost result
 // would fall back to per-pixel rays, ~5e-4 away on average; the same computation is ~1e-7 away.
+// Channel k of `img` as a one-channel image (light k's c_S of a shadow view).
+Image channel(const Image& img, int k) {
+  Image c(img.width, img.height, 1);
+  for (int v = 0; v < img.height; ++v)
+    for (int u = 0; u < img.width; ++u) c.at(u, v) = img.at(u, v, k);
+  return c;
+}
+
 TEST(GpuVsReference, LinesWithLightsOfDifferentGridSizes) {
   for (const char* stages : {"device", "cpu"}) {
   SCOPED_TRACE(std::string("grid steps 1-4: ") + stages);
@@ -117,12 +125,7 @@ TEST(GpuVsReference, LinesWithLightsOfDifferentGridSizes) {
   render::reference_render(scene, assets, {256, 256, std::nullopt, render::View::Composite}, &ref, 2);
   const Image cs = r.render({256, 256, std::nullopt, render::View::Shadow});
   for (int k = 0; k < 3; ++k) {
-    Image a(cs.width, cs.height, 1), b(cs.width, cs.height, 1);
-    for (int v = 0; v < cs.height; ++v)
-      for (int u = 0; u < cs.width; ++u) {
-        a.at(u, v) = cs.at(u, v, k);
-        b.at(u, v) = ref[0].shadow.at(u, v, k);
-      }
+    const Image a = channel(cs, k), b = channel(ref[0].shadow, k);
     EXPECT_LT(test::mean_abs_diff(a, b), 1e-4) << "light " << k;
     EXPECT_LT(test::percentile_abs_diff(a, b, 0.99), 5e-3) << "light " << k;
   }
@@ -153,15 +156,23 @@ TEST(GpuVsReference, ALightWithoutAGridBesideOneWithAGrid) {
       render::reference_render(scene, assets, {}, &ref, 2);
       const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
       for (int k = 0; k < 2; ++k) {
-        Image a(cs.width, cs.height, 1), b(cs.width, cs.height, 1);
-        for (int v = 0; v < cs.height; ++v)
-          for (int u = 0; u < cs.width; ++u) a.at(u, v) = cs.at(u, v, k), b.at(u, v) = ref[0].shadow.at(u, v, k);
+        const Image a = channel(cs, k), b = channel(ref[0].shadow, k);
         EXPECT_LT(test::mean_abs_diff(a, b), 1e-5) << "light " << k;
         EXPECT_LT(test::percentile_abs_diff(a, b, 0.99), 1e-4) << "light " << k;
       }
-      // The light above lights the torus: its c_S is the film's closed form, below 1 inside.
+      // The light above: inside the torus c_S is the film's closed form tf / L_own with
+      // L_own = tf / max(n_z, n2_min) and no cast shadow, max(n_z, n2_min) (HardCases too).
       const int k_up = up_first ? 0 : 1;
-      EXPECT_LT(cs.at(24 + 17, 24, k_up), 0.999f);
+      const ShapeMap& m = assets.layers[0].shape;
+      int inside = 0;
+      for (int v = 0; v < m.height; ++v)
+        for (int u = 0; u < m.width; ++u) {
+          if (m.coverage.at(u, v) < 1.0f) continue;  // the silhouette's partial pixels filter
+          const double nz = std::max(double(m.normal.at(u, v, 2)), scene.layers[0].shape_options.n2_min);
+          ASSERT_NEAR(cs.at(u, v, k_up), nz, 1e-4) << "pixel " << u << ", " << v;
+          ++inside;
+        }
+      EXPECT_GT(inside, 500);
     }
 }
 
