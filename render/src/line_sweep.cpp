@@ -12,8 +12,8 @@ namespace {
 struct SweepView {
   const render::LayerTexels* layer = nullptr;
   const double* bounds = nullptr;   // (hi, lo, front, status) per sample, samples per line
-  const double* pyramid = nullptr;  // (A, B) pairs, `stride` per line
-  int samples = 0, stride = 0;
+  const double* pyramid = nullptr;  // the line being marched: (min A, max B, max A, min B) per block
+  int samples = 0;
   int offset[16] = {};              // where each pyramid level starts in a line's pairs
   const render::LineSweep* sweep = nullptr;  // step 4's result, for step 5
 };
@@ -35,10 +35,16 @@ vec4 line_result_at(ivec2 t) {
   const float* r = g_view.sweep->result_at(t.x, t.y);
   return vec4(r[0], r[1], r[2], r[3]);
 }
-vec2 line_block_at(int level, int block, int line) {
-  const double* p = g_view.pyramid + (std::size_t(line) * std::size_t(g_view.stride) + std::size_t(g_view.offset[level] + block)) * 2;
+// Each thread builds the pyramid of one line at a time, the one it marches (`line` is that one).
+vec2 line_block_at(int level, int block, int) {
+  const double* p = g_view.pyramid + std::size_t(g_view.offset[level] + block) * 4;
   return vec2(p[0], p[1]);
 }
+vec4 line_block_both_at(int level, int block, int) {
+  const double* p = g_view.pyramid + std::size_t(g_view.offset[level] + block) * 4;
+  return vec4(p[0], p[1], p[2], p[3]);
+}
+#define LINES_SKIP_BOTH_WAYS 1
 
 #define INOUT(T) T&
 #define OUT(T) T&
@@ -113,8 +119,7 @@ void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& 
   const int levels = line_pyramid_levels(samples_);
   int offset[16] = {};
   for (int l = 1; l <= levels; ++l) offset[l] = samples_ + line_pyramid_offset(samples_, l);
-  stride_ = samples_ + line_pyramid_offset(samples_, levels + 1);
-  pyramid_.resize(std::size_t(stride_) * std::size_t(lines_) * 2);
+  const std::size_t entries = std::size_t(samples_ + line_pyramid_offset(samples_, levels + 1));
   tiles_x_ = (samples_ + kTile - 1) / kTile;
   result_.resize(std::size_t(tiles_x_) * std::size_t((lines_ + kTile - 1) / kTile) * kTile * kTile * 4);
   const glsl::LineFrame F = glsl::frame_of(G);
@@ -123,27 +128,36 @@ void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& 
   const glsl::vec3 v = light.type == LightType::Point ? light.position : light.direction;
   parallel_rows(lines_, threads, [&](int j) {
     glsl::SweepView& view = glsl::g_view;
-    view = {&layer, bounds_.data(), pyramid_.data(), samples_, stride_, {}, nullptr};
+    thread_local std::vector<double> pyramid;  // this thread's line (line_block_both_at)
+    pyramid.resize(entries * 4);
+    view = {&layer, bounds_.data(), pyramid.data(), samples_, {}, nullptr};
     std::copy(offset, offset + 16, view.offset);
     const int i0 = first_[std::size_t(j)];
     for (int i = 0; i < i0; ++i) std::fill_n(result_.data() + result_index(i, j), 4, 0.0f);  // undrawn: invalid
     if (i0 >= samples_) return;
-    double* pyr = pyramid_.data() + std::size_t(j) * std::size_t(stride_) * 2;
-    // Level 0, each sample's interval; then each level's blocks from the level below
-    // (lines_pyramid.frag, in one pass along the line).
+    double* pyr = pyramid.data();
+    // Level 0, each sample's interval (A, B, A, B); then each level's blocks from the level below
+    // (lines_pyramid.frag, in one pass along the line), their union and their intersection.
+    // A block past the line's end is empty for the union and stops rays for the intersection
+    // (no inside skip reaches past it).
     for (int i = 0; i < samples_; ++i) {
       const glsl::vec2 iv = glsl::line_interval(F, glsl::ivec2(i, j), glsl::line_bounds_at(glsl::ivec2(i, j)), type, v, P);
-      pyr[std::size_t(i) * 2] = iv.x, pyr[std::size_t(i) * 2 + 1] = iv.y;
+      double* o = pyr + std::size_t(i) * 4;
+      o[0] = o[2] = iv.x, o[1] = o[3] = iv.y;
     }
     for (int l = 1; l <= levels; ++l) {
       const int below = (samples_ + (1 << (l - 1)) - 1) >> (l - 1), blocks = (samples_ + (1 << l) - 1) >> l;
-      const double* in = pyr + std::size_t(offset[l - 1]) * 2;
-      double* out = pyr + std::size_t(offset[l]) * 2;
+      const double* in = pyr + std::size_t(offset[l - 1]) * 4;
+      double* out = pyr + std::size_t(offset[l]) * 4;
       for (int b = 0; b < blocks; ++b) {
-        glsl::vec2 iv(1.0e30, -1.0e30);
-        for (int d = 0; d <= 1; ++d)
-          if (2 * b + d < below) iv = glsl::interval_union(iv, glsl::vec2(in[std::size_t(2 * b + d) * 2], in[std::size_t(2 * b + d) * 2 + 1]));
-        out[std::size_t(b) * 2] = iv.x, out[std::size_t(b) * 2 + 1] = iv.y;
+        const double* x = in + std::size_t(2 * b) * 4;
+        double* o = out + std::size_t(b) * 4;
+        if (2 * b + 1 < below) {
+          o[0] = std::min(x[0], x[4]), o[1] = std::max(x[1], x[5]);
+          o[2] = std::max(x[2], x[6]), o[3] = std::min(x[3], x[7]);
+        } else {
+          o[0] = x[0], o[1] = x[1], o[2] = 3.0e30, o[3] = -3.0e30;
+        }
       }
     }
     // Step 4: every drawn sample's march, skipping with the pyramid.

@@ -63,8 +63,6 @@ class LineSweep {
   int samples_ = 0, lines_ = 0;
   std::vector<int> first_;        ///< each line's first drawn sample (samples_: none)
   std::vector<double> bounds_;    ///< (hi, lo, front, status) per sample (line_shell)
-  std::vector<double> pyramid_;   ///< per line: level 0 and the block levels, (min A, max B) each
-  int stride_ = 0;                ///< pyramid_ pairs per line
   int tiles_x_ = 0;               ///< result_'s tiles per kTile lines
   std::vector<float> result_;     ///< step 4's, tiled (result_index)
 };

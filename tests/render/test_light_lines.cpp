@@ -18,6 +18,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include "mock3d/render/light_lines.h"
 #include "cpu_lines.h"
+#include "render/line_march_cases.h"
 
 namespace mock3d::glsl {
 namespace {
@@ -48,28 +49,6 @@ vec2 line_block_at(int level, int block, int line) {
 #pragma GCC diagnostic pop
 #undef INOUT
 #undef OUT
-
-Light point(double x, double y, double z) {
-  Light l;
-  l.position = {x, y, z};
-  return l;
-}
-Light directional(double x, double y, double z) {
-  Light l;
-  l.type = LightType::Directional;
-  l.direction = {x, y, z};
-  return l;
-}
-
-const std::array<double, 4> kBox = {40.5, 60.25, 200.0, 230.75};  // pixels, of a 256 x 256 output
-
-std::vector<Light> lights() {
-  return {point(0.3, 0.6, 0.4),    // foot inside the box: a fan all round
-          point(-0.4, 1.3, 0.5),   // outside, beyond a corner: two edges
-          point(0.5, -0.6, 0.5),   // outside, below the middle: three edges
-          point(0.79, 0.5, 0.3),   // just inside an edge
-          directional(-0.6, 0.3, 0.5), directional(0.0, 1.0, 0.2), directional(1.0, 0.0, 0.7)};
-}
 
 TEST(LightLines, CoordsInvertPositionsAndCoverTheBox) {
   std::mt19937 rng(7);
@@ -186,48 +165,40 @@ TEST(LightLines, SegmentedScanEqualsSequentialSums) {
 
 TEST(LightLines, SkippingMarchEqualsFullMarch) {
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (const Light& l : lights()) {
-    const render::LineGrid G0 = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
-    LineFrame F = frame_of(G0);
-    F.n = ivec2(std::min(G0.samples, 200), 4);  // a few lines are enough
-    const int type = l.type == LightType::Point ? 0 : 1;
-    const vec3 v = l.type == LightType::Point ? l.position : l.direction;
-    ShadowParams P{1, 0.1, 0.1, 0.004, 0.05, 0, 1.0 / 256, 4096, 0, 0, 0.1, vec4(kBox[0], kBox[1], kBox[2], kBox[3]), 0.0};
-    Arrays A;
-    A.w = F.n.x;
-    A.h = F.n.y;
-    A.bounds.resize(std::size_t(A.w * A.h));
-    // Random shells: smooth bumps with gaps outside the domain and a few stops at the end.
-    for (int j = 0; j < A.h; ++j)
-      for (int i = 0; i < A.w; ++i) {
-        const double front = 0.05 * std::sin(0.05 * i + j) + 0.02 * unit(rng);
-        const double status = (i % 53 < 4) ? 0.0 : (i > A.w - 3 ? -1.0 : 1.0);
-        A.bounds[std::size_t(j * A.w + i)] = status > 0.5 ? vec4(front + 0.004, front - 0.03 * unit(rng) - 0.004, front, 1.0)
-                                                         : vec4(-1e30, 1e30, 0.0, status);
+  for (const bool rough : {true, false})
+    for (const Light& l : lights()) {
+      const render::LineGrid G0 = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
+      LineFrame F = frame_of(G0);
+      F.n = ivec2(std::min(G0.samples, 200), 4);  // a few lines are enough
+      const int type = l.type == LightType::Point ? 0 : 1;
+      const vec3 v = l.type == LightType::Point ? l.position : l.direction;
+      ShadowParams P{1, 0.1, 0.1, 0.004, 0.05, 0, 1.0 / 256, 4096, 0, 0, 0.1, vec4(kBox[0], kBox[1], kBox[2], kBox[3]), 0.0};
+      Arrays A;
+      A.w = F.n.x;
+      A.h = F.n.y;
+      A.bounds = march_shells(A.w, A.h, rough, rng);
+      const int levels = render::line_pyramid_levels(A.w);
+      A.levels.resize(std::size_t(levels + 1));
+      for (int lv = 0; lv <= levels; ++lv) {
+        const int blocks = (A.w + (1 << lv) - 1) >> lv;
+        A.levels[std::size_t(lv)].assign(std::size_t(blocks * A.h), vec2(1e30, -1e30));
+        for (int j = 0; j < A.h; ++j)
+          for (int b = 0; b < blocks; ++b)
+            for (int i = b << lv; i < std::min(A.w, (b + 1) << lv); ++i)
+              A.levels[std::size_t(lv)][std::size_t(j * blocks + b)] =
+                  interval_union(A.levels[std::size_t(lv)][std::size_t(j * blocks + b)],
+                                 line_interval(F, ivec2(i, j), A.bounds[std::size_t(j * A.w + i)], type, v, P));
       }
-    const int levels = render::line_pyramid_levels(A.w);
-    A.levels.resize(std::size_t(levels + 1));
-    for (int lv = 0; lv <= levels; ++lv) {
-      const int blocks = (A.w + (1 << lv) - 1) >> lv;
-      A.levels[std::size_t(lv)].assign(std::size_t(blocks * A.h), vec2(1e30, -1e30));
+      g_arrays = &A;
       for (int j = 0; j < A.h; ++j)
-        for (int b = 0; b < blocks; ++b)
-          for (int i = b << lv; i < std::min(A.w, (b + 1) << lv); ++i)
-            A.levels[std::size_t(lv)][std::size_t(j * blocks + b)] =
-                interval_union(A.levels[std::size_t(lv)][std::size_t(j * blocks + b)],
-                               line_interval(F, ivec2(i, j), A.bounds[std::size_t(j * A.w + i)], type, v, P));
+        for (int i = 0; i < A.w; ++i) {
+          const vec4 full = line_march(F, ivec2(i, j), type, v, P, 0);
+          const vec4 skip = line_march(F, ivec2(i, j), type, v, P, levels);
+          ASSERT_NEAR(full.x, skip.x, 1e-12) << "L_own, sample " << i << " line " << j << (rough ? ", rough" : ", smooth");
+          ASSERT_NEAR(full.y, skip.y, 1e-12) << "L_cast, sample " << i << " line " << j << (rough ? ", rough" : ", smooth");
+        }
+      g_arrays = nullptr;
     }
-    g_arrays = &A;
-    for (int j = 0; j < A.h; ++j)
-      for (int i = 0; i < A.w; ++i) {
-        const vec4 full = line_march(F, ivec2(i, j), type, v, P, 0);
-        const vec4 skip = line_march(F, ivec2(i, j), type, v, P, levels);
-        ASSERT_NEAR(full.x, skip.x, 1e-12) << "L_own, sample " << i << " line " << j;
-        ASSERT_NEAR(full.y, skip.y, 1e-12) << "L_cast, sample " << i << " line " << j;
-      }
-    g_arrays = nullptr;
-  }
 }
 
 }  // namespace

@@ -137,6 +137,20 @@ bool block_outside(vec2 iv, real q) {
   return q >= iv.y + 1.0e-5 * (abs(q) + abs(iv.y)) + 1.0e-7 || q <= iv.x - 1.0e-5 * (abs(q) + abs(iv.x)) - 1.0e-7;
 }
 
+// The ray's margin in the shell at sample n (interval iv, query value q): positive inside,
+// -1 where the interval is empty; times R_n (the projected distance to the light) for a point light.
+real line_margin(LineFrame F, int type, int n, vec2 iv, real q, real S) {
+  if (iv.x > iv.y) return -1.0;
+  return (type == 0 ? line_radius_px(F, real(n)) / S : 1.0) * min(q - iv.x, iv.y - q);
+}
+
+#ifdef LINES_SKIP_BOTH_WAYS
+// True when a ray with query value q lies strictly inside the interval of every sample of a block
+// whose intervals' intersection is (max A, min B) = `both`: each of its samples' margins is then
+// positive, as line_margin computes it (a difference of doubles keeps its sign).
+bool block_inside(vec2 both, real q) { return both.x < both.y && q > both.x && q < both.y; }
+#endif
+
 // Step 4: the ray of grid sample t toward the light: (L_own, L_cast, h0, valid) as march_from
 // measures them, one sample per step. The includer defines
 //   vec2 line_block_at(int level, int block, int line) = the interval (line_interval) of sample
@@ -146,6 +160,14 @@ bool block_outside(vec2 iv, real q) {
 // time (exact: no skipped sample could have contributed). levels = 0 marches every sample (the
 // reference). Every iteration reads one interval, a block's or a sample's: a SIMD lane pays for
 // every branch of the loop, so the loop has no other fetch.
+// With LINES_SKIP_BOTH_WAYS defined (the CPU's sweep, render/src/line_sweep.cpp, where a fetch
+// costs little against an iteration), stretches where the ray runs inside the shell are skipped a
+// block at a time too, each of the block's steps adding a whole `seg` to the stretch the ray is
+// in (add_step): at a grazing light the own film's stretches are most of a march's steps. A skip
+// then reads its block's last sample as well, for the margin there, instead of landing on it with
+// a step. The includer defines for it
+//   vec4 line_block_both_at(int level, int block, int line) = (min A, max B, max A, min B) over
+//   the block's samples at level >= 1: the union of their intervals and their intersection.
 vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int levels) {
   vec4 b0 = line_bounds_at(t);
   if (b0.w < 0.5) return vec4(0.0);
@@ -178,6 +200,34 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
     int next = k + 1;
     if (next > last) break;
     int l = 0;
+#ifdef LINES_SKIP_BOTH_WAYS
+    if (levels > 0 && want > 0) l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));
+    if (l > 0) {
+      int end = next + (1 << l) - 1;
+      vec4 both = line_block_both_at(l, next >> l, t.y);
+      if (margin_prev <= 0.0 && block_outside(vec2(both.x, both.y), q)) {  // outside (so not in the own film)
+        if (end >= last) break;  // as above
+        vec2 e = line_block_at(0, end, t.y);
+        if (P.step * real(end - t.x) > dist || interval_stops(e)) break;  // as a step onto `end` would
+        margin_prev = line_margin(F, type, end, e, q, S);
+        k = end;
+        want = l + 1;
+      } else if (margin_prev > 0.0 && end <= last && P.step * real(end - t.x) <= dist && block_inside(vec2(both.z, both.w), q)) {
+        real run = real(1 << l) * seg;
+        if (own) {
+          l_own = l_own + run;
+        } else {
+          l_cast = l_cast + run;
+        }
+        margin_prev = line_margin(F, type, end, line_block_at(0, end, t.y), q, S);
+        k = end;
+        want = l + 1;
+      } else {
+        want = l - 1;
+      }
+      continue;
+    }
+#else
     if (levels > 0 && land_want == 0 && !own && margin_prev <= 0.0 && want > 0)
       l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));  // next's alignment
     vec2 iv = line_block_at(l, next >> l, t.y);
@@ -194,10 +244,13 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
       }
       continue;
     }
+#endif
+#ifdef LINES_SKIP_BOTH_WAYS
+    vec2 iv = line_block_at(0, next, t.y);
+#endif
     real s = P.step * real(next - t.x);
     if (s > dist || interval_stops(iv)) break;  // past the light, or off the image or the domain's box
-    real margin = -1.0;
-    if (iv.x <= iv.y) margin = (type == 0 ? line_radius_px(F, real(next)) / S : 1.0) * min(q - iv.x, iv.y - q);
+    real margin = line_margin(F, type, next, iv, q, S);
     add_step(margin_prev, margin, seg, own, l_own, l_cast);
     margin_prev = margin;
     k = next;
