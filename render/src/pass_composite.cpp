@@ -10,6 +10,7 @@
 
 #include "mock3d/render/plan.h"
 #include "pass_context.h"
+#include "rect_batch.h"
 
 namespace mock3d::render {
 namespace {
@@ -26,6 +27,11 @@ class BehindMipsPass final : public LayerPass {
 class CompositePass final : public LayerPass {
  public:
   const char* name() const override { return "composite"; }
+
+ private:
+  RectBatch rects;  ///< what the composite is drawn over: the output, or the tiles the layer covers
+
+ public:
 
   void run(PassContext& ctx, const LayerPassInput& in) override {
     const Layer& layer = in.layer;
@@ -123,22 +129,23 @@ class CompositePass final : public LayerPass {
       composite.texture("t_shade", g.t_shade.id());
       composite.texture("g_aux", g.g_aux.id());
       composite.texture("t_behind", behind.id());
-      // Off its maps' rectangle a layer has no coverage and the composite is what is behind: a
-      // card copies that and shades only the pixels whose centres can fall on its rectangle.
-      const int x0 = std::max(0, int(std::floor(rect[0])) - 1), y0 = std::max(0, int(std::floor(rect[1])) - 1);
-      const int x1 = std::min(w, int(std::ceil(rect[0] + rect[2])) + 1), y1 = std::min(h, int(std::ceil(rect[1] + rect[3])) + 1);
-      const bool part = in.behind_fb && (x1 - x0) * (y1 - y0) < w * h * 3 / 4;
+      // Where the layer has no coverage the composite is what is behind: where it covers less
+      // than 9/10 of the output, that is copied and only the tiles it covers are shaded
+      // (LayerGpu::cover). On a software device a shader pays for every pixel it is drawn over,
+      // whatever it branches on.
+      const bool part = in.behind_fb && g.cover_pixels < (long long)w * h * 9 / 10;
       if (part) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, in.behind_fb->id());
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.id());
-        glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        if (!in.target_holds_behind) {
+          glBindFramebuffer(GL_READ_FRAMEBUFFER, in.behind_fb->id());
+          glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.id());
+          glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        }
         target.bind();
-        if (x1 <= x0 || y1 <= y0) return;  // the rectangle lies off the output
-        glEnable(GL_SCISSOR_TEST);
-        glScissor(x0, y0, x1 - x0, y1 - y0);
+        rects.upload(g.cover);
+      } else {
+        rects.upload({{0, 0, w, h}});
       }
-      composite.draw();
-      if (part) glDisable(GL_SCISSOR_TEST);
+      rects.draw(composite, 1.0f, w, h);
     });
   }
 };

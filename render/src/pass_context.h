@@ -7,6 +7,7 @@
 // - LayerPass: the interface the render loop calls for each pass the plan lists for a layer.
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -37,6 +38,9 @@ int mip_levels(int w, int h);
 /// The displacement mode as the shaders' K_DISP / u_disp_mode: 0 none (or no map), 1 relative, 2 absolute.
 int displacement_code(const Layer& layer, bool has_map);
 
+/// The side of the tiles in which the decode records where a layer covers the output (LayerGpu::cover).
+inline constexpr int kCoverTile = 8;
+
 struct LayerGpu {
   Texture shape, displacement, controls, gloss;
   int images = 0, axes = 1, per_axis = 2;
@@ -59,6 +63,13 @@ struct LayerGpu {
   Texture g_aux, g_geo, t_ao, t_shadow, t_detail, t_shade;  // g_aux (coverage, n_z, n_x, n_y), g_geo (decode.frag)
   Framebuffer fb_geometry, fb_ao, fb_shadow, fb_shade;
   std::string key_decode, key_ao, key_shadow, key_shade;
+  /// The tiles of the output (kCoverTile pixels square) where the decoded layer has coverage,
+  /// merged into rectangles (x0, y0, x1, y1) of output pixels, rows as OpenGL numbers them, and
+  /// how many pixels they hold: off them the composite is what is behind the layer, so it shades
+  /// only them (pass_decode.cpp finds them, pass_composite.cpp draws them).
+  std::vector<std::array<int, 4>> cover;
+  long long cover_pixels = 0;
+  std::uint64_t cover_serial = 0;  ///< which finding of the cover it is (unique in the process; 0 none)
   /// A billboard scene: the ray lengths inside other layers and c_S with them (pass_cast.cpp);
   /// the shade pass reads t_cast instead of t_shadow when it is there.
   bool cast = false;  ///< the plan casts other layers' shadows onto this one
@@ -138,7 +149,10 @@ struct LayerPassInput {
   const std::vector<Light>& lights;
   const Texture* behind = nullptr;       ///< composite, behind_mips: what is behind the layer
   const Framebuffer* target = nullptr;   ///< composite: where the layer goes over `behind`
-  const Framebuffer* behind_fb = nullptr;  ///< composite: `behind` attached (a card copies it past its rectangle)
+  const Framebuffer* behind_fb = nullptr;  ///< composite: `behind` attached (copied off the tiles the layer covers)
+  /// composite: off the layer's cover the target already holds `behind` (the last render's
+  /// composite of this layer, over the same background), so it is not copied again.
+  bool target_holds_behind = false;
   const DepthOrder* order = nullptr;     ///< composite in a billboard scene: draw only at depth rank `rank`
   int rank = -1;
   /// Every layer of the scene (the passes between layers read the others).

@@ -1,16 +1,80 @@
 // The decode pass: the layer's shape map (and displacement) sampled at each output pixel and
 // decoded into the geometry every later pass reads (decode.frag; the rule is shape.glsl's
-// decode_sample). Light-independent: cached until the map, its options or the size change.
+// decode_sample). Light-independent: cached until the map, its options or the size change. With
+// it, the tiles of the output the layer covers (cover_tiles.frag, LayerGpu::cover), which the
+// composite draws.
 #include <algorithm>
+#include <atomic>
 
 #include "pass_context.h"
 
 namespace mock3d::render {
 namespace {
 
+// The covered tiles (tiles[j tw + i] > 0, tile (i, j) of kCoverTile pixels) as rectangles of a
+// w x h output: each row's runs of covered tiles, a run grown over the rows below while they have
+// the same run.
+std::vector<std::array<int, 4>> cover_rects(const std::vector<float>& tiles, int tw, int th, int w, int h) {
+  constexpr int T = kCoverTile;
+  std::vector<std::array<int, 4>> done, open;  // open: rectangles reaching the row above
+  for (int j = 0; j < th; ++j) {
+    std::vector<std::array<int, 4>> row;
+    for (int i = 0; i < tw;) {
+      if (!(tiles[std::size_t(j) * std::size_t(tw) + std::size_t(i)] > 0.0f)) {
+        ++i;
+        continue;
+      }
+      int i1 = i;
+      while (i1 < tw && tiles[std::size_t(j) * std::size_t(tw) + std::size_t(i1)] > 0.0f) ++i1;
+      std::array<int, 4> r{i * T, j * T, std::min(i1 * T, w), std::min((j + 1) * T, h)};
+      const auto above = std::find_if(open.begin(), open.end(), [&](const auto& a) { return a[0] == r[0] && a[2] == r[2]; });
+      if (above != open.end()) {
+        r[1] = (*above)[1];
+        open.erase(above);
+      }
+      row.push_back(r);
+      i = i1;
+    }
+    done.insert(done.end(), open.begin(), open.end());
+    open = std::move(row);
+  }
+  done.insert(done.end(), open.begin(), open.end());
+  return done;
+}
+
 class DecodePass final : public LayerPass {
  public:
   const char* name() const override { return "decode"; }
+
+  void release_targets(TexturePool& pool) override {
+    fb_tiles = Framebuffer();
+    pool.give(std::move(tiles));
+  }
+
+  // LayerGpu::cover of the layer just decoded into g.g_aux: its covered tiles, found on the
+  // device and read back (a texel per tile).
+  void find_cover(PassContext& ctx, LayerGpu& g, int w, int h) {
+    const int tw = (w + kCoverTile - 1) / kCoverTile, th = (h + kCoverTile - 1) / kCoverTile;
+    if (!tiles.matches(tw, th, GL_R32F, 0)) {
+      release_targets(ctx.pool);
+      tiles = ctx.pool.target(tw, th, GL_R32F);
+      fb_tiles = Framebuffer::with({&tiles});
+    }
+    Program& cover = ctx.program(cover_tiles_program());
+    fb_tiles.bind();
+    cover.set("u_tile", kCoverTile);
+    cover.texture("g_aux", g.g_aux.id());
+    cover.draw();
+    std::vector<float> t(std::size_t(tw) * std::size_t(th));
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, tw, th, GL_RED, GL_FLOAT, t.data());
+    check_gl("reading back the tiles a layer covers");
+    g.cover = cover_rects(t, tw, th, w, h);
+    static std::atomic<std::uint64_t> findings{0};
+    g.cover_serial = ++findings;
+    g.cover_pixels = 0;
+    for (const auto& r : g.cover) g.cover_pixels += (long long)(r[2] - r[0]) * (r[3] - r[1]);
+  }
 
   void run(PassContext& ctx, const LayerPassInput& in) override {
     const ShapeMapOptions& o = in.layer.shape_options;
@@ -39,10 +103,15 @@ class DecodePass final : public LayerPass {
       decode.texture("t_shape", g.shape.id());
       if (disp != 0) decode.texture("t_displacement", g.displacement.id());
       decode.draw();
+      find_cover(ctx, g, in.w, in.h);
     });
     g.key_decode = key;
     g.key_ao = g.key_shadow = g.key_shade = "";  // everything after it reads the geometry
   }
+
+ private:
+  Texture tiles;  ///< find_cover's, a texel per tile
+  Framebuffer fb_tiles;
 };
 
 }  // namespace

@@ -11,26 +11,14 @@
 #include "line_sweep.h"
 #include "mock3d/render/light_lines.h"
 #include "pass_context.h"
+#include "rect_batch.h"
 
 namespace mock3d::render {
 namespace {
 
 class ShadowPass final : public LayerPass {
  public:
-  ShadowPass() {
-    glGenVertexArrays(1, &rect_vao);
-    glGenBuffers(1, &rect_vbo);
-    glBindVertexArray(rect_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, rect_vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, GLsizei(2 * sizeof(float)), nullptr);
-    glBindVertexArray(0);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-  }
-  ~ShadowPass() override {
-    glDeleteBuffers(1, &rect_vbo);
-    glDeleteVertexArrays(1, &rect_vao);
-  }
+  ShadowPass() = default;
   ShadowPass(const ShadowPass&) = delete;
   ShadowPass& operator=(const ShadowPass&) = delete;
 
@@ -42,26 +30,6 @@ class ShadowPass final : public LayerPass {
     texels.clear();
   }
   void release_targets(TexturePool& pool) override { pool.give(std::move(shadow_depth)); }
-
-  void upload_rects(const LineGrid& G) {
-    std::vector<float> v;
-    v.reserve(G.rects.size() * 12);
-    for (const auto& r : G.rects) {
-      const float x0 = float(r[0]), y0 = float(r[1]), x1 = float(r[2]), y1 = float(r[3]);
-      v.insert(v.end(), {x0, y0, x1, y0, x1, y1, x0, y0, x1, y1, x0, y1});
-    }
-    glBindBuffer(GL_ARRAY_BUFFER, rect_vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STREAM_DRAW);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-    rect_vertices = int(v.size() / 2);
-  }
-
-  // Draws the grid rectangles with `p` into a viewport of vw x vh texels, x scaled by x_scale.
-  void draw_rects(Program& p, float x_scale, int vw, int vh) {
-    p.set("u_texel_scale", x_scale, 1.0f);
-    p.set("u_viewport", float(vw), float(vh));
-    p.draw_triangles(rect_vao, rect_vertices);
-  }
 
   // Grows the grid targets to at least w x h and makes sure light k has a result target.
   void ensure_grid(int w, int h, int k) {
@@ -135,8 +103,8 @@ class ShadowPass final : public LayerPass {
       fb.bind();
       glViewport(0, 0, G.samples, G.lines);
     };
-    upload_rects(G);  // every stage draws only the texels the lines use
-    auto draw = [&](Program& p) { draw_rects(p, 1.0f, G.samples, G.lines); };
+    rects.upload(G.rects);  // every stage draws only the texels the lines use
+    auto draw = [&](Program& p) { rects.draw(p, 1.0f, G.samples, G.lines); };
     // Steps 1-3 depend on the light's foot or direction, not on its height or elevation.
     const bool shell_cached = grid.shell_key[k] == shell_key;
     if (shell_cached) ctx.stats.line_shells_reused += 1;
@@ -202,7 +170,7 @@ class ShadowPass final : public LayerPass {
         lines_pyramid.texture("t_in0", grid.shell[k].id());
         lines_pyramid.texture("t_in1", (l & 1) ? d : grid.pyramid[1].id());
         lines_pyramid.texture("t_in2", (l & 1) ? grid.pyramid[0].id() : d);
-        draw_rects(lines_pyramid, 1.0f / float(1 << l), blocks, G.lines);
+        rects.draw(lines_pyramid, 1.0f / float(1 << l), blocks, G.lines);
       }
       glBindFramebuffer(GL_READ_FRAMEBUFFER, grid.fb_pyramid[1].id());
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, grid.fb_pyramid[0].id());
@@ -465,9 +433,7 @@ class ShadowPass final : public LayerPass {
   std::vector<std::pair<std::string, LayerTexels>> texels;
 
   Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers
-  // The current light's grid rectangles for rects.vert: two triangles each, corners in texels.
-  GLuint rect_vao = 0, rect_vbo = 0;
-  int rect_vertices = 0;
+  RectBatch rects;  ///< the current light's grid rectangles, in texels
 };
 
 }  // namespace

@@ -215,11 +215,13 @@ struct CompositeVariant {
 /// The most layers a billboard scene composites in depth order (composite.frag's u_order_* arrays).
 constexpr int kMaxOrderedLayers = 32;
 
+// The composite is drawn as rectangles of the output (rects.vert): the tiles the layer covers, or
+// the whole output (pass_composite.cpp).
 inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
   const bool r = v.reflect, t = v.refract, gi = r && v.gloss_image, fc = r && v.fresnel_curves, tl = t && v.translucent;
-  ProgramInterface p{"composite", "fullscreen.vert", "composite.frag",
-                     {{"u_axes", GL_INT}, {"u_per_axis", GL_INT}, {"u_images", GL_INT},
-                      {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}, {"u_map_rect", GL_FLOAT_VEC4}},
+  ProgramInterface p{"composite", "rects.vert", "composite.frag",
+                     rect_uniforms({{"u_axes", GL_INT}, {"u_per_axis", GL_INT}, {"u_images", GL_INT},
+                                    {"u_alpha_global", GL_FLOAT}, {"u_lod", GL_FLOAT}, {"u_map_rect", GL_FLOAT_VEC4}}),
                      {{"t_controls", GL_SAMPLER_2D_ARRAY}, {"t_shade", GL_SAMPLER_2D}, {"g_aux", GL_SAMPLER_2D},
                       {"t_behind", GL_SAMPLER_2D}},
                      1,
@@ -287,6 +289,11 @@ inline ProgramInterface cast_combine_program() {
           {{"t_own", GL_SAMPLER_2D}, {"t_length", GL_SAMPLER_2D}},
           1,
           {}};
+}
+
+// Which tiles of the output a decoded layer covers (cover_tiles.frag), for the composite.
+inline ProgramInterface cover_tiles_program() {
+  return {"cover_tiles", "fullscreen.vert", "cover_tiles.frag", {{"u_tile", GL_INT}}, {{"g_aux", GL_SAMPLER_2D}}, 1, {}};
 }
 
 inline ProgramInterface layer_depth_program() {

@@ -73,6 +73,10 @@ struct Renderer::Impl {
   /// there and writes into pong, so with one layer (and no depth order) a light move finds the
   /// background, and its mips, already in ping.
   enum class PingHolds { Nothing, Background, BackgroundMips } ping_holds = PingHolds::Nothing;
+  /// Pong, which that composite writes, holds the background off the tiles of this cover
+  /// (LayerGpu::cover_serial; 0: nothing known), so over a kept background the next one need not
+  /// copy it there again.
+  std::uint64_t pong_cover = 0;
   Texture depths;  ///< a billboard scene's depth description (composite_in_depth_order)
   Texture frame;   ///< the last iteration's picture, for reflections between cards
   Framebuffer fb_frame;
@@ -90,6 +94,7 @@ struct Renderer::Impl {
   // Every texture of the layers and the output targets back to the pool.
   void pool_targets() {
     ping_holds = PingHolds::Nothing;
+    pong_cover = 0;
     ctx.pool.give(std::move(ping));
     ctx.pool.give(std::move(pong));
     for (auto& p : passes) p->release_targets(ctx.pool);
@@ -372,13 +377,19 @@ Image Renderer::render(const RenderOptions& options) {
       continue;
     }
     if (planned.name == "composite" && !on_ping) m.ping_holds = Impl::PingHolds::Nothing;  // it writes into ping
+    // The first composite reads the background in ping and writes into pong. (A background drawn
+    // again is the same picture: it changes only with set_scene, which starts the targets afresh.)
+    const bool over_background = planned.name == "composite" && on_ping && m.ping_holds != Impl::PingHolds::Nothing;
+    in.target_holds_behind = over_background && m.layers[i].cover_serial != 0 && m.pong_cover == m.layers[i].cover_serial;
     pass->run(m.ctx, in);
+    if (planned.name == "composite" && on_ping) m.pong_cover = over_background ? m.layers[i].cover_serial : 0;
     if (planned.name == "behind_mips" && on_ping && m.ping_holds == Impl::PingHolds::Background)
       m.ping_holds = Impl::PingHolds::BackgroundMips;
     if (planned.name == "composite") in_ping = !in_ping;
   }
   if (m.plan.depth_order) {
     m.ping_holds = Impl::PingHolds::Nothing;
+    m.pong_cover = 0;
     m.composite_in_depth_order(w, h, lights, in_ping);
   }
 
