@@ -13,6 +13,7 @@ struct SweepView {
   const render::LayerTexels* layer = nullptr;
   const double* bounds = nullptr;   // (hi, lo, front, status) per sample, samples per line
   const double* pyramid = nullptr;  // the line being marched: (min A, max B, max A, min B) per block
+  const double* rest = nullptr;     // and (min A, max B) over each sample and those after it
   int samples = 0;
   int offset[16] = {};              // where each pyramid level starts in a line's pairs
   const render::LineSweep* sweep = nullptr;  // step 4's result, for step 5
@@ -43,6 +44,10 @@ vec2 line_block_at(int level, int block, int) {
 vec4 line_block_both_at(int level, int block, int) {
   const double* p = g_view.pyramid + std::size_t(g_view.offset[level] + block) * 4;
   return vec4(p[0], p[1], p[2], p[3]);
+}
+vec2 line_rest_at(int sample, int) {
+  const double* p = g_view.rest + std::size_t(sample) * 2;
+  return vec2(p[0], p[1]);
 }
 #define LINES_SKIP_BOTH_WAYS 1
 
@@ -128,9 +133,10 @@ void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& 
   const glsl::vec3 v = light.type == LightType::Point ? light.position : light.direction;
   parallel_rows(lines_, threads, [&](int j) {
     glsl::SweepView& view = glsl::g_view;
-    thread_local std::vector<double> pyramid;  // this thread's line (line_block_both_at)
+    thread_local std::vector<double> pyramid, rest;  // this thread's line (line_block_both_at, line_rest_at)
     pyramid.resize(entries * 4);
-    view = {&layer, bounds_.data(), pyramid.data(), samples_, {}, nullptr};
+    rest.resize(std::size_t(samples_) * 2);
+    view = {&layer, bounds_.data(), pyramid.data(), rest.data(), samples_, {}, nullptr};
     std::copy(offset, offset + 16, view.offset);
     const int i0 = first_[std::size_t(j)];
     for (int i = 0; i < i0; ++i) std::fill_n(result_.data() + result_index(i, j), 4, 0.0f);  // undrawn: invalid
@@ -144,6 +150,11 @@ void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& 
       const glsl::vec2 iv = glsl::line_interval(F, glsl::ivec2(i, j), glsl::line_bounds_at(glsl::ivec2(i, j)), type, v, P);
       double* o = pyr + std::size_t(i) * 4;
       o[0] = o[2] = iv.x, o[1] = o[3] = iv.y;
+    }
+    glsl::vec2 after(1.0e30, -1.0e30);
+    for (int i = samples_ - 1; i >= 0; --i) {
+      after = glsl::interval_union(after, glsl::vec2(pyr[std::size_t(i) * 4], pyr[std::size_t(i) * 4 + 1]));
+      rest[std::size_t(i) * 2] = after.x, rest[std::size_t(i) * 2 + 1] = after.y;
     }
     for (int l = 1; l <= levels; ++l) {
       const int below = (samples_ + (1 << (l - 1)) - 1) >> (l - 1), blocks = (samples_ + (1 << l) - 1) >> l;

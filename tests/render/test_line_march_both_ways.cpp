@@ -1,6 +1,7 @@
 // The grid march as the CPU's sweep runs it (mock3d/core/glsl/lines.glsl with
 // LINES_SKIP_BOTH_WAYS, render/src/line_sweep.cpp): blocks skipped where the ray runs inside the
-// shell as well as outside it, with the margin at a skipped block's end read from its last sample.
+// shell as well as outside it, with the margin at a skipped block's end read from its last sample,
+// and a march ended where the ray stays outside the shell to its line's end.
 // It must give exactly what visiting every sample gives (lines.glsl's loop at level 0, which the
 // reference renderer runs), on shells whose own-film and cast stretches are long (the smooth ones)
 // and on shells the ray crosses every few samples (the rough ones), with the march's length
@@ -26,6 +27,7 @@ struct Arrays {
   int w = 0, h = 0;
   std::vector<vec4> bounds;
   std::vector<std::vector<vec4>> levels;
+  std::vector<vec2> rest;  // rest[line * w + sample]: the union of the intervals from the sample to the line's end
 };
 const Arrays* g_arrays = nullptr;
 ivec2 grid_size() { return ivec2(256, 256); }
@@ -41,6 +43,7 @@ vec2 line_block_at(int level, int block, int line) {
   const vec4 b = line_block_both_at(level, block, line);
   return vec2(b.x, b.y);
 }
+vec2 line_rest_at(int sample, int line) { return g_arrays->rest[std::size_t(line * g_arrays->w + sample)]; }
 
 #define LINES_SKIP_BOTH_WAYS 1
 #define INOUT(T) T&
@@ -83,6 +86,13 @@ TEST(LineMarchBothWays, EqualsTheMarchThatVisitsEverySample) {
                 o = vec4(std::min(o.x, iv.x), std::max(o.y, iv.y), std::max(o.z, iv.x), std::min(o.w, iv.y));
               }
         }
+        A.rest.assign(std::size_t(A.w * A.h), vec2(1e30, -1e30));
+        for (int j = 0; j < A.h; ++j)
+          for (int i = A.w - 1; i >= 0; --i)
+            for (int k = i; k < A.w; ++k) {
+              const vec4& iv = A.levels[0][std::size_t(j * A.w + k)];
+              A.rest[std::size_t(j * A.w + i)] = interval_union(A.rest[std::size_t(j * A.w + i)], vec2(iv.x, iv.y));
+            }
         g_arrays = &A;
         for (int j = 0; j < A.h; ++j)
           for (int i = 0; i < A.w; ++i) {

@@ -165,9 +165,12 @@ bool block_inside(vec2 both, real q) { return both.x < both.y && q > both.x && q
 // block at a time too, each of the block's steps adding a whole `seg` to the stretch the ray is
 // in (add_step): at a grazing light the own film's stretches are most of a march's steps. A skip
 // then reads its block's last sample as well, for the margin there, instead of landing on it with
-// a step. The includer defines for it
+// a step; and a ray outside the shell stops where the union of the intervals of every sample left
+// on its line shows it stays outside to the line's end. The includer defines for it
 //   vec4 line_block_both_at(int level, int block, int line) = (min A, max B, max A, min B) over
-//   the block's samples at level >= 1: the union of their intervals and their intersection.
+//   the block's samples at level >= 1: the union of their intervals and their intersection;
+//   vec2 line_rest_at(int sample, int line) = the union of the intervals of samples from `sample`
+//   to the line's end.
 vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int levels) {
   vec4 b0 = line_bounds_at(t);
   if (b0.w < 0.5) return vec4(0.0);
@@ -201,6 +204,7 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
     if (next > last) break;
     int l = 0;
 #ifdef LINES_SKIP_BOTH_WAYS
+    if (levels > 0 && want > 0 && margin_prev <= 0.0 && block_outside(line_rest_at(next, t.y), q)) break;
     if (levels > 0 && want > 0) l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));
     if (l > 0) {
       int end = next + (1 << l) - 1;
