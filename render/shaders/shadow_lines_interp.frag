@@ -7,7 +7,7 @@
 void main() {
   vec3 l;
   ShadowParams P = ShadowParams(0.0, 0.0, 0.0, u_film, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, u_box, 0.0);
-  int path = lines_interpolate(gl_FragCoord.xy, light_frame(), pixel_ray(), P, u_gain, kLinesEdge, l);
+  int path = lines_interpolate(gl_FragCoord.xy, light_frame(), pixel_ray().above, P, u_gain, kLinesEdge, l);
   write_shadow(l);
   gl_FragDepth = path == 0 ? 1.0 : 0.0;
 }

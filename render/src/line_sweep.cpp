@@ -224,7 +224,7 @@ std::size_t LineGather::interpolate(const std::vector<LineGatherLight>& lights, 
         view.sweep = e.sweep;
         const Ray& r = rays_[e.k];
         glsl::vec3 l;
-        const int path = glsl::lines_interpolate(px, e.F, glsl::light_ray(p, r.type, glsl::vec3(r.v[0], r.v[1], r.v[2])), P,
+        const int path = glsl::lines_interpolate(px, e.F, glsl::light_above(p, r.type, glsl::vec3(r.v[0], r.v[1], r.v[2])), P,
                                                  gain, glsl::kLinesEdge, l);
         if (path != 0) {
           marks.push_back({y * w + x, e.k, path, l.y, l.z});

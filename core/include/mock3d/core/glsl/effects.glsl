@@ -367,20 +367,25 @@ vec3 march_shadow(vec2 pos, LightRay ray, ShadowParams P) {
 // The light ray of a pixel at scene position p: type 0 a point light at v, 1 a directional light
 // toward v. A light exactly above the pixel (zero projected length) is flagged `above`: the march
 // takes its closed form instead of a zero-length direction.
+// light_above: that flag alone.
+bool light_above(vec2 p, int type, vec3 v) {
+  if (type == 0) return length(vec2(v.x, v.y) - p) < 1.0e-9;
+  return length(vec2(v.x, v.y)) < 1.0e-9 * max(abs(v.z), 1.0e-30);
+}
+
 LightRay light_ray(vec2 p, int type, vec3 v) {
   LightRay r;
   r.point = type == 0;
   r.z_light = v.z;
+  r.above = light_above(p, type, v);
   if (type == 0) {
     vec2 d = vec2(v.x, v.y) - p;
     real len = length(d);
-    r.above = len < 1.0e-9;
     r.dir = r.above ? vec2(0.0, 0.0) : d / len;
     r.dist = len;
     r.rise = r.above ? 0.0 : v.z / len;
   } else {
     real len = length(vec2(v.x, v.y));
-    r.above = len < 1.0e-9 * max(abs(v.z), 1.0e-30);
     r.dir = r.above ? vec2(0.0, 0.0) : vec2(v.x, v.y) / len;
     r.dist = 1.0e30;
     r.rise = r.above ? 0.0 : v.z / len;

@@ -278,7 +278,9 @@ const real kLinesEdge = 0.05;  // the `edge` the renderer and the reference pass
 // The interpolating half of step 5: `l` = (L_own, L_cast, h0) from the samples around `pos`, and
 // which exact march the pixel needs on top: 0 none, 1 its whole ray (march_shadow; `l` is then
 // meaningless), 2 its own film stretch from the interpolated height (l.x is then meaningless).
-int lines_interpolate(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge, OUT(vec3) l) {
+// `above`: the light is straight above the pixel (light_above). The terms compared are monotone
+// in the lengths (gain >= 0), so their extremes are the terms of the lengths' extremes.
+int lines_interpolate(vec2 pos, LineFrame F, bool above, ShadowParams P, real gain, real edge, OUT(vec3) l) {
   l = vec3(0.0);
   if (!inside_at(pos)) return 0;
   vec2 c = line_coords(F, pos);
@@ -289,10 +291,12 @@ int lines_interpolate(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real 
   real h0 = 0.0;
   real l_cast = 0.0;
   real l_own = 0.0;
-  real cmin = 1.0;
-  real cmax = 0.0;
-  real fmin = 1.0;
-  real fmax = 0.0;
+  real cast_lo = 1.0e30;  // the samples' smallest and largest L_cast and L_own
+  real cast_hi = -1.0e30;
+  real own_lo = 1.0e30;
+  real own_hi = -1.0e30;
+  int j0 = int(fj);
+  if (F.kind == 2) j0 = j0 - F.n.y * int(floor(fj / real(F.n.y)));  // the fan wraps round
   for (int ring = 0; ring <= 1; ++ring) {
     if (wsum > 0.0) break;
     int lo = ring == 0 ? 0 : -1;
@@ -300,8 +304,8 @@ int lines_interpolate(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real 
     for (int dj = lo; dj <= hi; ++dj) {
       for (int di = lo; di <= hi; ++di) {
         int ii = int(fi) + di;
-        int jj = int(fj) + dj;
-        if (F.kind == 2) jj = jj - F.n.y * int(floor(real(jj) / real(F.n.y)));
+        int jj = j0 + dj;
+        if (F.kind == 2) jj = jj < 0 ? jj + F.n.y : (jj >= F.n.y ? jj - F.n.y : jj);
         if (ii < 0 || jj < 0 || ii >= F.n.x || jj >= F.n.y) continue;
         vec4 r = line_result_at(ivec2(ii, jj));
         if (r.w < 0.5) continue;
@@ -313,25 +317,29 @@ int lines_interpolate(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real 
         h0 = h0 + wk * r.z;
         l_cast = l_cast + wk * r.y;
         l_own = l_own + wk * r.x;
-        real cc = 1.0 / (1.0 + gain * max(r.y, 0.0));
-        cmin = min(cmin, cc);
-        cmax = max(cmax, cc);
-        real ft = shadow_term(vec2(r.x, 0.0), P.film, 0.0);
-        fmin = min(fmin, ft);
-        fmax = max(fmax, ft);
+        cast_lo = min(cast_lo, r.y);
+        cast_hi = max(cast_hi, r.y);
+        own_lo = min(own_lo, r.x);
+        own_hi = max(own_hi, r.x);
       }
     }
   }
-  if (wsum <= 0.0 || cmax - cmin > edge) return 1;
+  if (wsum <= 0.0) return 1;
+  // 1 / (1 + g L_cast) and the film term clamp(tf / L_own) fall as their lengths grow.
+  real cmax = 1.0 / (1.0 + gain * max(cast_lo, 0.0));
+  real cmin = 1.0 / (1.0 + gain * max(cast_hi, 0.0));
+  if (cmax - cmin > edge) return 1;
   l = vec3(l_own / wsum, l_cast / wsum, h0 / wsum);
-  return (fmax - fmin > edge || ray.above) ? 2 : 0;
+  real fmax = shadow_term(vec2(own_lo, 0.0), P.film, 0.0);
+  real fmin = shadow_term(vec2(own_hi, 0.0), P.film, 0.0);
+  return (fmax - fmin > edge || above) ? 2 : 0;
 }
 
 // Step 5: (L_own, L_cast, h0) of the output pixel at `pos`: lines_interpolate, and the exact march
 // it asks for. (The GPU runs the two halves as two passes, the second only where it is needed.)
 vec3 lines_shadow(vec2 pos, LineFrame F, LightRay ray, ShadowParams P, real gain, real edge) {
   vec3 l;
-  int path = lines_interpolate(pos, F, ray, P, gain, edge, l);
+  int path = lines_interpolate(pos, F, ray.above, P, gain, edge, l);
   if (path == 1) return march_shadow(pos, ray, P);
   if (path == 2) return vec3(march_from(pos, ray, P, l.z, true).x, l.y, l.z);
   return l;
