@@ -20,14 +20,15 @@ struct SweepView {
 };
 thread_local SweepView g_view;
 
+// The texel reads are most of what sampling a surface costs: inlined into the shared functions.
 ivec2 grid_size() { return ivec2(g_view.layer->w, g_view.layer->h); }
-vec4 texel_of(const std::vector<float>& px, ivec2 t) {
+[[gnu::always_inline]] inline vec4 texel_of(const std::vector<float>& px, ivec2 t) {
   const render::LayerTexels& l = *g_view.layer;
   const std::size_t i = (std::size_t(std::clamp(t.y, 0, l.h - 1)) * std::size_t(l.w) + std::size_t(std::clamp(t.x, 0, l.w - 1))) * 4;
   return vec4(px[i], px[i + 1], px[i + 2], px[i + 3]);
 }
-vec4 texel_geo(ivec2 t) { return texel_of(g_view.layer->geo, t); }
-vec4 texel_aux(ivec2 t) { return texel_of(g_view.layer->aux, t); }
+[[gnu::always_inline]] inline vec4 texel_geo(ivec2 t) { return texel_of(g_view.layer->geo, t); }
+[[gnu::always_inline]] inline vec4 texel_aux(ivec2 t) { return texel_of(g_view.layer->aux, t); }
 vec4 line_bounds_at(ivec2 t) {
   const double* b = g_view.bounds + (std::size_t(t.y) * std::size_t(g_view.samples) + std::size_t(t.x)) * 4;
   return vec4(b[0], b[1], b[2], b[3]);
