@@ -88,11 +88,13 @@ double median_render_ms(render::Renderer& r, const Bench& b, int repeats, bool c
 // Medians of a cold render, a light move across (the light's foot moves: every shadow stage
 // re-runs) and a light raised after it (only its height changes: the light lines and their
 // shell are reused), measured in turn within each repetition so that a slow spell of the machine
-// weighs on all three alike.
+// weighs on all three alike. Each repetition moves the light across, and raises it, kMoves times
+// (as a drag does), so that the two medians are of kMoves times as many runs as the cold one.
 struct ColdMoveRaise {
   double cold, moved, raised;
 };
 ColdMoveRaise cold_move_raise_ms(render::Renderer& r, const Bench& b, int repeats) {
+  constexpr int kMoves = 3;
   std::vector<double> cold, moved, raised;
   r.set_scene(b.scene, b.assets);
   r.render();
@@ -107,10 +109,13 @@ ColdMoveRaise cold_move_raise_ms(render::Renderer& r, const Bench& b, int repeat
       r.render();
     }));
     std::vector<Light> lights = b.scene.lights;
-    lights[0].position.x += 0.01 * (i + 1);
-    moved.push_back(timed_ms([&] { r.render({0, 0, lights, render::View::Composite}); }));
-    lights[0].position.z += 0.02;
-    raised.push_back(timed_ms([&] { r.render({0, 0, lights, render::View::Composite}); }));
+    for (int k = 0; k < kMoves; ++k) {
+      lights[0].position.x += 0.01 * (i + 1);
+      lights[0].position.z = b.scene.lights[0].position.z;
+      moved.push_back(timed_ms([&] { r.render({0, 0, lights, render::View::Composite}); }));
+      lights[0].position.z += 0.02;
+      raised.push_back(timed_ms([&] { r.render({0, 0, lights, render::View::Composite}); }));
+    }
   }
   return {bench::median(cold), bench::median(moved), bench::median(raised)};
 }
@@ -464,7 +469,8 @@ int main(int argc, char** argv) {
         "context and programs aside); \"cold\" uploads images already in memory and renders every pass; \"light move\" "
         "renders again with the light moved across (decode and AO come from the cache, the shadows re-run); \"light raised\" "
         "moves it only up (the shadows' light lines and their shell come from the cache too; the block pyramid and the "
-        "march re-run). Shadows use the "
+        "march re-run). After each cold render the light is moved across and raised three times, as a drag does; the "
+        "medians are of those runs. Shadows use the "
         "default `lines` method unless the row says `rays`. Ratios to the diffuse-only render are at the same size.\n\n";
   rows = cost_rows(r, sizes, repeats, cost_tmp_dir(), context->is_software());
   md += bench::markdown_table(cost_header(), rows);
