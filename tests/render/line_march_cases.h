@@ -1,13 +1,17 @@
 #pragma once
 // What the tests of the grid march share (test_light_lines.cpp, test_line_march_both_ways.cpp):
-// the lights whose grids they build over one domain box, and shells along a few of a grid's lines
-// for the march to run through. Include after mock3d/core/glsl_math.h (namespace mock3d::glsl).
+// the lights whose grids they build over one domain box, a few of each grid's lines, shells along
+// them for the march to run through, and the accessors of the shared GLSL that a march over
+// arrays does not read. Include after cpu_lines.h (namespace mock3d::glsl), before lines.glsl.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include "cpu_lines.h"
 #include "mock3d/core/scene.h"
+#include "mock3d/render/light_lines.h"
 
 namespace mock3d::glsl {
 namespace {
@@ -32,6 +36,26 @@ const std::array<double, 4> kBox = {40.5, 60.25, 200.0, 230.75};  // pixels, of 
           point(0.5, -0.6, 0.5),   // outside, below the middle: three edges
           point(0.79, 0.5, 0.3),   // just inside an edge
           directional(-0.6, 0.3, 0.5), directional(0.0, 1.0, 0.2), directional(1.0, 0.0, 0.7)};
+}
+
+// A 256 x 256 layer, inside everywhere (only the pixel-side functions read these).
+ivec2 grid_size() { return ivec2(256, 256); }
+vec4 texel_geo(ivec2) { return vec4(0.0, 0.0, 1.0, 0.0); }
+vec4 texel_aux(ivec2) { return vec4(1.0, 0.0, 0.0, 0.0); }
+vec4 line_result_at(ivec2) { return vec4(0.0); }
+
+/// The first 4 lines (of at most 200 samples) of light l's grid over kBox, and the light as
+/// line_march takes it: type 0 a point light at v, 1 a directional light toward v.
+struct MarchLight {
+  LineFrame F;
+  int type = 0;
+  vec3 v;
+};
+[[maybe_unused]] MarchLight march_light(const Light& l) {
+  const render::LineGrid G = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
+  MarchLight m{frame_of(G), l.type == LightType::Point ? 0 : 1, l.type == LightType::Point ? l.position : l.direction};
+  m.F.n = ivec2(std::min(G.samples, 200), 4);  // a few lines are enough
+  return m;
 }
 
 /// Shells (hi, lo, front, status) of w samples along each of h lines, row after row, with gaps

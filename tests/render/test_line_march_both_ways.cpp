@@ -30,11 +30,7 @@ struct Arrays {
   std::vector<vec2> rest;  // rest[line * w + sample]: the union of the intervals from the sample to the line's end
 };
 const Arrays* g_arrays = nullptr;
-ivec2 grid_size() { return ivec2(256, 256); }
-vec4 texel_geo(ivec2) { return vec4(0.0, 0.0, 1.0, 0.0); }
-vec4 texel_aux(ivec2) { return vec4(1.0, 0.0, 0.0, 0.0); }
 vec4 line_bounds_at(ivec2 t) { return g_arrays->bounds[std::size_t(t.y * g_arrays->w + t.x)]; }
-vec4 line_result_at(ivec2) { return vec4(0.0); }
 vec4 line_block_both_at(int level, int block, int line) {
   const int blocks = (g_arrays->w + (1 << level) - 1) >> level;
   return g_arrays->levels[std::size_t(level)][std::size_t(line * blocks + block)];
@@ -62,11 +58,7 @@ TEST(LineMarchBothWays, EqualsTheMarchThatVisitsEverySample) {
   for (const bool rough : {true, false})
     for (const int max_steps : {4096, 37})
       for (const Light& l : lights()) {
-        const render::LineGrid G0 = render::light_line_grid(l, kBox, 256, 256, 1.0 / 256);
-        LineFrame F = frame_of(G0);
-        F.n = ivec2(std::min(G0.samples, 200), 4);  // a few lines are enough
-        const int type = l.type == LightType::Point ? 0 : 1;
-        const vec3 v = l.type == LightType::Point ? l.position : l.direction;
+        const auto [F, type, v] = march_light(l);
         const ShadowParams P{1, 0.1, 0.1, 0.004, 0.05, 0, 1.0 / 256, max_steps, 0, 0, 0.1,
                              vec4(kBox[0], kBox[1], kBox[2], kBox[3]), 0.0};
         Arrays A;
