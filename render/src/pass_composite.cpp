@@ -28,11 +28,6 @@ class CompositePass final : public LayerPass {
  public:
   const char* name() const override { return "composite"; }
 
- private:
-  RectBatch rects;  ///< what the composite is drawn over: the output, or the tiles the layer covers
-
- public:
-
   void run(PassContext& ctx, const LayerPassInput& in) override {
     const Layer& layer = in.layer;
     const int w = in.w, h = in.h;
@@ -148,6 +143,9 @@ class CompositePass final : public LayerPass {
       rects.draw(composite, 1.0f, w, h);
     });
   }
+
+ private:
+  RectBatch rects;  ///< what the composite is drawn over: the output, or the tiles the layer covers
 };
 
 }  // namespace
