@@ -15,7 +15,7 @@ struct SweepView {
   const double* pyramid = nullptr;  // the line being marched: (min A, max B, max A, min B) per block
   const double* rest = nullptr;     // and (min A, max B) over each sample and those after it
   int samples = 0;
-  int offset[16] = {};              // where each pyramid level starts in a line's pairs
+  int offset[16] = {};              // where each pyramid level starts in the line's blocks
   const render::LineSweep* sweep = nullptr;  // step 4's result, for step 5
 };
 thread_local SweepView g_view;

@@ -128,7 +128,9 @@ class CompositePass final : public LayerPass {
       // than 9/10 of the output, that is copied and only the tiles it covers are shaded
       // (LayerGpu::cover). On a software device a shader pays for every pixel it is drawn over,
       // whatever it branches on.
-      const bool part = in.behind_fb && g.cover_pixels < (long long)w * h * 9 / 10;
+      long long covered = 0;
+      for (const auto& r : g.cover) covered += (long long)(r[2] - r[0]) * (r[3] - r[1]);
+      const bool part = in.behind_fb && covered < (long long)w * h * 9 / 10;
       if (part) {
         if (!in.target_holds_behind) {
           glBindFramebuffer(GL_READ_FRAMEBUFFER, in.behind_fb->id());

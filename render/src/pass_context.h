@@ -64,11 +64,10 @@ struct LayerGpu {
   Framebuffer fb_geometry, fb_ao, fb_shadow, fb_shade;
   std::string key_decode, key_ao, key_shadow, key_shade;
   /// The tiles of the output (kCoverTile pixels square) where the decoded layer has coverage,
-  /// merged into rectangles (x0, y0, x1, y1) of output pixels, rows as OpenGL numbers them, and
-  /// how many pixels they hold: off them the composite is what is behind the layer, so it shades
-  /// only them (pass_decode.cpp finds them, pass_composite.cpp draws them).
+  /// merged into rectangles (x0, y0, x1, y1) of output pixels, rows as OpenGL numbers them: off
+  /// them the composite is what is behind the layer, so it shades only them (pass_decode.cpp
+  /// finds them, pass_composite.cpp draws them).
   std::vector<std::array<int, 4>> cover;
-  long long cover_pixels = 0;
   std::uint64_t cover_serial = 0;  ///< which finding of the cover it is (unique in the process; 0 none)
   /// A billboard scene: the ray lengths inside other layers and c_S with them (pass_cast.cpp);
   /// the shade pass reads t_cast instead of t_shadow when it is there.

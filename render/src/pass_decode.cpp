@@ -72,8 +72,6 @@ class DecodePass final : public LayerPass {
     g.cover = cover_rects(t, tw, th, w, h);
     static std::atomic<std::uint64_t> findings{0};
     g.cover_serial = ++findings;
-    g.cover_pixels = 0;
-    for (const auto& r : g.cover) g.cover_pixels += (long long)(r[2] - r[0]) * (r[3] - r[1]);
   }
 
   void run(PassContext& ctx, const LayerPassInput& in) override {

@@ -18,10 +18,6 @@ namespace {
 
 class ShadowPass final : public LayerPass {
  public:
-  ShadowPass() = default;
-  ShadowPass(const ShadowPass&) = delete;
-  ShadowPass& operator=(const ShadowPass&) = delete;
-
   const char* name() const override { return "shadow"; }
 
   void scene_changed() override {

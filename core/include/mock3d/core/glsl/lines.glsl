@@ -231,6 +231,7 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
       }
       continue;
     }
+    vec2 iv = line_block_at(0, next, t.y);
 #else
     if (levels > 0 && land_want == 0 && !own && margin_prev <= 0.0 && want > 0)
       l = min(min(want, levels), next == 0 ? levels : lowest_set_bit(next));  // next's alignment
@@ -248,9 +249,6 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
       }
       continue;
     }
-#endif
-#ifdef LINES_SKIP_BOTH_WAYS
-    vec2 iv = line_block_at(0, next, t.y);
 #endif
     real s = P.step * real(next - t.x);
     if (s > dist || interval_stops(iv)) break;  // past the light, or off the image or the domain's box
