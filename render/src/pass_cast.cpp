@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "pass_context.h"
+#include "rect_batch.h"
 
 namespace mock3d::render {
 namespace {
@@ -124,6 +125,7 @@ class CastShadowPass final : public LayerPass {
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE);
       const std::array<double, 2> front = layer_depths(g, in.gpu.map_rect_px(in.w, in.h), in.w, in.h, in.layer, false);
+      rects.upload(g.cover);
       for (std::size_t j = 0; j < layers.size(); ++j) {
         if (j == in.index) continue;
         const LayerGpu& c = gpu[j];
@@ -157,7 +159,7 @@ class CastShadowPass final : public LayerPass {
           glEnable(GL_SCISSOR_TEST);
           glScissor(x0, y0, x1 - x0, y1 - y0);
         }
-        march.draw();
+        rects.draw(march, 1.0f, in.w, in.h);
         glDisable(GL_SCISSOR_TEST);
       }
       glDisable(GL_BLEND);
@@ -170,6 +172,9 @@ class CastShadowPass final : public LayerPass {
     g.key_cast = key;
     g.key_shade = "";
   }
+
+ private:
+  RectBatch rects;  ///< the tiles the receiver covers (LayerGpu::cover)
 };
 
 }  // namespace
