@@ -20,6 +20,7 @@ add_library(mock3d_render
   src/pass_shade.cpp
   src/pass_composite.cpp
   src/rect_batch.cpp
+  src/depth_order.cpp
   src/renderer.cpp
   src/bake.cpp)
 add_library(mock3d::render ALIAS mock3d_render)

@@ -124,12 +124,15 @@ class CompositePass final : public LayerPass {
       composite.texture("t_shade", g.t_shade.id());
       composite.texture("g_aux", g.g_aux.id());
       composite.texture("t_behind", behind.id());
-      // Where the layer has no coverage the composite is what is behind: where it covers less
-      // than 9/10 of the output, that is copied and only the tiles it covers are shaded
-      // (LayerGpu::cover). On a software device a shader pays for every pixel it is drawn over,
-      // whatever it branches on.
+      // Where the layer has no coverage (or, in depth order, another rank) the composite is what
+      // is behind: where it covers less than 9/10 of the output, that is copied and only the tiles
+      // it covers are shaded (LayerGpu::cover; in depth order the tiles where it takes this rank).
+      // On a software device a shader pays for every pixel it is drawn over, whatever it
+      // branches on.
+      const std::vector<std::array<int, 4>>& cover =
+          variant.ranked ? (*in.order->tiles)[in.index][std::size_t(in.rank)] : g.cover;
       long long covered = 0;
-      for (const auto& r : g.cover) covered += (long long)(r[2] - r[0]) * (r[3] - r[1]);
+      for (const auto& r : cover) covered += (long long)(r[2] - r[0]) * (r[3] - r[1]);
       const bool part = in.behind_fb && covered < (long long)w * h * 9 / 10;
       if (part) {
         if (!in.target_holds_behind) {
@@ -138,7 +141,7 @@ class CompositePass final : public LayerPass {
           glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
         }
         target.bind();
-        rects.upload(g.cover);
+        rects.upload(cover);
       } else {
         rects.upload({{0, 0, w, h}});
       }

@@ -40,6 +40,10 @@ int displacement_code(const Layer& layer, bool has_map);
 
 /// The side of the tiles in which the decode records where a layer covers the output (LayerGpu::cover).
 inline constexpr int kCoverTile = 8;
+/// The marked tiles (tiles[j tw + i] > 0, tile (i, j) of kCoverTile pixels) as rectangles of a
+/// w x h output (x0, y0, x1, y1, clipped to it): each row's runs of marked tiles, a run grown over
+/// the rows below while they have the same run.
+std::vector<std::array<int, 4>> cover_rects(const std::vector<float>& tiles, int tw, int th, int w, int h);
 
 struct LayerGpu {
   Texture shape, displacement, controls, gloss;
@@ -134,6 +138,9 @@ struct PassContext {
 struct DepthOrder {
   int count = 0;
   const Texture* depths = nullptr;
+  /// (*tiles)[i][r]: the tiles where layer i takes rank r (depth_order.h rank_tiles); the
+  /// composite of layer i at rank r is drawn there only, and not at all where there are none.
+  const std::vector<std::vector<std::vector<std::array<int, 4>>>>* tiles = nullptr;
   /// From the second iteration of a scene with reflective cards: the last picture, which
   /// reflected rays that meet another layer show (composite.frag).
   const Texture* frame = nullptr;

@@ -11,37 +11,6 @@
 namespace mock3d::render {
 namespace {
 
-// The covered tiles (tiles[j tw + i] > 0, tile (i, j) of kCoverTile pixels) as rectangles of a
-// w x h output: each row's runs of covered tiles, a run grown over the rows below while they have
-// the same run.
-std::vector<std::array<int, 4>> cover_rects(const std::vector<float>& tiles, int tw, int th, int w, int h) {
-  constexpr int T = kCoverTile;
-  std::vector<std::array<int, 4>> done, open;  // open: rectangles reaching the row above
-  for (int j = 0; j < th; ++j) {
-    std::vector<std::array<int, 4>> row;
-    for (int i = 0; i < tw;) {
-      if (!(tiles[std::size_t(j) * std::size_t(tw) + std::size_t(i)] > 0.0f)) {
-        ++i;
-        continue;
-      }
-      int i1 = i;
-      while (i1 < tw && tiles[std::size_t(j) * std::size_t(tw) + std::size_t(i1)] > 0.0f) ++i1;
-      std::array<int, 4> r{i * T, j * T, std::min(i1 * T, w), std::min((j + 1) * T, h)};
-      const auto above = std::find_if(open.begin(), open.end(), [&](const auto& a) { return a[0] == r[0] && a[2] == r[2]; });
-      if (above != open.end()) {
-        r[1] = (*above)[1];
-        open.erase(above);
-      }
-      row.push_back(r);
-      i = i1;
-    }
-    done.insert(done.end(), open.begin(), open.end());
-    open = std::move(row);
-  }
-  done.insert(done.end(), open.begin(), open.end());
-  return done;
-}
-
 class DecodePass final : public LayerPass {
  public:
   const char* name() const override { return "decode"; }

@@ -15,6 +15,7 @@
 #include "mock3d/core/colour.h"
 #include "mock3d/core/error.h"
 #include "mock3d/core/glsl_math.h"
+#include "depth_order.h"
 #include "pass_context.h"
 #include "passes.h"
 #include "texture.h"
@@ -77,7 +78,7 @@ struct Renderer::Impl {
   /// (LayerGpu::cover_serial; 0: nothing known), so over a kept background the next one need not
   /// copy it there again.
   std::uint64_t pong_cover = 0;
-  Texture depths;  ///< a billboard scene's depth description (composite_in_depth_order)
+  DepthOrderStage depth_order;  ///< a billboard scene's depth description (composite_in_depth_order)
   Texture frame;   ///< the last iteration's picture, for reflections between cards
   Framebuffer fb_frame;
 
@@ -117,46 +118,17 @@ struct Renderer::Impl {
     }
   }
 
-  // A billboard scene: for each depth rank j, each layer that can take rank j somewhere is
-  // composited where it does (composite.frag, K_RANKED), between the ping-pong targets. A layer's
-  // rank can be at most the number of other layers whose rectangles overlap its own.
+  // A billboard scene: for each depth rank j, each layer that takes rank j somewhere is
+  // composited over the tiles where it does (composite.frag, K_RANKED; depth_order.h), between
+  // the ping-pong targets.
   void composite_in_depth_order(int w, int h, const std::vector<Light>& lights, bool& in_ping) {
     const std::size_t n = layers.size();
     if (n > std::size_t(kMaxOrderedLayers))
       fail(scene.source_path, "a billboard scene composites at most " + std::to_string(kMaxOrderedLayers) + " layers in depth order, not " +
                                   std::to_string(n));
-    // Each layer's front depth at each pixel (the plan's depth_order pass).
-    if (!depths.matches(w, h, GL_RG32F, int(n))) depths = Texture::target_array(w, h, int(n), GL_RG32F);
-    Program& depth = ctx.program(layer_depth_program());
-    ctx.timed("depth_order", [&] {
-      for (std::size_t i = 0; i < n; ++i) {
-        const Layer& l = scene.layers[i];
-        const glm::dvec3 c = layers[i].card_c, nn = layers[i].card_n;
-        Framebuffer fb = Framebuffer::with_layer(depths, int(i));
-        fb.bind();
-        depth.set("u_size", float(w), float(h));
-        depth.set("u_centre", float(c.x), float(c.y), float(c.z));
-        depth.set("u_normal", float(nn.x), float(nn.y), float(nn.z));
-        depth.set("u_disp", displacement_code(l, bool(layers[i].displacement)));
-        depth.set("u_s1", float(l.shadow.displacement_scale));
-        depth.set("u_s2", float(l.shadow.thickness_scale));
-        depth.texture("g_aux", layers[i].g_aux.id());
-        depth.texture("g_geo", layers[i].g_geo.id());
-        depth.draw();
-      }
-    });
-    DepthOrder order;
-    order.count = int(n);
-    order.depths = &depths;
-    auto overlaps = [&](std::size_t i, std::size_t j) {
-      const double* a = layers[i].map_rect;
-      const double* b = layers[j].map_rect;
-      return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
-    };
-    std::vector<int> max_rank(n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < n; ++j)
-        if (i != j && overlaps(i, j)) ++max_rank[i];
+    // Each layer's front depth at each pixel, and where each layer takes each rank (the plan's
+    // depth_order pass, depth_order.h).
+    DepthOrder order = depth_order.update(ctx, scene.layers, layers, w, h);
     LayerPass* composite = pass("composite");
     LayerPass* behind_mips = pass("behind_mips");
     // With reflective cards the composite runs again on its own last picture (SPEC §4,
@@ -182,7 +154,7 @@ struct Renderer::Impl {
       order.frame = it > 0 ? &frame : nullptr;
       for (int rank = 0; rank < int(n); ++rank)
         for (std::size_t i = 0; i < n; ++i) {
-          if (rank > max_rank[i]) continue;
+          if ((*order.tiles)[i][std::size_t(rank)].empty()) continue;  // it takes that rank nowhere
           LayerPassInput in{i, scene.layers[i], layers[i], w, h, lights, in_ping ? &ping : &pong, in_ping ? &fb_pong : &fb_ping};
           in.behind_fb = in_ping ? &fb_ping : &fb_pong;
           in.order = &order;
@@ -247,6 +219,7 @@ void Renderer::set_scene(const Scene& scene, const SceneAssets& assets) {
   m.layers.clear();
   m.out_w = m.out_h = 0;  // targets are made for the new layers at the next render
   for (auto& p : m.passes) p->scene_changed();
+  m.depth_order.forget();
   m.plan = plan_render(scene, assets);
   for (std::size_t i = 0; i < scene.layers.size(); ++i) {
     const Layer& layer = scene.layers[i];

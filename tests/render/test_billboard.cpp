@@ -250,6 +250,42 @@ TEST(BillboardRender, CrossingCardsShowTheNearerOneAtEachPixel) {
   }
 }
 
+// The depth order is light-independent: a light move reuses it; a card brought forward (its
+// rectangle, and so its decode, unchanged) gets a new one. Each layer is composited only at the ranks it takes: the crossing cards each take
+// ranks 0 and 1 (4 composites), and once one is in front everywhere, 1 and 0 alone (2).
+TEST(BillboardRender, TheDepthOrderIsKeptForLightMovesAndRedoneWhenACardMoves) {
+  Scene s = crossing_cards(false);
+  const SceneAssets assets = crossing_assets(s);
+  render::Renderer r(test::gl_context());
+  r.set_scene(s, assets);
+  const Image first = r.render();
+  EXPECT_EQ(r.stats().runs("depth_order"), 1);
+  EXPECT_EQ(r.stats().runs("composite"), 4);
+  std::vector<Light> moved = s.lights;
+  moved[0].position.x += 0.2;
+  r.render({0, 0, moved});
+  EXPECT_EQ(r.stats().runs("depth_order"), 0);
+  EXPECT_EQ(r.stats().reused("depth_order"), 1);
+  // The red card (layer 0) brought forward to depth 0.82 at its centre, its tilt kept (so its
+  // decode is kept too): 0.82 - 0.5 (x - 0.5) >= 0.67 > 0.5 + 0.5 (x - 0.5), in front of the
+  // green one everywhere.
+  s.layers[0].billboard->centre.z = 0.82;
+  r.set_parameters(s);
+  const Image front = r.render();
+  EXPECT_EQ(r.stats().runs("decode"), 0);
+  EXPECT_EQ(r.stats().runs("depth_order"), 1);
+  EXPECT_EQ(r.stats().runs("composite"), 2);
+  for (int u : {25, 40, 60, 75}) {
+    EXPECT_GT(front.at(u, 50, 0), 0.99f) << u;
+    EXPECT_LT(front.at(u, 50, 1), 0.01f) << u;
+  }
+  EXPECT_GT(first.at(75, 50, 1), 0.99f);  // green was in front there before
+  render::Renderer fresh(test::gl_context());
+  fresh.set_scene(s, assets);
+  std::string where;
+  EXPECT_EQ(test::max_abs_diff(front, fresh.render(), &where), 0.0) << "the moved card against a new renderer's, at " << where;
+}
+
 TEST(BillboardRender, ViewsShowTheFrontMostLayerAtEachPixel) {
   const Scene s = crossing_cards(false);
   render::Renderer r(test::gl_context());
