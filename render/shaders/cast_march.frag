@@ -21,6 +21,7 @@ uniform float u_p_s1;
 uniform vec3 u_c_centre;     // the occluder's plane, rectangle (output pixels) and shell
 uniform vec3 u_c_normal;
 uniform vec4 u_c_rect;
+uniform vec4 u_c_box;        // the tiles where the occluder covers, within its rectangle: (x0, y0, x1, y1), output pixels
 uniform vec2 u_c_depths;     // (lowest back, highest front) the occluder's shell can have over its rectangle
 uniform int u_c_disp;
 uniform float u_c_s1;
@@ -54,12 +55,12 @@ void main() {
     }
     vec3 d = normalize(to_light);
     float inside = 0.0;
-    // Only the stretch of the ray over the occluder's rectangle, and between the depths its shell
-    // can reach there, can meet the shell: march from the step where the ray enters that box to
-    // the one where it leaves (the same samples as a march from the start, without the ones that
-    // cannot count).
-    vec3 r0 = vec3(u_c_rect.x / S, (u_size.y - u_c_rect.y - u_c_rect.w) / S, u_c_depths.x);  // the box, scene units
-    vec3 r1 = vec3(r0.xy + u_c_rect.zw / S, u_c_depths.y);
+    // Only the stretch of the ray over the tiles the occluder covers, and between the depths its
+    // shell can reach there, can meet the shell: march from the step where the ray enters that
+    // box to the one where it leaves (the same samples as a march from the start, without the
+    // ones that cannot count).
+    vec3 r0 = vec3(u_c_box.x / S, (u_size.y - u_c_box.w) / S, u_c_depths.x);  // the box, scene units
+    vec3 r1 = vec3(u_c_box.z / S, (u_size.y - u_c_box.y) / S, u_c_depths.y);
     float t_in = 0.0, t_out = 1.0e30;
     for (int a = 0; a < 3; ++a) {
       float o = X[a], v = d[a];

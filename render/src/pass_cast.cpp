@@ -87,6 +87,20 @@ std::optional<std::array<int, 4>> reaching_pixels(const std::array<double, 4>& b
                             clampi(std::ceil(py1), h)};
 }
 
+// The box (x0, y0, x1, y1; output pixels, rows from the top) of the tiles in `cover` (a layer's
+// LayerGpu::cover) within its map rectangle `rect` (x, y, width, height); none when they do not meet.
+std::optional<std::array<float, 4>> cover_box(const std::vector<std::array<int, 4>>& cover, const std::array<float, 4>& rect) {
+  float x0 = 1.0e30f, y0 = 1.0e30f, x1 = -1.0e30f, y1 = -1.0e30f;
+  for (const auto& r : cover) {
+    x0 = std::min(x0, float(r[0])), y0 = std::min(y0, float(r[1]));
+    x1 = std::max(x1, float(r[2])), y1 = std::max(y1, float(r[3]));
+  }
+  x0 = std::max(x0, rect[0]), y0 = std::max(y0, rect[1]);
+  x1 = std::min(x1, rect[0] + rect[2]), y1 = std::min(y1, rect[1] + rect[3]);
+  if (!(x0 < x1 && y0 < y1)) return std::nullopt;
+  return std::array<float, 4>{x0, y0, x1, y1};
+}
+
 class CastShadowPass final : public LayerPass {
  public:
   const char* name() const override { return "cast_shadow"; }
@@ -130,6 +144,10 @@ class CastShadowPass final : public LayerPass {
         if (j == in.index) continue;
         const LayerGpu& c = gpu[j];
         const std::array<float, 4> rect = c.map_rect_px(in.w, in.h);
+        // Only where the occluder covers can a step count: the box of its cover's tiles within
+        // its rectangle (output pixels, rows from the top).
+        const std::optional<std::array<float, 4>> box = cover_box(c.cover, rect);
+        if (!box) continue;  // it covers no pixel: it casts nothing
         march.set("u_size", float(in.w), float(in.h));
         march.set("u_p_centre", float(g.card_c.x), float(g.card_c.y), float(g.card_c.z));
         march.set("u_p_normal", float(g.card_n.x), float(g.card_n.y), float(g.card_n.z));
@@ -138,7 +156,9 @@ class CastShadowPass final : public LayerPass {
         march.set("u_c_centre", float(c.card_c.x), float(c.card_c.y), float(c.card_c.z));
         march.set("u_c_normal", float(c.card_n.x), float(c.card_n.y), float(c.card_n.z));
         march.set("u_c_rect", rect[0], rect[1], rect[2], rect[3]);
-        const std::array<double, 2> depths = layer_depths(c, rect, in.w, in.h, layers[j], true);
+        march.set("u_c_box", (*box)[0], (*box)[1], (*box)[2], (*box)[3]);
+        const std::array<float, 4> box_rect = {(*box)[0], (*box)[1], (*box)[2] - (*box)[0], (*box)[3] - (*box)[1]};
+        const std::array<double, 2> depths = layer_depths(c, box_rect, in.w, in.h, layers[j], true);
         march.set("u_c_depths", float(depths[0]), float(depths[1]));
         march.set("u_c_disp", displacement_code(layers[j], bool(c.displacement)));
         march.set("u_c_s1", float(layers[j].shadow.displacement_scale));
@@ -152,7 +172,7 @@ class CastShadowPass final : public LayerPass {
         march.texture("g_geo_c", c.g_geo.id());
         // Only the receiver's pixels whose rays can reach the occluder's box march (the others add 0).
         const std::optional<std::array<int, 4>> reach =
-            reaching_pixels(scene_rect(rect, in.w, in.h), depths, front, in.lights, in.w, in.h);
+            reaching_pixels(scene_rect(box_rect, in.w, in.h), depths, front, in.lights, in.w, in.h);
         if (reach) {
           const auto [x0, y0, x1, y1] = *reach;
           if (x1 <= x0 || y1 <= y0) continue;
