@@ -101,6 +101,18 @@ std::optional<std::array<float, 4>> cover_box(const std::vector<std::array<int, 
   return std::array<float, 4>{x0, y0, x1, y1};
 }
 
+// Whether every ray toward the lights rises from the receiver's front (depths `front`) and so
+// never comes down to an occluder whose shell lies wholly below it (depths `depths`): then it
+// casts nothing onto the receiver. A directional light's rays rise when it is above the horizon,
+// a point light's when it is above the receiver.
+bool rays_pass_above(const std::array<double, 2>& depths, const std::array<double, 2>& front, const std::vector<Light>& lights) {
+  if (!(depths[1] < front[0])) return false;
+  for (const Light& l : lights) {
+    if (l.type == LightType::Directional ? !(glm::normalize(l.direction).z > 0.0) : !(l.position.z > front[1])) return false;
+  }
+  return true;
+}
+
 class CastShadowPass final : public LayerPass {
  public:
   const char* name() const override { return "cast_shadow"; }
@@ -159,6 +171,7 @@ class CastShadowPass final : public LayerPass {
         march.set("u_c_box", (*box)[0], (*box)[1], (*box)[2], (*box)[3]);
         const std::array<float, 4> box_rect = {(*box)[0], (*box)[1], (*box)[2] - (*box)[0], (*box)[3] - (*box)[1]};
         const std::array<double, 2> depths = layer_depths(c, box_rect, in.w, in.h, layers[j], true);
+        if (rays_pass_above(depths, front, in.lights)) continue;  // an occluder behind the receiver
         march.set("u_c_depths", float(depths[0]), float(depths[1]));
         march.set("u_c_disp", displacement_code(layers[j], bool(c.displacement)));
         march.set("u_c_s1", float(layers[j].shadow.displacement_scale));

@@ -1,7 +1,9 @@
 // The shade pass: the shading parameters c of each light axis from c_D, c_A and c_S, combined and
-// remapped (shade.frag, shading.glsl). Light-dependent where the diffuse term or shadows are used.
+// remapped (shade.frag, shading.glsl), over the tiles the layer covers (off it nothing reads them;
+// the shading view shows 0 there). Light-dependent where the diffuse term or shadows are used.
 #include "mock3d/render/plan.h"
 #include "pass_context.h"
+#include "rect_batch.h"
 
 namespace mock3d::render {
 namespace {
@@ -51,10 +53,18 @@ class ShadePass final : public LayerPass {
       if (combine != 0 && (use_diffuse || use_ao || use_shadow))
         shade.set("u_weights", float(layer.combine.weight_diffuse), float(layer.combine.weight_ao),
                   float(layer.combine.weight_shadow));
-      shade.draw();
+      // The composite reads the shading only where the layer covers: where it covers less than
+      // 9/10 of the output, only the tiles it covers are shaded (LayerGpu::cover).
+      long long covered = 0;
+      for (const auto& r : g.cover) covered += (long long)(r[2] - r[0]) * (r[3] - r[1]);
+      rects.upload(covered < (long long)in.w * in.h * 9 / 10 ? g.cover : std::vector<std::array<int, 4>>{{0, 0, in.w, in.h}});
+      rects.draw(shade, 1.0f, in.w, in.h);
     });
     g.key_shade = key;
   }
+
+ private:
+  RectBatch rects;  ///< what the shading is drawn over: the output, or the tiles the layer covers
 };
 
 }  // namespace

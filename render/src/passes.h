@@ -172,8 +172,8 @@ struct ShadeVariant {
 };
 
 inline ProgramInterface shade_program(const ShadeVariant& v = {}) {
-  ProgramInterface p{"shade", "fullscreen.vert", "shade.frag",
-                     {{"u_axes", GL_INT}, {"u_remap", GL_FLOAT_VEC3}},
+  ProgramInterface p{"shade", "rects.vert", "shade.frag",
+                     rect_uniforms({{"u_axes", GL_INT}, {"u_remap", GL_FLOAT_VEC3}}),
                      {},
                      1,
                      {{"K_LIGHTS", v.lights}, {"K_DIFFUSE", v.diffuse}, {"K_AO", v.ao}, {"K_SHADOW", v.shadow},

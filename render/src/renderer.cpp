@@ -370,7 +370,13 @@ Image Renderer::render(const RenderOptions& options) {
   // One layer's pass view (not the composite): where the layer lacks the pass, AO 0, c_S 1, heights 0.
   auto layer_view = [&](const LayerGpu& g) -> Image {
     switch (options.view) {
-      case View::Shading: return read_texture(g.t_shade, 4, Encoding::Data);
+      case View::Shading: {  // computed only where the layer covers (pass_shade.cpp): 0 off it
+        Image o = read_texture(g.t_shade, 4, Encoding::Data);
+        const Image cov = read_texture(g.g_aux, 1, Encoding::Data);
+        for (std::size_t p = 0; p < cov.pixel_count(); ++p)
+          if (!(cov.pixels[p] > 0.0f)) std::fill_n(o.pixels.begin() + std::ptrdiff_t(p * 4), 4, 0.0f);
+        return o;
+      }
       case View::Normal: {  // (n, T) from g_aux (coverage, n_z, n_x, n_y) and g_geo (G, T or -1, Z)
         const Image aux = read_texture(g.g_aux, 4, Encoding::Data), geo = read_texture(g.g_geo, 4, Encoding::Data);
         Image o(aux.width, aux.height, 4, 0.0f, Encoding::Data);

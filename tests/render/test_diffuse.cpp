@@ -44,6 +44,11 @@ TEST(Diffuse, SphereMatchesNDotLPerPixel) {
       ++checked;
     }
   EXPECT_GT(checked, 7500);  // pi 0.39^2 128^2 = 7836 interior pixels
+  // Off the shape the shading view is 0: the shading is computed only where the layer covers.
+  for (int v = 0; v < 128; ++v)
+    for (int u = 0; u < 128; ++u)
+      if (std::hypot((u + 0.5) / 128 - 0.5, (v + 0.5) / 128 - 0.5) > 0.42)
+        for (int k = 0; k < 4; ++k) ASSERT_EQ(c.at(u, v, k), 0.0f) << "pixel (" << u << ", " << v << ")";
 }
 
 TEST(Diffuse, HemisphereLitFromAboveIsBrightOnTopAndFlipYFlipsIt) {
