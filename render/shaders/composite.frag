@@ -98,6 +98,10 @@ uniform sampler2DArray t_depths;
 // met) the mirror shows that picture there, else the environment lookup.
 uniform sampler2D t_frame;
 uniform int u_frame_valid;
+// What the ray can meet of each layer: the box of the pixels it covers, (x0, y0, x1, y1) in scene
+// units, and its depths (least, greatest); the march runs only where the ray crosses one.
+uniform vec4 u_order_box[32];
+uniform vec2 u_order_depths[32];
 #endif
 #endif
 layout(location = 0) out vec4 o_colour;
@@ -170,9 +174,31 @@ void main() {
     vec3 X = vec3(p, mine);
     float Sp = max(u_size.x, u_size.y);
     bool hit = false;
-    // Steps of one output pixel along the ray (at most 2048), so that a thin part is not stepped over.
+    // Steps of one output pixel along the ray (at most 2048), so that a thin part is not stepped
+    // over: those of them that lie within some other layer's box (a step more each side for the
+    // rounding), the only ones that can meet it.
     float step_len = 1.0 / Sp;
-    for (int m = 1; m <= 2048 && !hit; ++m) {
+    float t_lo = 1.0e30, t_hi = -1.0e30;
+    for (int j = 0; j < u_layer_count; ++j) {
+      vec3 b0 = vec3(u_order_box[j].xy, u_order_depths[j].x), b1 = vec3(u_order_box[j].zw, u_order_depths[j].y);
+      float t_in = 0.0, t_out = 1.0e30;
+      for (int a = 0; a < 3; ++a) {
+        if (abs(rd[a]) < 1.0e-9) {
+          if (X[a] < b0[a] || X[a] > b1[a]) t_out = -1.0;
+        } else {
+          float t0 = (b0[a] - X[a]) / rd[a], t1 = (b1[a] - X[a]) / rd[a];
+          t_in = max(t_in, min(t0, t1));
+          t_out = min(t_out, max(t0, t1));
+        }
+      }
+      if (j != u_self && t_in <= t_out) {
+        t_lo = min(t_lo, t_in);
+        t_hi = max(t_hi, t_out);
+      }
+    }
+    int m_first = t_lo <= t_hi ? max(1, int(floor(min(t_lo / step_len, 4096.0))) - 1) : 2049;
+    int m_last = t_lo <= t_hi ? min(2048, int(ceil(min(t_hi / step_len, 4096.0))) + 1) : 0;
+    for (int m = m_first; m <= m_last && !hit; ++m) {
       vec3 Q = X + float(m) * step_len * rd;
       if (Q.x < 0.0 || Q.y < 0.0 || Q.x > u_extent.x || Q.y > u_extent.y || Q.z < 0.0 || Q.z > 1.0) {
         break;

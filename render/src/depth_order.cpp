@@ -41,6 +41,36 @@ std::vector<std::vector<Rects>> rank_tiles(const std::vector<std::vector<float>>
   return out;
 }
 
+std::vector<std::array<float, 6>> layer_bounds(const std::vector<std::vector<float>>& fronts,
+                                               const std::vector<std::vector<float>>& backs, int w, int h) {
+  if (fronts.size() != backs.size()) fail("depth order", "fronts and backs of different layer counts");
+  const float S = float(std::max(w, h));
+  std::vector<std::array<float, 6>> out;
+  for (std::size_t i = 0; i < fronts.size(); ++i) {
+    const std::vector<float>& f = fronts[i];
+    const std::vector<float>& b = backs[i];
+    if (f.size() != std::size_t(w) * std::size_t(h) || b.size() != f.size())
+      fail("depth order", "a layer's depths are not " + std::to_string(w) + "x" + std::to_string(h));
+    int x0 = w, y0 = h, x1 = -1, y1 = -1;
+    float z0 = 1.0e30f, z1 = -1.0e30f;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t p = std::size_t(y) * std::size_t(w) + std::size_t(x);
+        if (!(f[p] >= 0.0f)) continue;
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        z0 = std::min(z0, std::min(b[p], f[p] - 0.03f));  // composite.frag's test, in the same floats
+        z1 = std::max(z1, f[p]);
+      }
+    if (x1 < 0) {
+      out.push_back({1.0f, 1.0f, 0.0f, 0.0f, 1.0f, 0.0f});
+      continue;
+    }
+    // Pixel rows from the top: row v spans scene y in [(h - v - 1) / S, (h - v) / S].
+    out.push_back({float(x0) / S, float(h - y1 - 1) / S, float(x1 + 1) / S, float(h - y0) / S, z0, z1});
+  }
+  return out;
+}
+
 const DepthOrder& DepthOrderStage::update(PassContext& ctx, const std::vector<Layer>& layers, const std::vector<LayerGpu>& gpu,
                                           int w, int h) {
   const std::size_t n = gpu.size();
@@ -60,6 +90,7 @@ const DepthOrder& DepthOrderStage::update(PassContext& ctx, const std::vector<La
   order_.count = int(n);
   order_.depths = &depths_;
   order_.tiles = &tiles_;
+  order_.bounds = &bounds_;
   order_.frame = nullptr;
   if (key == key_) {
     ctx.reused("depth_order");
@@ -67,7 +98,8 @@ const DepthOrder& DepthOrderStage::update(PassContext& ctx, const std::vector<La
   }
   Program& depth = ctx.program(layer_depth_program());
   ctx.timed("depth_order", [&] {
-    std::vector<std::vector<float>> fronts(n, std::vector<float>(std::size_t(w) * std::size_t(h)));
+    std::vector<std::vector<float>> fronts(n, std::vector<float>(std::size_t(w) * std::size_t(h))), backs = fronts;
+    std::vector<float> rg(std::size_t(w) * std::size_t(h) * 2);
     for (std::size_t i = 0; i < n; ++i) {
       const Layer& l = layers[i];
       const glm::dvec3 c = gpu[i].card_c, nn = gpu[i].card_n;
@@ -83,10 +115,12 @@ const DepthOrder& DepthOrderStage::update(PassContext& ctx, const std::vector<La
       depth.texture("g_geo", gpu[i].g_geo.id());
       depth.draw();
       glPixelStorei(GL_PACK_ALIGNMENT, 4);
-      glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, fronts[i].data());
+      glReadPixels(0, 0, w, h, GL_RG, GL_FLOAT, rg.data());
+      for (std::size_t p = 0; p < fronts[i].size(); ++p) fronts[i][p] = rg[p * 2], backs[i][p] = rg[p * 2 + 1];
     }
     check_gl("reading back the layers' depths");
     tiles_ = rank_tiles(fronts, w, h);
+    bounds_ = layer_bounds(fronts, backs, w, h);
   });
   key_ = key;
   return order_;

@@ -24,6 +24,14 @@ using Rects = std::vector<std::array<int, 4>>;
 /// on the same float values.
 std::vector<std::vector<Rects>> rank_tiles(const std::vector<std::vector<float>>& fronts, int w, int h);
 
+/// What a reflected ray can meet of each layer (composite.frag's march through the cube, K_RANKED
+/// with K_REFLECT): (x0, y0, x1, y1, z0, z1), the box in scene units (y up) of the pixels it covers
+/// and the depths between its shell's back (less 0.03, the least depth a mirror's ray meets) and
+/// its front there; an empty box (x0 > x1) for a layer that covers nothing. fronts and backs as
+/// rank_tiles' fronts, S = max(w, h) pixels a unit.
+std::vector<std::array<float, 6>> layer_bounds(const std::vector<std::vector<float>>& fronts,
+                                               const std::vector<std::vector<float>>& backs, int w, int h);
+
 /// The depth description of the scene's layers and their rank tiles, brought up to date.
 class DepthOrderStage {
  public:
@@ -37,6 +45,7 @@ class DepthOrderStage {
   Texture depths_;         ///< RG32F array: (front, back) per layer, -1 off it
   std::string key_;        ///< what depths_ and tiles_ were made from
   std::vector<std::vector<Rects>> tiles_;
+  std::vector<std::array<float, 6>> bounds_;
   DepthOrder order_;
 };
 

@@ -71,6 +71,14 @@ class CompositePass final : public LayerPass {
         composite.texture("t_depths", in.order->depths->id());
         if (reflect) {
           composite.set("u_frame_valid", in.order->frame ? 1 : 0);
+          std::vector<float> box(4 * kMaxOrderedLayers, 0.0f), depths(2 * kMaxOrderedLayers, 0.0f);
+          for (std::size_t j = 0; j < in.order->bounds->size() && j < std::size_t(kMaxOrderedLayers); ++j) {
+            const std::array<float, 6>& b = (*in.order->bounds)[j];
+            std::copy(b.begin(), b.begin() + 4, box.begin() + std::ptrdiff_t(j * 4));
+            depths[j * 2] = b[4], depths[j * 2 + 1] = b[5];
+          }
+          composite.set_array_vec4("u_order_box", box);
+          composite.set_array_vec2("u_order_depths", depths);
           composite.texture("t_frame", in.order->frame ? in.order->frame->id() : ctx.dummy.id());
         }
       }

@@ -141,6 +141,8 @@ struct DepthOrder {
   /// (*tiles)[i][r]: the tiles where layer i takes rank r (depth_order.h rank_tiles); the
   /// composite of layer i at rank r is drawn there only, and not at all where there are none.
   const std::vector<std::vector<std::vector<std::array<int, 4>>>>* tiles = nullptr;
+  /// (*bounds)[i]: what a reflected ray can meet of layer i (depth_order.h layer_bounds).
+  const std::vector<std::array<float, 6>>* bounds = nullptr;
   /// From the second iteration of a scene with reflective cards: the last picture, which
   /// reflected rays that meet another layer show (composite.frag).
   const Texture* frame = nullptr;

@@ -235,7 +235,8 @@ inline ProgramInterface composite_program(const CompositeVariant& v = {}) {
     p.samplers.push_back({"t_depths", GL_SAMPLER_2D_ARRAY});
     if (r) {
       p.samplers.push_back({"t_frame", GL_SAMPLER_2D});
-      u.push_back({"u_frame_valid", GL_INT});
+      u.insert(u.end(), {{"u_frame_valid", GL_INT}, {"u_order_box", GL_FLOAT_VEC4, kMaxOrderedLayers},
+                         {"u_order_depths", GL_FLOAT_VEC2, kMaxOrderedLayers}});
     }
   }
   if (r) {

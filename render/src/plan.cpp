@@ -101,8 +101,8 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
     }
     plan.passes.insert(composites, {-1, "depth_order",
                            std::to_string(scene.layers.size()) +
-                               " layers with cards: each composited per pixel in depth order (nearest last), once for each "
-                               "depth rank its rectangle can take" +
+                               " layers with cards: each composited per pixel in depth order (nearest last), over the tiles "
+                               "where it takes each depth rank (light-independent, cached)" +
                                (plan.optics_iterations > 1 ? ", " + std::to_string(plan.optics_iterations) +
                                                                  " times: reflections between cards see the last picture"
                                                            : std::string()),

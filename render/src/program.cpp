@@ -185,6 +185,10 @@ void Program::set_array(const std::string& n, const std::vector<int>& v) {
 void Program::set_array(const std::string& n, const std::vector<float>& v) {
   glUniform1fv(slot(n, GL_FLOAT, int(v.size())).location, GLsizei(v.size()), v.data());
 }
+void Program::set_array_vec2(const std::string& n, const std::vector<float>& v) {
+  glUniform2fv(slot(n, GL_FLOAT_VEC2, int(v.size() / 2)).location, GLsizei(v.size() / 2), v.data());
+}
+
 void Program::set_array_vec3(const std::string& n, const std::vector<float>& v) {
   glUniform3fv(slot(n, GL_FLOAT_VEC3, int(v.size() / 3)).location, GLsizei(v.size() / 3), v.data());
 }

@@ -65,6 +65,7 @@ class Program {
   void set(const std::string& name, int x);
   void set_array(const std::string& name, const std::vector<int>& v);
   void set_array(const std::string& name, const std::vector<float>& v);
+  void set_array_vec2(const std::string& name, const std::vector<float>& xy);
   void set_array_vec3(const std::string& name, const std::vector<float>& xyz);
   void set_array_vec4(const std::string& name, const std::vector<float>& xyzw);
   /// Binds `texture` (of the declared sampler type) for the next draw.

@@ -91,6 +91,29 @@ TEST(DepthOrder, EqualDepthsGoByLayerOrderAndUncoveredPixelsTakeNoRank) {
 
 TEST(DepthOrder, DepthsOfTheWrongSizeAreRefused) {
   EXPECT_THROW(rank_tiles({std::vector<float>(10, 0.0f)}, W, H), Error);
+  EXPECT_THROW(layer_bounds({std::vector<float>(10, 0.0f)}, {std::vector<float>(10, 0.0f)}, W, H), Error);
+}
+
+// What a mirror's ray can meet of a layer: the box of its pixels in scene units (S = 37 pixels a
+// unit, rows from the top: row v spans y in [(21 - v - 1) / S, (21 - v) / S]) and its depths from
+// the least of its back and its front less 0.03 to its greatest front.
+TEST(DepthOrder, ALayersBoundsAreItsPixelsBoxAndTheDepthsAMirrorsRayMeets) {
+  std::vector<float> front = rect_layer(8, 0, 24, 16, 0.5f), back = rect_layer(8, 0, 24, 16, 0.49f);
+  back[std::size_t(3) * W + 10] = 0.2f;   // one deep pixel of shell
+  front[std::size_t(15) * W + 23] = 0.6f;  // one raised pixel, in the last row and column
+  const auto b = layer_bounds({front, rect_layer(0, 0, 0, 0, 0.0f)}, {back, rect_layer(0, 0, 0, 0, 0.0f)}, W, H);
+  ASSERT_EQ(b.size(), 2u);
+  const float S = 37.0f;
+  EXPECT_FLOAT_EQ(b[0][0], 8 / S);
+  EXPECT_FLOAT_EQ(b[0][1], (21 - 16) / S);
+  EXPECT_FLOAT_EQ(b[0][2], 24 / S);
+  EXPECT_FLOAT_EQ(b[0][3], 21 / S);
+  EXPECT_FLOAT_EQ(b[0][4], 0.2f);
+  EXPECT_FLOAT_EQ(b[0][5], 0.6f);
+  EXPECT_GT(b[1][0], b[1][2]);  // a layer that covers nothing: an empty box
+  // Without the deep pixel the least depth is the front less 0.03 (the back lies above it).
+  back[std::size_t(3) * W + 10] = 0.49f;
+  EXPECT_FLOAT_EQ(layer_bounds({front}, {back}, W, H)[0][4], 0.5f - 0.03f);
 }
 
 }  // namespace
