@@ -4,6 +4,7 @@
 // DIR/performance.md.
 //
 //   mock3d-bench-pipeline [--out DIR] [--quick]
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -47,9 +48,9 @@ LightPath orbit(int frames) {
 
 // The command `args` through the program, in ms (the process's start included, as an artist or a
 // farm pays it); fails when it fails.
-double command_ms(const std::string& args) {
+double command_ms(const std::string& args, const std::string& env = "") {
   const auto t0 = Clock::now();
-  const std::string cmd = std::string(MOCK3D_CLI) + " " + args + " > /dev/null 2>&1";
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(MOCK3D_CLI) + " " + args + " > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) fail(args, "the command failed");
   return ms_since(t0);
 }
@@ -151,6 +152,20 @@ int main(int argc, char** argv) {
                       fmt("%.0f", command_ms), fmt("%.0f", cold_ms), fmt("%.0f", sequence / frames),
                       fmt("%.1f", sequence / 1000.0), fmt("%.1f", command_ms * frames / sequence), fmt("%.1f", cold_ms * frames / sequence)});
     }
+    // What a command pays before and around its render: the program's start, and its first
+    // touches of memory (with glibc's huge pages, where the kernel gives them only on request).
+    const std::string demo_args = "render '" + dir + "/demo/scene.json' -o '" + dir + "/demo.png' --quiet";
+    const std::string huge = "GLIBC_TUNABLES=glibc.malloc.hugetlb=1";
+    std::vector<std::vector<std::string>> starts;
+    for (const auto& [what, args, env] : std::vector<std::array<std::string, 3>>{
+             {"`mock3d --help`: the program's start alone", "--help", ""},
+             {"`render` the demo", demo_args, ""},
+             {"`render` the demo, with `" + huge + "`", demo_args, huge}}) {
+      std::vector<double> t;
+      for (int k = 0; k < cold_runs; ++k) t.push_back(command_ms(args, env));
+      std::printf("%s: %.0f ms\n", what.c_str(), bench::median(t));
+      starts.push_back({what, fmt("%.0f", bench::median(t))});
+    }
     const std::string body =
         "## Light animations: one renderer against cold renders\n\n"
         "Measured on " + bench::machine_description() + ", Mesa llvmpipe, with `build/bench/mock3d-bench-pipeline`: a point "
@@ -163,7 +178,16 @@ int main(int argc, char** argv) {
         "\n- A command per frame also creates its context and reads and uploads the scene's images; a new renderer per "
         "frame compiles its programs and recomputes every pass. What one renderer saves is the light-independent work; "
         "where a scene's cost is mostly light-dependent (the demo's shadows cast between its cards and its composites) "
-        "a frame still costs most of a cold render.\n";
+        "a frame still costs most of a cold render.\n\n"
+        "A command on its own (medians of " + std::to_string(cold_runs) + ", the process's start included):\n\n" +
+        bench::markdown_table({"command", "ms"}, starts) +
+        "\n- The program's start is mostly the dynamic loader binding the libraries it links (OpenImageIO's image formats "
+        "among them), before `main`.\n"
+        "- A command's first render touches its images' and render targets' memory for the first time. Where the kernel "
+        "gives transparent huge pages only on request (`/sys/kernel/mm/transparent_hugepage/enabled` reads `[madvise]`, "
+        "Debian's default), that memory arrives one 4 KiB page fault at a time, which on a virtual machine is much of a "
+        "cold render. glibc 2.35 and later asks for huge pages for its allocations when the tunable above is set in the "
+        "command's environment; the pictures are the same.\n";
     bench::write_section((fs::path(out) / "performance.md").string(), "pipeline", body);
     bench::write_section((fs::path(out) / "performance.md").string(), "layered", layered_section(dir, quick ? 2 : 5));
     std::printf("%s\n", (fs::path(out) / "performance.md").string().c_str());
