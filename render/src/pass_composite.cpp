@@ -139,9 +139,7 @@ class CompositePass final : public LayerPass {
       // branches on.
       const std::vector<std::array<int, 4>>& cover =
           variant.ranked ? (*in.order->tiles)[in.index][std::size_t(in.rank)] : g.cover;
-      long long covered = 0;
-      for (const auto& r : cover) covered += (long long)(r[2] - r[0]) * (r[3] - r[1]);
-      const bool part = in.behind_fb && covered < (long long)w * h * 9 / 10;
+      const bool part = in.behind_fb && covers_part(cover, w, h);
       if (part) {
         if (!in.target_holds_behind) {
           glBindFramebuffer(GL_READ_FRAMEBUFFER, in.behind_fb->id());

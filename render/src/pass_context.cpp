@@ -118,4 +118,10 @@ std::vector<std::array<int, 4>> cover_rects(const std::vector<float>& tiles, int
   return done;
 }
 
+bool covers_part(const std::vector<std::array<int, 4>>& rects, int w, int h) {
+  long long covered = 0;
+  for (const auto& r : rects) covered += (long long)(r[2] - r[0]) * (r[3] - r[1]);
+  return covered < (long long)w * h * 9 / 10;
+}
+
 }  // namespace mock3d::render

@@ -44,6 +44,10 @@ inline constexpr int kCoverTile = 8;
 /// w x h output (x0, y0, x1, y1, clipped to it): each row's runs of marked tiles, a run grown over
 /// the rows below while they have the same run.
 std::vector<std::array<int, 4>> cover_rects(const std::vector<float>& tiles, int tw, int th, int w, int h);
+/// Whether the rectangles (x0, y0, x1, y1; not overlapping) cover less than 9/10 of a w x h
+/// output: then a pass drawn over the tiles a layer covers draws those rectangles, not the whole
+/// output (on a software device a shader pays for every pixel it is drawn over).
+bool covers_part(const std::vector<std::array<int, 4>>& rects, int w, int h);
 
 struct LayerGpu {
   Texture shape, displacement, controls, gloss;

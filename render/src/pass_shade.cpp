@@ -55,9 +55,7 @@ class ShadePass final : public LayerPass {
                   float(layer.combine.weight_shadow));
       // The composite reads the shading only where the layer covers: where it covers less than
       // 9/10 of the output, only the tiles it covers are shaded (LayerGpu::cover).
-      long long covered = 0;
-      for (const auto& r : g.cover) covered += (long long)(r[2] - r[0]) * (r[3] - r[1]);
-      rects.upload(covered < (long long)in.w * in.h * 9 / 10 ? g.cover : std::vector<std::array<int, 4>>{{0, 0, in.w, in.h}});
+      rects.upload(covers_part(g.cover, in.w, in.h) ? g.cover : std::vector<std::array<int, 4>>{{0, 0, in.w, in.h}});
       rects.draw(shade, 1.0f, in.w, in.h);
     });
     g.key_shade = key;
