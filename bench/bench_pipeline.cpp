@@ -153,14 +153,15 @@ int main(int argc, char** argv) {
                       fmt("%.1f", sequence / 1000.0), fmt("%.1f", command_ms * frames / sequence), fmt("%.1f", cold_ms * frames / sequence)});
     }
     // What a command pays before and around its render: the program's start, and its first
-    // touches of memory (with glibc's huge pages, where the kernel gives them only on request).
+    // touches of memory (with and without its heap marked for huge pages, docs/conventions.md).
     const std::string demo_args = "render '" + dir + "/demo/scene.json' -o '" + dir + "/demo.png' --quiet";
-    const std::string huge = "GLIBC_TUNABLES=glibc.malloc.hugetlb=1";
     std::vector<std::vector<std::string>> starts;
     for (const auto& [what, args, env] : std::vector<std::array<std::string, 3>>{
              {"`mock3d --help`: the program's start alone", "--help", ""},
              {"`render` the demo", demo_args, ""},
-             {"`render` the demo, with `" + huge + "`", demo_args, huge}}) {
+             {"`render` the demo, its heap not marked for huge pages (`MOCK3D_HUGE_PAGES=0`)", demo_args, "MOCK3D_HUGE_PAGES=0"},
+             {"`render` the demo, with glibc's own huge pages (`GLIBC_TUNABLES=glibc.malloc.hugetlb=1`)", demo_args,
+              "MOCK3D_HUGE_PAGES=0 GLIBC_TUNABLES=glibc.malloc.hugetlb=1"}}) {
       std::vector<double> t;
       for (int k = 0; k < cold_runs; ++k) t.push_back(command_ms(args, env));
       std::printf("%s: %.0f ms\n", what.c_str(), bench::median(t));
@@ -186,8 +187,8 @@ int main(int argc, char** argv) {
         "- A command's first render touches its images' and render targets' memory for the first time. Where the kernel "
         "gives transparent huge pages only on request (`/sys/kernel/mm/transparent_hugepage/enabled` reads `[madvise]`, "
         "Debian's default), that memory arrives one 4 KiB page fault at a time, which on a virtual machine is much of a "
-        "cold render. glibc 2.35 and later asks for huge pages for its allocations when the tunable above is set in the "
-        "command's environment; the pictures are the same.\n";
+        "cold render; `mock3d` marks its heap for huge pages (docs/conventions.md, Memory), much as glibc's tunable does "
+        "for every allocation. The pictures are the same.\n";
     bench::write_section((fs::path(out) / "performance.md").string(), "pipeline", body);
     bench::write_section((fs::path(out) / "performance.md").string(), "layered", layered_section(dir, quick ? 2 : 5));
     std::printf("%s\n", (fs::path(out) / "performance.md").string().c_str());

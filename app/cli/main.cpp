@@ -1,5 +1,7 @@
 // mock3d — relight mock-3D shape maps with qualitative global illumination.
 #include <cstdio>
+#include <algorithm>
+#include <cstdlib>
 #include <exception>
 
 #include "commands.h"
@@ -7,7 +9,6 @@
 #include "mock3d/core/memory.h"
 
 int main(int argc, char** argv) {
-  mock3d::keep_freed_memory();  // renders re-allocate images and targets of the same sizes
   CLI::App app{"mock3d: author shape maps and relight them with qualitative global illumination"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mock3d 0.1.0");
@@ -22,6 +23,13 @@ int main(int argc, char** argv) {
   mock3d::app::register_layered(app);
   mock3d::app::register_studio(app);
   try {
+    // Renders re-allocate images and targets of the same sizes: keep freed memory. And let the
+    // first render fault its memory in 2 MiB at a time, not 4 KiB (MOCK3D_HUGE_PAGES=0 leaves
+    // the heap as it is): 960 MiB of address space, within half of what the machine has free.
+    if (mock3d::keep_freed_memory() && mock3d::huge_pages_wanted()) {
+      const unsigned long long free_bytes = mock3d::available_memory_bytes();
+      mock3d::back_heap_with_huge_pages(std::size_t(std::min<unsigned long long>(960ull << 20, free_bytes / 2)));
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version

@@ -4,7 +4,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <new>
+#include <string>
+
+#include "mock3d/core/error.h"
 
 #include <cstddef>  // defines __GLIBC__ (through <features.h>) where the C library is glibc
 #if defined(__GLIBC__)
@@ -29,6 +33,39 @@ bool keep_freed_memory() {
 #else
   return false;
 #endif
+}
+
+bool back_heap_with_huge_pages(std::size_t bytes) {
+#if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE)
+  // Only where the kernel gives transparent huge pages on request: with "always" it already does,
+  // with "never" it will not.
+  std::FILE* f = std::fopen("/sys/kernel/mm/transparent_hugepage/enabled", "r");
+  if (!f) return false;
+  char mode[128] = {};
+  const bool read = std::fgets(mode, sizeof mode, f) != nullptr;
+  std::fclose(f);
+  if (!read || !std::strstr(mode, "[madvise]")) return false;
+  constexpr std::size_t huge = std::size_t(2) << 20;
+  if (bytes < 2 * huge) return false;
+  void* raw = std::malloc(bytes);
+  if (!raw) return false;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(raw) + huge - 1) / huge * huge;
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(raw) + bytes) / huge * huge;
+  const bool ok = end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
+  std::free(raw);  // stays mapped in the heap (keep_freed_memory), marked for huge pages
+  return ok;
+#else
+  (void)bytes;
+  return false;
+#endif
+}
+
+bool huge_pages_wanted() {
+  const char* e = std::getenv("MOCK3D_HUGE_PAGES");
+  if (!e || !*e) return true;
+  const std::string v = e;
+  if (v != "0" && v != "1") fail("MOCK3D_HUGE_PAGES", "\"" + v + "\" is not 0 or 1 (or unset it)");
+  return v == "1";
 }
 
 void* allocate_huge_block(std::size_t bytes) {

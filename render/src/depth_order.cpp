@@ -98,8 +98,14 @@ const DepthOrder& DepthOrderStage::update(PassContext& ctx, const std::vector<La
   }
   Program& depth = ctx.program(layer_depth_program());
   ctx.timed("depth_order", [&] {
-    std::vector<std::vector<float>> fronts(n, std::vector<float>(std::size_t(w) * std::size_t(h))), backs = fronts;
-    std::vector<float> rg(std::size_t(w) * std::size_t(h) * 2);
+    // Kept between updates: a card dragged in the studio redoes this every frame, and new
+    // memory costs a page fault per 4 KiB at its first touch.
+    std::vector<std::vector<float>>& fronts = fronts_;
+    std::vector<std::vector<float>>& backs = backs_;
+    fronts.resize(n), backs.resize(n);
+    for (std::size_t i = 0; i < n; ++i) fronts[i].resize(std::size_t(w) * std::size_t(h)), backs[i].resize(fronts[i].size());
+    std::vector<float>& rg = rg_;
+    rg.resize(std::size_t(w) * std::size_t(h) * 2);
     for (std::size_t i = 0; i < n; ++i) {
       const Layer& l = layers[i];
       const glm::dvec3 c = gpu[i].card_c, nn = gpu[i].card_n;

@@ -46,6 +46,8 @@ class DepthOrderStage {
   std::string key_;        ///< what depths_ and tiles_ were made from
   std::vector<std::vector<Rects>> tiles_;
   std::vector<std::array<float, 6>> bounds_;
+  std::vector<std::vector<float>> fronts_, backs_;  ///< read back: each layer's (front, back) at each pixel
+  std::vector<float> rg_;
   DepthOrder order_;
 };
 

@@ -347,6 +347,23 @@ TEST(Cli, AnUnknownShadowLinesPlacementIsRefused) {
   EXPECT_EQ(bytes_of(out), before);
 }
 
+// MOCK3D_HUGE_PAGES=0 leaves the heap as it is: the same picture, byte for byte; a value other
+// than 0 or 1 is refused in one line naming it, and the existing output is kept.
+TEST(Cli, HugePagesChangeNoPictureAndAnUnknownSettingIsRefused) {
+  const std::string dir = test::temp_dir();
+  write_image(dir + "/ball.png", data::rasterise_shape(data::sphere(0.35), 64, 64, {0.5, 0.5}, 2));
+  write_text_file(dir + "/scene.json", R"({"format": "mock3d-scene/1", "light": {"type": "point", "position": [0.1, 0.9, 0.5]},
+    "layers": [{"shape": "ball.png", "shadow": {"thickness_scale": 0.3}, "ambient_occlusion": {}}]})");
+  const std::string scene = " '" + std::string(MOCK3D_CLI) + "' render '" + dir + "/scene.json' -o '";
+  ASSERT_EQ(test::run_shell("MOCK3D_HUGE_PAGES=1" + scene + dir + "/on.png'").status, 0);
+  ASSERT_EQ(test::run_shell("MOCK3D_HUGE_PAGES=0" + scene + dir + "/off.png'").status, 0);
+  EXPECT_EQ(bytes_of(dir + "/on.png"), bytes_of(dir + "/off.png"));
+  const auto before = bytes_of(dir + "/on.png");
+  expect_one_line_failure(test::run_shell("MOCK3D_HUGE_PAGES=yes" + scene + dir + "/on.png'"),
+                          {"MOCK3D_HUGE_PAGES", "\"yes\" is not 0 or 1"});
+  EXPECT_EQ(bytes_of(dir + "/on.png"), before);
+}
+
 TEST(Cli, NanPixelsWarnAndRender) {
   const std::string dir = test::temp_dir();
   Image shape = data::rasterise_shape(data::sphere(0.35), 32, 32, {0.5, 0.5}, 1);

@@ -1,14 +1,20 @@
 // keep_freed_memory(): large blocks come from the heap (and stay there when freed) instead of
-// from mappings of their own that free() returns to the kernel.
+// from mappings of their own that free() returns to the kernel; the heap marked for huge pages.
 #include <gtest/gtest.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "mock3d/core/error.h"
 #include "mock3d/core/memory.h"
+#include "support/test_support.h"
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -70,6 +76,71 @@ TEST(Memory, HugeBlocksAreAlignedAndTheirMemoryIsReused) {
 #else
   GTEST_SKIP() << "not glibc: the C library's default policy applies";
 #endif
+}
+
+// The VmFlags of the mapping that holds address `a` (/proc/self/smaps), empty when none does.
+std::string vm_flags_at(const void* a) {
+  std::ifstream smaps("/proc/self/smaps");
+  const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(a);
+  bool inside = false;
+  for (std::string line; std::getline(smaps, line);) {
+    unsigned long long lo = 0, hi = 0;
+    char dash = 0;
+    std::istringstream head(line);
+    if (line.find(':') > line.find(' ') && head >> std::hex >> lo >> dash >> hi && dash == '-') {
+      inside = at >= lo && at < hi;
+    } else if (inside && line.rfind("VmFlags:", 0) == 0) {
+      return line;
+    }
+  }
+  return "";
+}
+
+std::string thp_mode() {
+  std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  std::getline(f, mode);
+  return mode;
+}
+
+// back_heap_with_huge_pages: where the kernel gives transparent huge pages on request, a block the
+// heap serves afterwards lies in a mapping advised for them (VmFlags "hg"); elsewhere it declines.
+TEST(Memory, TheHeapIsMarkedForHugePagesWhereTheKernelGivesThemOnRequest) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer replaces malloc: the heap is its own";
+#elif defined(__GLIBC__) && defined(__linux__)
+  ASSERT_TRUE(keep_freed_memory());
+  EXPECT_FALSE(back_heap_with_huge_pages(std::size_t(1) << 20)) << "less than two huge pages";
+  const bool marked = back_heap_with_huge_pages(std::size_t(64) << 20);
+  if (thp_mode().find("[madvise]") == std::string::npos) {
+    EXPECT_FALSE(marked);
+    GTEST_SKIP() << "transparent huge pages are \"" << thp_mode() << "\" here: nothing to ask for";
+  }
+  ASSERT_TRUE(marked);
+  const std::size_t bytes = std::size_t(16) << 20;  // a 1 MP RGBA32F image
+  unsigned char* p = static_cast<unsigned char*>(std::malloc(bytes));
+  ASSERT_NE(p, nullptr);
+  std::memset(p, 1, bytes);
+  const std::string flags = vm_flags_at(p + bytes / 2);
+  EXPECT_NE((flags + " ").find(" hg "), std::string::npos) << "the block's mapping: " << flags;
+  std::free(p);
+#else
+  GTEST_SKIP() << "not glibc on Linux: the C library's default policy applies";
+#endif
+}
+
+TEST(Memory, HugePagesAreWantedUnlessMock3dHugePagesIsZero) {
+  for (const auto& [value, wanted] : std::vector<std::pair<const char*, bool>>{{nullptr, true}, {"", true}, {"1", true}, {"0", false}}) {
+    test::ScopedEnv env("MOCK3D_HUGE_PAGES", value);
+    EXPECT_EQ(huge_pages_wanted(), wanted) << "\"" << (value ? value : "(unset)") << "\"";
+  }
+  test::ScopedEnv env("MOCK3D_HUGE_PAGES", "yes");
+  try {
+    huge_pages_wanted();
+    ADD_FAILURE() << "\"yes\" was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("MOCK3D_HUGE_PAGES: \"yes\" is not 0 or 1"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -15,6 +15,16 @@ namespace mock3d {
 /// C library offers no such control (the policy is then the library's default).
 bool keep_freed_memory();
 
+/// After keep_freed_memory(): reserves `bytes` of the heap (address space only) and marks it for
+/// transparent huge pages, where Linux gives them only on request ("madvise", Debian's default),
+/// so that the blocks later carved out of it fault in 2 MiB at a time instead of 4 KiB. Returns
+/// false where that does not apply (other modes, other C libraries) or failed.
+bool back_heap_with_huge_pages(std::size_t bytes);
+
+/// MOCK3D_HUGE_PAGES: unset, empty or 1 for back_heap_with_huge_pages, 0 against; throws
+/// mock3d::Error naming it for any other value.
+bool huge_pages_wanted();
+
 /// A block of at least `bytes`, aligned to 2 MiB and marked for transparent huge pages where
 /// Linux offers them (madvise), for the big per-pixel buffers whose first touches would
 /// otherwise cost more than the arithmetic on them; throws std::bad_alloc. Free it with
