@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     // Renders re-allocate images and targets of the same sizes: keep freed memory. And let the
     // first render fault its memory in 2 MiB at a time, not 4 KiB (MOCK3D_HUGE_PAGES=0 leaves
     // the heap as it is): 960 MiB of address space, within half of what the machine has free.
-    if (mock3d::keep_freed_memory() && mock3d::huge_pages_wanted()) {
+    const bool huge_pages = mock3d::huge_pages_wanted();  // a bad value is refused wherever it would not apply
+    if (mock3d::keep_freed_memory() && huge_pages) {
       const unsigned long long free_bytes = mock3d::available_memory_bytes();
       mock3d::back_heap_with_huge_pages(std::size_t(std::min<unsigned long long>(960ull << 20, free_bytes / 2)));
     }
