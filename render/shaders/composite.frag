@@ -196,8 +196,14 @@ void main() {
         t_hi = max(t_hi, t_out);
       }
     }
-    int m_first = t_lo <= t_hi ? max(1, int(floor(min(t_lo / step_len, 4096.0))) - 1) : 2049;
-    int m_last = t_lo <= t_hi ? min(2048, int(ceil(min(t_hi / step_len, 4096.0))) + 1) : 0;
+    // The march stops at the first step outside the cube; the cube being convex, the steps
+    // inside from the first one on are a run, and starting later within it changes nothing
+    // (where the first step is already outside, nothing is marched).
+    vec3 Q1 = X + step_len * rd;
+    bool starts_inside = !(Q1.x < 0.0 || Q1.y < 0.0 || Q1.x > u_extent.x || Q1.y > u_extent.y || Q1.z < 0.0 || Q1.z > 1.0);
+    bool crosses = starts_inside && t_lo <= t_hi;
+    int m_first = crosses ? max(1, int(floor(min(t_lo / step_len, 4096.0))) - 1) : 2049;
+    int m_last = crosses ? min(2048, int(ceil(min(t_hi / step_len, 4096.0))) + 1) : 0;
     for (int m = m_first; m <= m_last && !hit; ++m) {
       vec3 Q = X + float(m) * step_len * rd;
       if (Q.x < 0.0 || Q.y < 0.0 || Q.x > u_extent.x || Q.y > u_extent.y || Q.z < 0.0 || Q.z > 1.0) {
