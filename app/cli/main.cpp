@@ -1,7 +1,6 @@
 // mock3d — relight mock-3D shape maps with qualitative global illumination.
-#include <cstdio>
 #include <algorithm>
-#include <cstdlib>
+#include <cstdio>
 #include <exception>
 
 #include "commands.h"

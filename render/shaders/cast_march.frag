@@ -61,22 +61,9 @@ void main() {
     // ones that cannot count).
     vec3 r0 = vec3(u_c_box.x / S, (u_size.y - u_c_box.w) / S, u_c_depths.x);  // the box, scene units
     vec3 r1 = vec3(u_c_box.z / S, (u_size.y - u_c_box.y) / S, u_c_depths.y);
-    float t_in = 0.0, t_out = 1.0e30;
-    for (int a = 0; a < 3; ++a) {
-      float o = X[a], v = d[a];
-      float lo = r0[a], hi = r1[a];
-      if (abs(v) < 1.0e-9) {
-        if (o < lo || o > hi) {
-          t_out = -1.0;
-        }
-      } else {
-        float t0 = (lo - o) / v, t1 = (hi - o) / v;
-        t_in = max(t_in, min(t0, t1));
-        t_out = min(t_out, max(t0, t1));
-      }
-    }
-    int m_first = max(1, int(floor(t_in / u_step)));
-    int m_last = min(u_max_steps, int(ceil(t_out / u_step)));
+    vec2 span = ray_box(X, d, r0, r1);
+    int m_first = max(1, int(floor(span.x / u_step)));
+    int m_last = min(u_max_steps, int(ceil(span.y / u_step)));
     for (int m = m_first; m <= m_last; ++m) {
       float t = float(m) * u_step;
       if (t >= reach) {

@@ -180,20 +180,10 @@ void main() {
     float step_len = 1.0 / Sp;
     float t_lo = 1.0e30, t_hi = -1.0e30;
     for (int j = 0; j < u_layer_count; ++j) {
-      vec3 b0 = vec3(u_order_box[j].xy, u_order_depths[j].x), b1 = vec3(u_order_box[j].zw, u_order_depths[j].y);
-      float t_in = 0.0, t_out = 1.0e30;
-      for (int a = 0; a < 3; ++a) {
-        if (abs(rd[a]) < 1.0e-9) {
-          if (X[a] < b0[a] || X[a] > b1[a]) t_out = -1.0;
-        } else {
-          float t0 = (b0[a] - X[a]) / rd[a], t1 = (b1[a] - X[a]) / rd[a];
-          t_in = max(t_in, min(t0, t1));
-          t_out = min(t_out, max(t0, t1));
-        }
-      }
-      if (j != u_self && t_in <= t_out) {
-        t_lo = min(t_lo, t_in);
-        t_hi = max(t_hi, t_out);
+      vec2 span = ray_box(X, rd, vec3(u_order_box[j].xy, u_order_depths[j].x), vec3(u_order_box[j].zw, u_order_depths[j].y));
+      if (j != u_self && span.x <= span.y) {
+        t_lo = min(t_lo, span.x);
+        t_hi = max(t_hi, span.y);
       }
     }
     // The march stops at the first step outside the cube; the cube being convex, the steps

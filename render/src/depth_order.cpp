@@ -98,14 +98,12 @@ const DepthOrder& DepthOrderStage::update(PassContext& ctx, const std::vector<La
   }
   Program& depth = ctx.program(layer_depth_program());
   ctx.timed("depth_order", [&] {
-    // Kept between updates: a card dragged in the studio redoes this every frame, and new
-    // memory costs a page fault per 4 KiB at its first touch.
-    std::vector<std::vector<float>>& fronts = fronts_;
-    std::vector<std::vector<float>>& backs = backs_;
-    fronts.resize(n), backs.resize(n);
-    for (std::size_t i = 0; i < n; ++i) fronts[i].resize(std::size_t(w) * std::size_t(h)), backs[i].resize(fronts[i].size());
-    std::vector<float>& rg = rg_;
-    rg.resize(std::size_t(w) * std::size_t(h) * 2);
+    // The buffers are kept between updates: a card dragged in the studio redoes this every
+    // frame, and new memory costs a page fault per 4 KiB at its first touch.
+    const std::size_t pixels = std::size_t(w) * std::size_t(h);
+    fronts_.resize(n), backs_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) fronts_[i].resize(pixels), backs_[i].resize(pixels);
+    rg_.resize(pixels * 2);
     for (std::size_t i = 0; i < n; ++i) {
       const Layer& l = layers[i];
       const glm::dvec3 c = gpu[i].card_c, nn = gpu[i].card_n;
@@ -121,12 +119,12 @@ const DepthOrder& DepthOrderStage::update(PassContext& ctx, const std::vector<La
       depth.texture("g_geo", gpu[i].g_geo.id());
       depth.draw();
       glPixelStorei(GL_PACK_ALIGNMENT, 4);
-      glReadPixels(0, 0, w, h, GL_RG, GL_FLOAT, rg.data());
-      for (std::size_t p = 0; p < fronts[i].size(); ++p) fronts[i][p] = rg[p * 2], backs[i][p] = rg[p * 2 + 1];
+      glReadPixels(0, 0, w, h, GL_RG, GL_FLOAT, rg_.data());
+      for (std::size_t p = 0; p < pixels; ++p) fronts_[i][p] = rg_[p * 2], backs_[i][p] = rg_[p * 2 + 1];
     }
     check_gl("reading back the layers' depths");
-    tiles_ = rank_tiles(fronts, w, h);
-    bounds_ = layer_bounds(fronts, backs, w, h);
+    tiles_ = rank_tiles(fronts_, w, h);
+    bounds_ = layer_bounds(fronts_, backs_, w, h);
   });
   key_ = key;
   return order_;

@@ -5,7 +5,6 @@
 // (a backdrop behind every card takes rank 0 everywhere, and is composited once, not once for
 // each card over it). Light-independent: kept while no layer's decode, plane or shell changes.
 #include <array>
-#include <cstdint>
 #include <string>
 #include <vector>
 

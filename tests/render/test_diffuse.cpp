@@ -47,8 +47,9 @@ TEST(Diffuse, SphereMatchesNDotLPerPixel) {
   // Off the shape the shading view is 0: the shading is computed only where the layer covers.
   for (int v = 0; v < 128; ++v)
     for (int u = 0; u < 128; ++u)
-      if (std::hypot((u + 0.5) / 128 - 0.5, (v + 0.5) / 128 - 0.5) > 0.42)
+      if (std::hypot((u + 0.5) / 128 - 0.5, (v + 0.5) / 128 - 0.5) > 0.42) {
         for (int k = 0; k < 4; ++k) ASSERT_EQ(c.at(u, v, k), 0.0f) << "pixel (" << u << ", " << v << ")";
+      }
 }
 
 TEST(Diffuse, HemisphereLitFromAboveIsBrightOnTopAndFlipYFlipsIt) {

@@ -88,6 +88,25 @@ vec3 card_to_scene(vec3 n, vec3 ex, vec3 ey, vec3 en) {
   return n.x * ex + n.y * ey + n.z * en;
 }
 
+// The stretch (t_in, t_out) of the ray o + t d, t >= 0, inside the box [lo, hi] (slabs; a
+// component of d under 1e-9 counts as parallel to its slab); empty where t_in > t_out. The cast
+// march and a mirror's march through the cube start and stop where a ray crosses a layer's box.
+vec2 ray_box(vec3 o, vec3 d, vec3 lo, vec3 hi) {
+  real t_in = 0.0;
+  real t_out = 1.0e30;
+  for (int a = 0; a < 3; ++a) {
+    if (abs(d[a]) < 1.0e-9) {
+      if (o[a] < lo[a] || o[a] > hi[a]) t_out = -1.0;
+    } else {
+      real t0 = (lo[a] - o[a]) / d[a];
+      real t1 = (hi[a] - o[a]) / d[a];
+      t_in = max(t_in, min(t0, t1));
+      t_out = min(t_out, max(t0, t1));
+    }
+  }
+  return vec2(t_in, t_out);
+}
+
 // The depth over a card's plane at scene point p (SPEC §2): d = c.z - (n.x (p.x - c.x) + n.y (p.y - c.y)) / n.z,
 // for the card's centre c and unit normal n (n.z >= 0.05). A backdrop is the plane z = 0.
 real card_depth(vec2 p, vec3 c, vec3 n) {
