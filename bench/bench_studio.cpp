@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -61,9 +62,10 @@ std::vector<Drag> drag_session(const std::string& scene, int preview, int drags)
   if (!win) fail("studio", "no window");
   int ix = 0, iy = 0, iw = 0, ih = 0, hx = 0, hy = 0;
   double zoom = 0, lx, ly, lz;
+  char kind[16] = {};  // point or directional: either has a handle to drag
   for (const std::string& l : studio.lines()) {
     std::sscanf(l.c_str(), "layout image %d %d %d %d zoom %lf", &ix, &iy, &iw, &ih, &zoom);
-    std::sscanf(l.c_str(), "light 0 point %lf %lf %lf handle %d %d", &lx, &ly, &lz, &hx, &hy);
+    std::sscanf(l.c_str(), "light 0 %15s %lf %lf %lf handle %d %d", kind, &lx, &ly, &lz, &hx, &hy);
   }
   if (iw == 0 || hx == 0) fail("studio", "no layout or light in the trace");
 
@@ -96,7 +98,7 @@ std::vector<Drag> drag_session(const std::string& scene, int preview, int drags)
   for (int k = 0; k < drags; ++k) {
     {  // the handle where the last light line put it
       std::lock_guard<std::mutex> lock(m);
-      for (const Stamped& st : lines) std::sscanf(st.line.c_str(), "light 0 point %lf %lf %lf handle %d %d", &lx, &ly, &lz, &hx, &hy);
+      for (const Stamped& st : lines) std::sscanf(st.line.c_str(), "light 0 %15s %lf %lf %lf handle %d %d", kind, &lx, &ly, &lz, &hx, &hy);
     }
     Drag& d = out[std::size_t(k)];
     d.steps = 60;
@@ -128,8 +130,8 @@ std::vector<Drag> drag_session(const std::string& scene, int preview, int drags)
     for (const Stamped& s : lines) {
       if (s.t < down || s.t >= end) continue;
       double v = 0;
-      char kind[16] = {};
-      if (s.t < up && std::sscanf(s.line.c_str(), "render %15s %lf", kind, &v) == 2) {
+      char what[16] = {};
+      if (s.t < up && std::sscanf(s.line.c_str(), "render %15s %lf", what, &v) == 2) {
         d.render_ms.push_back(v);
         after_render = true;
       } else if (s.t < up && after_render && std::sscanf(s.line.c_str(), "frame %lf", &v) == 1) {
@@ -167,6 +169,61 @@ void ensure_display(int argc, char** argv) {
   fail("display", "no X display and xvfb-run could not be started (apt install xvfb)");
 }
 
+/// The three rows of one scene: the default preview's first drag (1/2 of the size at 512^2), its
+/// later drags (coarser if the first one's renders took over 60 ms), and full quality at every
+/// step; and a line on how they compare with the target of 10 frames/s.
+struct SceneRows {
+  std::vector<std::vector<std::string>> rows;
+  std::string note;
+};
+
+SceneRows drag_rows(const std::string& scene, const std::string& name, int repeats) {
+  struct Row {
+    std::string name;
+    std::vector<double> render, frame, release, full;
+    int renders = 0, steps = 0;
+  };
+  Row rows_of[3] = {{"default preview, first drag", {}, {}, {}, {}, 0, 0},
+                    {"default preview, later drags", {}, {}, {}, {}, 0, 0},
+                    {"full quality at every step (`--preview 1`)", {}, {}, {}, {}, 0, 0}};
+  auto add = [](Row& row, const Drag& d) {
+    row.render.insert(row.render.end(), d.render_ms.begin(), d.render_ms.end());
+    row.frame.insert(row.frame.end(), d.frame_ms.begin(), d.frame_ms.end());
+    row.release.push_back(d.release_ms);
+    row.full.push_back(d.full_ms);
+    row.renders += int(d.render_ms.size());
+    row.steps += d.steps;
+  };
+  for (int r = 0; r < repeats; ++r) {
+    const std::vector<Drag> p = drag_session(scene, 0, 3);
+    add(rows_of[0], p[0]);
+    add(rows_of[1], p[1]);
+    add(rows_of[1], p[2]);
+    const std::vector<Drag> f = drag_session(scene, 1, 1);
+    add(rows_of[2], f[0]);
+    std::fprintf(stderr, "%s, run %d: preview renders %.0f, %.0f, %.0f ms; full quality %.0f ms; full after release %.0f ms\n",
+                 name.c_str(), r + 1, bench::median(p[0].render_ms), bench::median(p[1].render_ms),
+                 bench::median(p[2].render_ms), bench::median(f[0].render_ms), p[0].release_ms);
+  }
+  SceneRows out;
+  double frame_of[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    Row& row = rows_of[k];
+    if (row.frame.empty()) fail("studio", "no frame rendered while the handle moved (" + name + ", " + row.name + ")");
+    frame_of[k] = bench::median(row.frame);
+    out.rows.push_back({k == 0 ? name : "", row.name, fmt("%.1f", bench::median(row.render)), fmt("%.1f", frame_of[k]),
+                        fmt("%.0f", 1000.0 / frame_of[k]), fmt("%d of %d", row.renders, row.steps),
+                        fmt("%.0f", bench::median(row.release)), fmt("%.0f", bench::median(row.full))});
+  }
+  out.note = fmt("- %s: the default preview's frames are %.1f (first drag) and %.1f (later drags) times faster than full "
+                 "quality's; the target while dragging is 100 ms a frame (10 frames/s) or less: %s on the first drag, %s on "
+                 "later ones, %s at full quality.\n",
+                 name.c_str(), frame_of[2] / frame_of[0], frame_of[2] / frame_of[1], frame_of[0] <= 100 ? "met" : "not met",
+                 frame_of[1] <= 100 ? "met" : "not met", frame_of[2] <= 100 ? "met" : "not met");
+  out.note[2] = char(std::toupper(static_cast<unsigned char>(out.note[2])));
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -187,62 +244,38 @@ int main(int argc, char** argv) {
     bench::Bench b = bench::torus_scene(size);
     bench::enable_all(b.scene.layers[0]);
     const std::string dir = (fs::temp_directory_path() / fmt("mock3d-bench-studio-%d", int(::getpid()))).string();
-    const std::string scene = bench::write_bench_scene(b, dir);
-
-    // Rows: the default preview's first drag (1/2 of the size at 512^2), its later drags (coarser
-    // if the first one's renders took over 60 ms), and full quality at every step.
-    struct Row {
-      std::string name;
-      std::vector<double> render, frame, release, full;
-      int renders = 0, steps = 0;
-    };
-    Row rows_of[3] = {{"default preview, first drag", {}, {}, {}, {}, 0, 0},
-                      {"default preview, later drags", {}, {}, {}, {}, 0, 0},
-                      {"full quality at every step (`--preview 1`)", {}, {}, {}, {}, 0, 0}};
-    auto add = [](Row& row, const Drag& d) {
-      row.render.insert(row.render.end(), d.render_ms.begin(), d.render_ms.end());
-      row.frame.insert(row.frame.end(), d.frame_ms.begin(), d.frame_ms.end());
-      row.release.push_back(d.release_ms);
-      row.full.push_back(d.full_ms);
-      row.renders += int(d.render_ms.size());
-      row.steps += d.steps;
-    };
-    for (int r = 0; r < repeats; ++r) {
-      const std::vector<Drag> p = drag_session(scene, 0, 3);
-      add(rows_of[0], p[0]);
-      add(rows_of[1], p[1]);
-      add(rows_of[1], p[2]);
-      const std::vector<Drag> f = drag_session(scene, 1, 1);
-      add(rows_of[2], f[0]);
-      std::fprintf(stderr, "run %d: preview renders %.0f, %.0f, %.0f ms; full quality %.0f ms; full after release %.0f ms\n", r + 1,
-                   bench::median(p[0].render_ms), bench::median(p[1].render_ms), bench::median(p[2].render_ms),
-                   bench::median(f[0].render_ms), p[0].release_ms);
+    const std::string torus = bench::write_bench_scene(b, dir);
+    // The bundled demo, as `make demo` writes it: the scene the README opens in the studio.
+    const std::string examples = (fs::path(dir) / "examples").string();
+    {
+      test::Child make({MOCK3D_CLI, "make-examples", examples});
+      if (make.wait(120s) != 0) fail("make-examples", "could not write the example scenes: " + make.stderr_text());
     }
+    const std::string demo = (fs::path(examples) / "demo" / "scene.json").string();
+
     std::vector<std::vector<std::string>> rows;
-    double frame_of[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      Row& row = rows_of[k];
-      if (row.frame.empty()) fail("studio", "no frame rendered while the handle moved (" + row.name + ")");
-      frame_of[k] = bench::median(row.frame);
-      rows.push_back({row.name, fmt("%.1f", bench::median(row.render)), fmt("%.1f", frame_of[k]), fmt("%.0f", 1000.0 / frame_of[k]),
-                      fmt("%d of %d", row.renders, row.steps), fmt("%.0f", bench::median(row.release)),
-                      fmt("%.0f", bench::median(row.full))});
+    std::vector<std::string> notes;
+    const std::string torus_name = fmt("the %d^2 torus", size);
+    for (const auto& [scene, name] : {std::pair{torus, torus_name}, std::pair{demo, std::string("the demo")}}) {
+      const SceneRows r = drag_rows(scene, name, repeats);
+      rows.insert(rows.end(), r.rows.begin(), r.rows.end());
+      notes.push_back(r.note);
     }
     fs::remove_all(dir);
 
     std::string md = "## The studio (`mock3d studio`): a light dragged\n\n";
     md += fmt("Measured on %s, Mesa llvmpipe, under Xvfb, with `build/bench/mock3d-bench-studio` (medians of %d drags of 60 "
-              "steps each, 8 ms apart, of the light of the %d^2 full-stack torus: ambient occlusion, shadows, reflection, "
+              "steps each, 8 ms apart, of the first light). Two scenes: the %d^2 full-stack torus (one layer: ambient "
+              "occlusion, shadows, reflection, refraction), and the bundled demo that the README opens in the studio "
+              "(640 x 480, a painted wall and three cards: self and cast shadows between cards, reflections, "
               "refraction). Frame: the period of a frame that rendered, input and interface included (the studio's "
               "`frame` trace); after release: from the mouse button's release to the full render's trace line.\n\n",
               bench::machine_description().c_str(), repeats, size);
-    md += bench::markdown_table({"while dragging", "render ms", "frame ms", "frames/s", "renders / mouse steps",
+    md += bench::markdown_table({"scene", "while dragging", "render ms", "frame ms", "frames/s", "renders / mouse steps",
                                  "full render on screen after release, ms", "that render, ms"},
                                 rows);
-    md += fmt("\n- The default preview's frames are %.1f (first drag) and %.1f (later drags) times faster than full quality's; "
-              "the target while dragging is 100 ms a frame (10 frames/s) or less: %s on the first drag, %s on later ones.\n",
-              frame_of[2] / frame_of[0], frame_of[2] / frame_of[1], frame_of[0] <= 100 ? "met" : "not met",
-              frame_of[1] <= 100 ? "met" : "not met");
+    md += "\n";
+    for (const std::string& n : notes) md += n;
     bench::write_section((fs::path(out) / "performance.md").string(), "studio", md);
     std::printf("%s\n", (fs::path(out) / "performance.md").string().c_str());
     return 0;
