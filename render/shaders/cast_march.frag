@@ -9,10 +9,8 @@
 // channel per light; cast_combine.frag turns them into c_S. Every layer keeps its own geometry,
 // so an occluder hidden behind a third layer at a sample still occludes (the label patterns of
 // SPEC §3 are answered from the true shapes). Light-dependent. Interface: cast_march_program().
-uniform sampler2D g_aux_p;   // the receiver's (coverage, ...)
-uniform sampler2D g_geo_p;   // the receiver's (G, T, Z)
-uniform sampler2D g_aux_c;   // the occluder's
-uniform sampler2D g_geo_c;
+uniform sampler2D g_geo_p;   // the receiver's (G, T or -1 off its domain, Z)
+uniform sampler2D g_geo_c;   // the occluder's
 uniform vec2 u_size;         // output pixels
 uniform vec3 u_p_centre;     // the receiver's plane (a backdrop: depth 0)
 uniform vec3 u_p_normal;
@@ -36,13 +34,13 @@ layout(location = 0) out vec4 o_length;
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
   o_length = vec4(0.0);
-  if (texelFetch(g_aux_p, px, 0).x <= 0.0) {
+  vec4 gp = texelFetch(g_geo_p, px, 0);
+  if (gp.z < 0.0) {  // off the receiver's domain
     return;
   }
   float S = max(u_size.x, u_size.y);
   vec2 extent = u_size / S;
   vec2 xy = pixel_to_scene(gl_FragCoord.xy, u_size);
-  vec4 gp = texelFetch(g_geo_p, px, 0);
   vec3 X = vec3(xy, layer_front(card_depth(xy, u_p_centre, u_p_normal), gp.w, u_p_disp, u_p_s1));
   for (int k = 0; k < 4; ++k) {
     if (k >= u_light_count) {
@@ -77,11 +75,10 @@ void main() {
       if (!on_map(map_uv(qpx, u_c_rect))) {
         continue;
       }
-      ivec2 qi = ivec2(floor(qpx));
-      if (texelFetch(g_aux_c, qi, 0).x <= 0.0) {
+      vec4 gc = texelFetch(g_geo_c, ivec2(floor(qpx)), 0);
+      if (gc.z < 0.0) {  // off the occluder's domain, where T is -1 (decode_sample)
         continue;
       }
-      vec4 gc = texelFetch(g_geo_c, qi, 0);
       float front = layer_front(card_depth(Q.xy, u_c_centre, u_c_normal), gc.w, u_c_disp, u_c_s1);
       float back = layer_back(front, gc.z, u_c_s2);
       if (Q.z <= front && Q.z >= back) {

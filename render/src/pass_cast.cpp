@@ -179,9 +179,7 @@ class CastShadowPass final : public LayerPass {
         march.set("u_step", float(s.step));
         march.set("u_max_steps", s.max_steps);
         PassContext::light_uniforms(march, in.lights, false);
-        march.texture("g_aux_p", g.g_aux.id());
         march.texture("g_geo_p", g.g_geo.id());
-        march.texture("g_aux_c", c.g_aux.id());
         march.texture("g_geo_c", c.g_geo.id());
         // Only the receiver's pixels whose rays can reach the occluder's box march (the others add 0).
         const std::optional<std::array<int, 4>> reach =

@@ -281,7 +281,7 @@ inline ProgramInterface cast_march_program() {
            {"u_c_depths", GL_FLOAT_VEC2},
            {"u_c_disp", GL_INT}, {"u_c_s1", GL_FLOAT}, {"u_c_s2", GL_FLOAT}, {"u_step", GL_FLOAT}, {"u_max_steps", GL_INT},
            {"u_light_count", GL_INT}, {"u_light_type", GL_INT, kMaxLights}, {"u_light_vec", GL_FLOAT_VEC3, kMaxLights}}),
-          {{"g_aux_p", GL_SAMPLER_2D}, {"g_geo_p", GL_SAMPLER_2D}, {"g_aux_c", GL_SAMPLER_2D}, {"g_geo_c", GL_SAMPLER_2D}},
+          {{"g_geo_p", GL_SAMPLER_2D}, {"g_geo_c", GL_SAMPLER_2D}},
           1,
           {}};
 }
