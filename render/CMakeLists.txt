@@ -31,5 +31,5 @@ target_link_libraries(mock3d_render
   PRIVATE PkgConfig::EPOXY glfw ${MOCK3D_FFTWF} ${MOCK3D_FFTWF_THREADS} mock3d::warnings mock3d::sanitizers)
 mock3d_embed_shaders(mock3d_render
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/core/include
-  STAGES fullscreen.vert rects.vert decode.frag ao.frag ao_heights.frag shadow.frag shadow_lines_interp.frag shadow_lines_exact.frag lines_sample.frag lines_scan.frag lines_shell.frag lines_pyramid.frag lines_march.frag shade.frag composite.frag cover_tiles.frag blit.frag cast_march.frag cast_combine.frag layer_depth.frag
+  STAGES fullscreen.vert rects.vert decode.frag ao.frag ao_heights.frag shadow.frag shadow_lines_interp.frag shadow_lines_exact.frag lines_sample.frag lines_scan.frag lines_shell.frag lines_pyramid.frag lines_march.frag shade.frag composite.frag cover_tiles.frag blit.frag cast_march.frag cast_combine.frag cast_lifts.frag layer_depth.frag
          bake.vert bake_front.frag bake_peel.frag bake_resolve.frag)

@@ -24,12 +24,18 @@ std::array<double, 4> scene_rect(const std::array<float, 4>& rect, int w, int h)
   return {rx / S, (h - ry - rh) / S, (rx + rw) / S, (h - ry) / S};
 }
 
+// How far a layer's shell reaches above and below its plane: the extremes over its domain of
+// its front's and back's heights above the plane (cast_lifts.frag).
+struct ShellLifts {
+  double back_lo = 0, front_lo = 0, front_hi = 0;
+  bool any = false;  ///< the layer has a domain
+};
+
 // The depths layer `c` (card centre and normal in c) can reach over its map rectangle `rect`:
-// its plane's at the rectangle's corners; with `shell`, from its back (layer_back: s2 T below
-// the front, T in [0, 1]), else its front alone; raised by an absolute displacement s1 (Z + 1),
-// Z in [-1, 1] (layer_front). Padded for the shaders' float arithmetic; (-1e30, 1e30) for a card
+// its plane's at the rectangle's corners, raised by the extremes of its front (`lifts`), down to
+// its back's with `shell`. Padded for the shaders' float arithmetic; (-1e30, 1e30) for a card
 // seen edge on.
-std::array<double, 2> layer_depths(const LayerGpu& c, const std::array<float, 4>& rect, int w, int h, const Layer& layer,
+std::array<double, 2> layer_depths(const LayerGpu& c, const std::array<float, 4>& rect, int w, int h, const ShellLifts& lifts,
                                    bool shell) {
   const std::array<double, 4> r = scene_rect(rect, w, h);
   double lo = 1.0e30, hi = -1.0e30;
@@ -38,10 +44,8 @@ std::array<double, 2> layer_depths(const LayerGpu& c, const std::array<float, 4>
       const double z = c.card_c.z - (c.card_n.x * (x - c.card_c.x) + c.card_n.y * (y - c.card_c.y)) / c.card_n.z;
       lo = std::min(lo, z), hi = std::max(hi, z);
     }
-  const bool absolute = displacement_code(layer, bool(c.displacement)) == 2;
-  const double s1 = layer.shadow.displacement_scale, s2 = layer.shadow.thickness_scale;
-  if (absolute) lo += std::min(0.0, 2.0 * s1), hi += std::max(0.0, 2.0 * s1);
-  if (shell) lo -= std::max(0.0, s2);
+  lo += shell ? lifts.back_lo : lifts.front_lo;
+  hi += lifts.front_hi;
   const double pad = 1.0e-4 * (1.0 + std::abs(lo) + std::abs(hi));
   if (!(std::isfinite(lo) && std::isfinite(hi) && pad < 1.0)) return {-1.0e30, 1.0e30};
   return {lo - pad, hi + pad};
@@ -117,6 +121,12 @@ class CastShadowPass final : public LayerPass {
  public:
   const char* name() const override { return "cast_shadow"; }
 
+  void release_targets(TexturePool& pool) override {
+    pool.give(std::move(lift_tiles));
+    lifts.clear();
+  }
+  void scene_changed() override { lifts.clear(); }
+
   void run(PassContext& ctx, const LayerPassInput& in) override {
     const std::vector<Layer>& layers = *in.scene_layers;
     std::vector<LayerGpu>& gpu = *in.gpu_layers;
@@ -145,12 +155,13 @@ class CastShadowPass final : public LayerPass {
     Program& combine = ctx.program(cast_combine_program());
     const int my_disp = displacement_code(in.layer, bool(g.displacement));
     ctx.timed(name(), [&] {
-      g.fb_cast_length.bind();
       const float zero[4] = {0, 0, 0, 0};
+      for (std::size_t j = 0; j < layers.size(); ++j) update_lifts(ctx, j, gpu[j], layers[j], in.w, in.h);
+      g.fb_cast_length.bind();
       glClearBufferfv(GL_COLOR, 0, zero);
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE);
-      const std::array<double, 2> front = layer_depths(g, in.gpu.map_rect_px(in.w, in.h), in.w, in.h, in.layer, false);
+      const std::array<double, 2> front = layer_depths(g, in.gpu.map_rect_px(in.w, in.h), in.w, in.h, lifts[in.index].value, false);
       rects.upload(g.cover);
       for (std::size_t j = 0; j < layers.size(); ++j) {
         if (j == in.index) continue;
@@ -159,7 +170,7 @@ class CastShadowPass final : public LayerPass {
         // Only where the occluder covers can a step count: the box of its cover's tiles within
         // its rectangle (output pixels, rows from the top).
         const std::optional<std::array<float, 4>> box = cover_box(c.cover, rect);
-        if (!box) continue;  // it covers no pixel: it casts nothing
+        if (!box || !lifts[j].value.any) continue;  // it covers no pixel: it casts nothing
         march.set("u_size", float(in.w), float(in.h));
         march.set("u_p_centre", float(g.card_c.x), float(g.card_c.y), float(g.card_c.z));
         march.set("u_p_normal", float(g.card_n.x), float(g.card_n.y), float(g.card_n.z));
@@ -170,7 +181,7 @@ class CastShadowPass final : public LayerPass {
         march.set("u_c_rect", rect[0], rect[1], rect[2], rect[3]);
         march.set("u_c_box", (*box)[0], (*box)[1], (*box)[2], (*box)[3]);
         const std::array<float, 4> box_rect = {(*box)[0], (*box)[1], (*box)[2] - (*box)[0], (*box)[3] - (*box)[1]};
-        const std::array<double, 2> depths = layer_depths(c, box_rect, in.w, in.h, layers[j], true);
+        const std::array<double, 2> depths = layer_depths(c, box_rect, in.w, in.h, lifts[j].value, true);
         if (rays_pass_above(depths, front, in.lights)) continue;  // an occluder behind the receiver
         march.set("u_c_depths", float(depths[0]), float(depths[1]));
         march.set("u_c_disp", displacement_code(layers[j], bool(c.displacement)));
@@ -205,6 +216,53 @@ class CastShadowPass final : public LayerPass {
   }
 
  private:
+  // Layer j's ShellLifts, found again when its decode or its shell's scales changed (light moves
+  // and a card's moves keep them): per tile on the device, the extremes over the tiles here.
+  void update_lifts(PassContext& ctx, std::size_t j, const LayerGpu& c, const Layer& layer, int w, int h) {
+    if (lifts.size() <= j) lifts.resize(j + 1);
+    Lifts& l = lifts[j];
+    const int disp = displacement_code(layer, bool(c.displacement));
+    const std::string key = key_of({double(c.cover_serial), double(w), double(h), double(disp), layer.shadow.displacement_scale,
+                                    layer.shadow.thickness_scale});
+    if (l.key == key && c.cover_serial != 0) return;
+    const int tw = (w + kCoverTile - 1) / kCoverTile, th = (h + kCoverTile - 1) / kCoverTile;
+    if (!lift_tiles.matches(tw, th, GL_RGBA32F, 0)) {
+      ctx.pool.give(std::move(lift_tiles));
+      lift_tiles = ctx.pool.target(tw, th, GL_RGBA32F);
+      fb_lift_tiles = Framebuffer::with({&lift_tiles});
+    }
+    Program& p = ctx.program(cast_lifts_program());
+    fb_lift_tiles.bind();
+    p.set("u_tile", kCoverTile);
+    p.set("u_disp", disp);
+    p.set("u_s1", float(layer.shadow.displacement_scale));
+    p.set("u_s2", float(layer.shadow.thickness_scale));
+    p.texture("g_geo", c.g_geo.id());
+    p.draw();
+    std::vector<float> t(std::size_t(tw) * std::size_t(th) * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, tw, th, GL_RGBA, GL_FLOAT, t.data());
+    check_gl("reading back a layer's shell heights");
+    ShellLifts v;
+    double back_lo = 1.0e30, front_lo = 1.0e30, front_hi = -1.0e30;
+    for (std::size_t k = 0; k + 3 < t.size(); k += 4) {
+      if (!(t[k + 3] > 0.0f)) continue;
+      back_lo = std::min(back_lo, double(t[k])), front_hi = std::max(front_hi, double(t[k + 1]));
+      front_lo = std::min(front_lo, double(t[k + 2]));
+      v.any = true;
+    }
+    if (v.any) v.back_lo = back_lo, v.front_lo = front_lo, v.front_hi = front_hi;
+    l.key = key;
+    l.value = v;
+  }
+
+  struct Lifts {
+    std::string key;
+    ShellLifts value;
+  };
+  std::vector<Lifts> lifts;  ///< per layer
+  Texture lift_tiles;        ///< update_lifts', a texel per tile
+  Framebuffer fb_lift_tiles;
   RectBatch rects;  ///< the tiles the receiver covers (LayerGpu::cover)
 };
 

@@ -286,6 +286,15 @@ inline ProgramInterface cast_march_program() {
           {}};
 }
 
+// How far each tile of a layer's shell reaches above and below its plane (cast_lifts.frag), read back for the cast bounds.
+inline ProgramInterface cast_lifts_program() {
+  return {"cast_lifts", "fullscreen.vert", "cast_lifts.frag",
+          {{"u_tile", GL_INT}, {"u_disp", GL_INT}, {"u_s1", GL_FLOAT}, {"u_s2", GL_FLOAT}},
+          {{"g_geo", GL_SAMPLER_2D}},
+          1,
+          {}};
+}
+
 inline ProgramInterface cast_combine_program() {
   return {"cast_combine", "fullscreen.vert", "cast_combine.frag",
           {{"u_gain", GL_FLOAT}},

@@ -22,7 +22,7 @@ std::string error_of(const std::function<void()>& f) {
 TEST(Program, EveryShippedProgramMatchesItsDeclaration) {
   test::gl_context();
   std::vector<ProgramInterface> all = {blit_program(), ao_program(), ao_heights_program(), shadow_program(), lines_scan_program(), cast_march_program(),
-                                       cast_combine_program(), layer_depth_program(), cover_tiles_program()};
+                                       cast_combine_program(), cast_lifts_program(), layer_depth_program(), cover_tiles_program()};
   for (const auto& family : {decode_programs(), shade_programs(), composite_programs(), shadow_lines_programs()})
     all.insert(all.end(), family.begin(), family.end());
   for (const ProgramInterface& p : all) EXPECT_EQ(error_of([&] { Program prog(p); }), "") << p.variant();
