@@ -297,9 +297,10 @@ class ShadowPass final : public LayerPass {
       if (!constants || s.back == BackSide::Mirror) p.set("u_back_k", float(s.back_mirror));
     };
     ctx.timed(name(), [&] {
-      if (s.thickness_scale == 0.0 && s.film == 0.0) {
-        // An empty shell (no thickness, no film): the inside test (H + f - H')(H - f - s2 T - H')
-        // is never negative, so c_S is exactly 1 (a floor card that only receives shadows).
+      if (s.thickness_scale == 0.0 && s.film == 0.0 && s.back == BackSide::Parallel) {
+        // An empty shell (no thickness, no film, the back parallel to the front): the inside test
+        // (H + f - H')(H - f - s2 T - H') is never negative, so c_S is exactly 1 (a floor card
+        // that only receives shadows). A mirrored back (-k H) leaves a shell wherever H > 0.
         g.fb_shadow.bind();
         const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
         glClearBufferfv(GL_COLOR, 0, one);

@@ -373,7 +373,8 @@ TEST(ClosedForm, TheShadowOfASolidBlockIsOneOverOnePlusGainTimesThePathInside) {
 // d crosses the block's columns over horizontal distances s in [d, d + W] at heights s tan e; it is
 // inside where the height lies between the back and the front, so
 // L = max(0, min(d + W, H / tan e) - max(d, lo / tan e)) / cos e with lo = H - s2 T (parallel) or
-// lo = -k H - s2 T < 0 (mirror: every height from the ground up).
+// lo = -k H - s2 T < 0 (mirror: every height from the ground up). A mirrored back makes a shell
+// without any thickness or film too (s2 = 0, tf = 0: lo = -k H), which casts the same.
 TEST(ClosedForm, TheParallelAndTheMirroredBackSide) {
   const int n = 128;
   const double H = 0.2, e_deg = 35.0, e = e_deg * M_PI / 180.0, T = 0.25, s2 = 0.2, k = 0.1;
@@ -384,9 +385,10 @@ TEST(ClosedForm, TheParallelAndTheMirroredBackSide) {
   Image map = plane_map(n, 0.0, 0.0);
   for (std::size_t p = 0; p < map.pixel_count(); ++p) map.pixels[p * 4 + 2] = float(T);
   const double W = double(u1 - u0) / n, right = double(u1) / n;
-  for (const BackSide back : {BackSide::Parallel, BackSide::Mirror}) {
+  for (const auto& [back, scale] : {std::pair{BackSide::Parallel, s2}, std::pair{BackSide::Mirror, s2}, std::pair{BackSide::Mirror, 0.0}}) {
     Scene s = displaced_scene(DisplacementMode::Absolute, e_deg, 0.0);
-    s.layers[0].shadow.thickness_scale = s2;
+    ASSERT_EQ(s.layers[0].shadow.film, 0.0);
+    s.layers[0].shadow.thickness_scale = scale;
     s.layers[0].shadow.back = back;
     s.layers[0].shadow.back_mirror = k;
     SceneAssets a = test::assets_for(s, map);
@@ -398,10 +400,11 @@ TEST(ClosedForm, TheParallelAndTheMirroredBackSide) {
       const double d = (u + 0.5) / n - right;
       const double L = std::max(0.0, std::min(d + W, H / std::tan(e)) - std::max(d, lo / std::tan(e))) / std::cos(e);
       const double got = double(h.at(u, n / 2, 2));
-      std::printf("%s back, d = %.4f: L %.4f, closed form %.4f\n", back == BackSide::Parallel ? "parallel" : "mirrored", d, got, L);
+      std::printf("%s back, s2 %.1f, d = %.4f: L %.4f, closed form %.4f\n", back == BackSide::Parallel ? "parallel" : "mirrored", scale, d,
+                  got, L);
       worst = std::max(worst, std::abs(got - L));
     }
-    EXPECT_LT(worst, 0.003);
+    EXPECT_LT(worst, 0.003) << (back == BackSide::Parallel ? "parallel" : "mirrored") << " back, s2 " << scale;
   }
 }
 
