@@ -317,6 +317,7 @@ Image reference_render(const Scene& scene, const SceneAssets& assets, const Rend
         }
         if (axes == 1) c = vec4(std::min(sum, 1.0), 0, 0, 0);
         for (int k = 0; k < axes; ++k) c[k] = glsl::remap_shading(c[k], L.remap.center, L.remap.width, L.remap.bands);
+        if (!(P.aux.at(u, v, 0) > 0.0f)) c = vec4(0.0);  // as the renderer's shading view: 0 off the layer (the composite reads none of it)
         set4(P.shade, u, v, c);
       }
     });

@@ -80,8 +80,14 @@ TEST_P(GpuVsReference, EveryPassAgrees) {
   EXPECT_LT(da, kMax) << "ambient occlusion: " << where;
   std::printf("decode: max %.2e; ambient occlusion: max %.2e\n", dn, da);
   const Image cs = r.render({0, 0, std::nullopt, render::View::Shadow});
+  const Image sh = r.render({0, 0, std::nullopt, render::View::Shading});
   const Image gpu = r.render();
   const double cs_mean = test::mean_abs_diff(cs, ref[0].shadow), cs_p99 = test::percentile_abs_diff(cs, ref[0].shadow, 0.99);
+  // The shading parameters over the whole output (0 off the layer in both).
+  const double sh_mean = test::mean_abs_diff(sh, ref[0].shade), sh_p99 = test::percentile_abs_diff(sh, ref[0].shade, 0.99);
+  std::printf("shading: mean %.2e, p99 %.2e\n", sh_mean, sh_p99);
+  EXPECT_LT(sh_mean, kMean) << "shading";
+  EXPECT_LT(sh_p99, kP99) << "shading";
   const double c_mean = test::mean_abs_diff(gpu, cpu), c_p99 = test::percentile_abs_diff(gpu, cpu, 0.99);
   std::printf("shadow: mean %.2e, p99 %.2e; composite: mean %.2e, p99 %.2e\n", cs_mean, cs_p99, c_mean, c_p99);
   EXPECT_LT(cs_mean, kMean) << "shadow";
