@@ -81,6 +81,8 @@ Image gradient_field(const ShapeMap& shape) {
   return g;
 }
 
+double domain_box_margin(double scale) { return std::max(1.0, 0.5 * scale + 0.5); }
+
 std::array<int, 4> domain_bounds(const ShapeMap& s) {
   int u0 = s.width, v0 = s.height, u1 = -1, v1 = -1;
   for (int v = 0; v < s.height; ++v)

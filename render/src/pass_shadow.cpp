@@ -277,8 +277,11 @@ class ShadowPass final : public LayerPass {
       g.t_detail = ctx.pool.target(w, h, GL_RGBA32F);
       g.fb_shadow = Framebuffer::with({&g.t_shadow, &g.t_detail}, &shadow_depth);
     }
-    // One pixel of margin for bilinear footprints and resampling.
-    const std::array<double, 4> box = {g.box[0] * w - 1, g.box[1] * h - 1, g.box[2] * w + 1, g.box[3] * h + 1};
+    // The domain's box with the margin its decode can spread over (domain_box_margin): a map
+    // shown larger than its texels covers up to half a map texel past its domain.
+    const double scale = std::max(g.map_rect[2] * w / std::max(1, g.shape.width()), g.map_rect[3] * h / std::max(1, g.shape.height()));
+    const double m = domain_box_margin(scale);
+    const std::array<double, 4> box = {g.box[0] * w - m, g.box[1] * h - m, g.box[2] * w + m, g.box[3] * h + m};
     auto params = [&](Program& p, bool constants) {  // constants: disp and the back side are the variant's
       p.set("u_s0", float(s.normal_scale));
       p.set("u_s2", float(s.thickness_scale));

@@ -165,13 +165,15 @@ glsl::LineArrays line_arrays(const LineGrid& G, const Light& light, const glsl::
   return A;
 }
 
-// The domain's bounding box in output pixels with one pixel of margin, as the GPU pass gets it
+// The domain's bounding box in output pixels with the margin its decode can spread over
+// (domain_box_margin), as the GPU pass gets it
 // (through the layer's placement `rect`, fractions of the output).
 vec4 domain_box(const ShapeMap& sm, const std::array<double, 4>& rect, int w, int h) {
   const std::array<int, 4> b = domain_bounds(sm);
   auto at = [&](int k, double f) { return (rect[std::size_t(k)] + f * rect[std::size_t(k) + 2]) * (k == 0 ? w : h); };
-  return vec4(at(0, double(b[0]) / sm.width) - 1.0, at(1, double(b[1]) / sm.height) - 1.0,
-              at(0, double(b[2]) / sm.width) + 1.0, at(1, double(b[3]) / sm.height) + 1.0);
+  const double m = domain_box_margin(std::max(rect[2] * w / std::max(1, sm.width), rect[3] * h / std::max(1, sm.height)));
+  return vec4(at(0, double(b[0]) / sm.width) - m, at(1, double(b[1]) / sm.height) - m,
+              at(0, double(b[2]) / sm.width) + m, at(1, double(b[3]) / sm.height) + m);
 }
 
 }  // namespace

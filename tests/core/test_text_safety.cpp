@@ -55,7 +55,7 @@ TEST(TextSafety, ASceneSavedAndReadAgainIsTheSameScene) {
   const std::string twice = scene_to_json(parse_scene(once, "once.json", dir));
   EXPECT_EQ(once, twice);
   Scene s = parse_scene(once, "once.json", dir);
-  s.layers[0].name = "ba\xefd";  // a name from a file that is not UTF-8 is still written
+  s.layers[0].name = "ba\xef" "d";  // a name from a file that is not UTF-8 is still written
   EXPECT_NO_THROW(scene_to_json(s));
 }
 

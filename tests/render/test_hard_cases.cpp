@@ -306,5 +306,52 @@ TEST(HardCases, NaNHeightsInAShadowStayShadowed) {
   }
 }
 
+// A map shown far larger than its texels (16 x 16 on a 256 x 256 output): the decode's bilinear
+// coverage reaches half a map texel, 8 output pixels, past the map's domain, and those pixels
+// shadow and are shadowed like the rest of it. The march stops at the domain's box only because
+// nothing inside can lie beyond it, so a stray texel in a far corner, which only widens that box,
+// must change nothing near the plate (a band 8 pixels wide along its silhouettes was lit).
+TEST(HardCases, AMapShownLargerThanItsTexelsShadowsUpToItsDecodedSilhouette) {
+  Light sun;
+  sun.type = LightType::Directional;
+  sun.direction = {1.0, 0.0, 0.3};
+  auto plate = [](bool stray) {
+    Image m(16, 16, 3, 0.0f, Encoding::Data);
+    for (int v = 0; v < 16; ++v)
+      for (int u = 0; u < 16; ++u) {
+        m.at(u, v, 0) = m.at(u, v, 1) = 0.5f;
+        m.at(u, v, 2) = (u >= 4 && u < 12 && v >= 4 && v < 12) ? 1.0f : (stray && u == 0 && v == 15 ? 0.02f : 0.0f);
+      }
+    return m;
+  };
+  for (ShadowMethod method : {ShadowMethod::Lines, ShadowMethod::Rays}) {
+    SCOPED_TRACE(method == ShadowMethod::Lines ? "lines" : "rays");
+    Scene s = test::one_layer_scene(sun);
+    Layer& l = s.layers[0];
+    l.shape_options.blue = BlueChannel::Thickness;
+    l.shadow.enabled = true;
+    l.shadow.method = method;
+    l.shadow.thickness_scale = 0.1;
+    l.shadow.film = 0.004;
+    l.shadow.gain = 40;
+    auto shadow_of = [&](bool stray) {
+      render::Renderer r(test::gl_context());
+      r.set_scene(s, test::assets_for(s, plate(stray)));
+      return r.render({256, 256, std::nullopt, render::View::Shadow});
+    };
+    const Image alone = shadow_of(false), widened = shadow_of(true);
+    double worst = 0;
+    int shadowed = 0;
+    for (int v = 40; v < 210; ++v)
+      for (int u = 40; u < 210; ++u) {
+        worst = std::max(worst, std::abs(double(alone.at(u, v, 0)) - double(widened.at(u, v, 0))));
+        shadowed += alone.at(u, v, 0) < 0.5f;
+      }
+    EXPECT_LT(worst, 1e-6);
+    EXPECT_GT(shadowed, 10000) << "the plate (128 x 128 pixels) shadows itself";
+    EXPECT_LT(alone.at(60, 128, 0), 0.5f) << "the band along the left silhouette, inside the decoded coverage, is in the shell";
+  }
+}
+
 }  // namespace
 }  // namespace mock3d

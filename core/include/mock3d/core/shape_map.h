@@ -64,6 +64,13 @@ Image gradient_field(const ShapeMap& shape);
 /// u of a pixel inside D; (0, 0, 0, 0) when D is empty.
 std::array<int, 4> domain_bounds(const ShapeMap& shape);
 
+/// The margin, in output pixels, that domain_bounds needs around it in an output that shows the
+/// map at `scale` output pixels per map texel (the larger of the two axes'), for everything the
+/// renderer's decode can find inside the domain to lie within: its bilinear coverage reaches half
+/// a map texel past the last texel of D, and a march's nearest-texel test half an output pixel
+/// further. At least 1 (the footprints' and resampling's pixel).
+double domain_box_margin(double scale);
+
 /// Encodes unit normals + thickness (+ coverage as alpha) back into a 4-channel Data image, the
 /// inverse of decode_shape_map with default options (what bakers and sketch tools write).
 Image encode_shape_map(const Image& normal, const Image& thickness, const Image& coverage);
