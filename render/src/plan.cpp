@@ -97,7 +97,8 @@ Plan plan_render(const Scene& scene, const std::vector<bool>& controls_opaque) {
     for (std::size_t i = 0; i < scene.layers.size(); ++i) {
       const Layer& l = scene.layers[i];
       const bool opaque = i < controls_opaque.size() && layer_is_opaque(l, controls_opaque[i]);
-      if (l.billboard && l.reflection.enabled && !opaque) plan.optics_iterations = scene.optics_iterations;
+      // A reflective layer, a card or a backdrop (a full-image card at depth 0), sees the others.
+      if (l.reflection.enabled && !opaque) plan.optics_iterations = scene.optics_iterations;
     }
     plan.passes.insert(composites, {-1, "depth_order",
                            std::to_string(scene.layers.size()) +

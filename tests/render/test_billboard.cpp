@@ -688,6 +688,67 @@ TEST(BillboardOptics, AMirrorFloorShowsTheCardBelowItsFootFlipped) {
   EXPECT_EQ(red_once, 0);
 }
 
+// A layer without `billboard` in a scene with cards is a full-image card at depth 0 (a
+// backdrop): a reflective one reflects the cards as that card does. A mirror backdrop tilted
+// toward the top (n = (0, 0.3, 0.954)) under a red card at depth 0.5: from the second iteration
+// its reflected rays, r = v - 2 (v . n) n, meet the card's plane above where they start, and it
+// shows red there, exactly as the same backdrop written as a card; with one iteration it shows
+// the environment only (blue).
+TEST(BillboardOptics, AReflectiveBackdropReflectsTheCardsAsAFullImageCardDoes) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = {0, 0, 1};
+  Scene s = test::one_layer_scene(l);
+  s.background = {"", {0.5, 0.5, 0.5, 1.0}};
+  s.environment = {"", {0.0, 0.0, 1.0, 1.0}};
+  Layer back = s.layers[0], card = s.layers[0];
+  back.controls.images = {ColourSource{"", {0.25, 0.25, 0.25, 0.5}}, ColourSource{"", {0.25, 0.25, 0.25, 0.5}}};
+  back.reflection.enabled = true;
+  back.reflection.offset = 0.0;
+  back.reflection.light_follow = 0.0;
+  back.fresnel.constant = 1.0;
+  card.controls.images = {ColourSource{"", {1, 0, 0, 1}}, ColourSource{"", {1, 0, 0, 1}}};
+  Billboard c;
+  c.centre = {0.5, 0.8, 0.5};
+  c.size = {0.3, 0.2};
+  c.centre_given = c.size_given = true;
+  card.billboard = c;
+  s.layers = {back, card};
+  Scene as_card = s;
+  Billboard full;
+  full.centre = {0.5, 0.5, 0.0};
+  full.size = {1.0, 1.0};
+  full.centre_given = full.size_given = true;
+  as_card.layers[0].billboard = full;
+  SceneAssets a = crossing_assets(s, 128);
+  Image tilted = flat_map(16);
+  const double ny = 0.3;
+  for (std::size_t p = 0; p < tilted.pixel_count(); ++p) {
+    tilted.pixels[p * 4 + 1] = float(0.5 * (ny + 1.0));
+    tilted.pixels[p * 4 + 2] = 1.0f;
+  }
+  a.layers[0].shape_encoded = tilted;
+  a.layers[0].shape = decode_shape_map(tilted, s.layers[0].shape_options);
+  render::Renderer r(test::gl_context()), rc(test::gl_context());
+  r.set_scene(s, a);
+  rc.set_scene(as_card, a);
+  EXPECT_EQ(r.plan().optics_iterations, 2);
+  EXPECT_EQ(rc.plan().optics_iterations, 2);
+  const Image got = r.render(), want = rc.render();
+  EXPECT_LT(test::max_abs_diff(got, want), 1e-6);
+  int red = 0;  // the backdrop's pixels that show the card (the card itself is at rows 13 to 38)
+  for (int v = 40; v < 128; ++v)
+    for (int u = 0; u < 128; ++u) red += got.at(u, v, 0) > 0.3f && got.at(u, v, 2) < 0.3f;
+  EXPECT_GT(red, 200) << "the backdrop reflects the card";
+  s.optics_iterations = 1;
+  r.set_scene(s, a);
+  const Image once = r.render();
+  int red_once = 0;
+  for (int v = 40; v < 128; ++v)
+    for (int u = 0; u < 128; ++u) red_once += once.at(u, v, 0) > 0.3f && once.at(u, v, 2) < 0.3f;
+  EXPECT_EQ(red_once, 0) << "one iteration reflects the environment only";
+}
+
 TEST(BillboardOptics, TheMirrorFloorsReflectionIsUpsideDown) {
   // The upright card as two: red below (y 0.3 to 0.425), green above (0.425 to 0.55). Just below
   // the foot the mirror shows red, farther below green: the reflection is flipped.
