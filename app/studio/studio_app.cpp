@@ -408,14 +408,16 @@ Scene StudioApp::visible_scene() const {
 }
 
 std::string StudioApp::assets_key(const Scene& s) const {
-  // Everything load_scene_assets reads: a change of any of these reloads the images.
+  // Everything load_scene_assets reads, and what Renderer::set_scene prepares them with: a change
+  // of any of these reloads the images.
   std::ostringstream k;
   k.precision(17);
   auto colour = [&](const ColourSource& c) {
     if (c.is_image()) k << "i:" << s.resolve(c.path) << ';';
     else k << "c:" << c.constant.r << ',' << c.constant.g << ',' << c.constant.b << ',' << c.constant.a << ';';
   };
-  k << "gen " << reload_generation_ << ';' << (s.size ? (*s.size)[0] : 0) << 'x' << (s.size ? (*s.size)[1] : 0) << ';';
+  k << "gen " << reload_generation_ << ';' << (s.size ? (*s.size)[0] : 0) << 'x' << (s.size ? (*s.size)[1] : 0) << ";b"
+    << int(s.blend) << ';';  // the renderer premultiplies the images in the blend space when they are set
   colour(s.background);
   colour(s.environment);
   for (const Layer& l : s.layers) {

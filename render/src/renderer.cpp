@@ -274,6 +274,13 @@ void Renderer::set_parameters(const Scene& scene) {
     if (scene.layers[i].controls.images.size() != m.scene.layers[i].controls.images.size() ||
         scene.layers[i].controls.axes != m.scene.layers[i].controls.axes)
       fail(scene.source_path, "set_parameters: layer " + std::to_string(i) + "'s control images changed; call set_scene");
+  // What the uploads were prepared with: the images premultiplied in the blend space, the
+  // domain's box found with the map's blue channel, the displacement attached in its mode.
+  if (scene.blend != m.scene.blend) fail(scene.source_path, "set_parameters: the blend space changed; call set_scene");
+  for (std::size_t i = 0; i < scene.layers.size(); ++i)
+    if (scene.layers[i].shape_options.blue != m.scene.layers[i].shape_options.blue ||
+        scene.layers[i].displacement_mode != m.scene.layers[i].displacement_mode)
+      fail(scene.source_path, "set_parameters: layer " + std::to_string(i) + "'s map decoding (blue channel or displacement mode) changed; call set_scene");
   check_billboards(scene, m.scene_w, m.scene_h);
   const bool env_mips = m.plan.environment_mips;
   m.scene = scene;
@@ -368,7 +375,12 @@ Image Renderer::render(const RenderOptions& options) {
 
   const auto t_read = Clock::now();
   // One layer's pass view (not the composite): where the layer lacks the pass, AO 0, c_S 1, heights 0.
-  auto layer_view = [&](const LayerGpu& g) -> Image {
+  // What the plan computes for layer i now (a pass turned off by set_parameters leaves its last
+  // targets behind, which must not show).
+  auto planned_ao = [&](std::size_t i) { return m.plan.has("ambient_occlusion", int(i)) && bool(m.layers[i].t_ao); };
+  auto planned_shadow = [&](std::size_t i) { return m.plan.has("shadow", int(i)) && bool(m.layers[i].t_shadow); };
+  auto layer_view = [&](std::size_t i) -> Image {
+    const LayerGpu& g = m.layers[i];
     switch (options.view) {
       case View::Shading: {  // computed only where the layer covers (pass_shade.cpp): 0 off it
         Image o = read_texture(g.t_shade, 4, Encoding::Data);
@@ -388,19 +400,20 @@ Image Renderer::render(const RenderOptions& options) {
         return o;
       }
       case View::Coverage: return read_texture(g.g_aux, 1, Encoding::Data);
-      case View::AmbientOcclusion: return g.t_ao ? read_texture(g.t_ao, 1, Encoding::Data) : Image(w, h, 1, 0.0f, Encoding::Data);
+      case View::AmbientOcclusion: return planned_ao(i) ? read_texture(g.t_ao, 1, Encoding::Data) : Image(w, h, 1, 0.0f, Encoding::Data);
       case View::Shadow:  // with the shadows other layers cast onto it, where the plan casts them
-        if (g.cast && g.t_cast) return read_texture(g.t_cast, 4, Encoding::Data);
-        return g.t_shadow ? read_texture(g.t_shadow, 4, Encoding::Data) : Image(w, h, 4, 1.0f, Encoding::Data);
-      case View::Height: return g.t_detail ? read_texture(g.t_detail, 4, Encoding::Data) : Image(w, h, 4, 0.0f, Encoding::Data);
+        if (!planned_shadow(i)) return Image(w, h, 4, 1.0f, Encoding::Data);
+        return g.cast && g.t_cast ? read_texture(g.t_cast, 4, Encoding::Data) : read_texture(g.t_shadow, 4, Encoding::Data);
+      case View::Height:
+        return planned_shadow(i) && g.t_detail ? read_texture(g.t_detail, 4, Encoding::Data) : Image(w, h, 4, 0.0f, Encoding::Data);
       case View::Composite: break;
     }
     return Image();
   };
-  auto check_computed = [&](const std::vector<const LayerGpu*>& of) {
-    auto has = [&](const LayerGpu* g) {
-      return options.view == View::AmbientOcclusion ? bool(g->t_ao)
-             : options.view == View::Shadow || options.view == View::Height ? bool(g->t_shadow) : true;
+  auto check_computed = [&](const std::vector<std::size_t>& of) {
+    auto has = [&](std::size_t i) {
+      return options.view == View::AmbientOcclusion ? planned_ao(i)
+             : options.view == View::Shadow || options.view == View::Height ? planned_shadow(i) : true;
     };
     if (std::none_of(of.begin(), of.end(), has))
       fail("--view", std::string(options.view == View::AmbientOcclusion ? "ambient occlusion" : "shadow") +
@@ -409,13 +422,13 @@ Image Renderer::render(const RenderOptions& options) {
   Image out;
   if (options.view != View::Composite && m.plan.depth_order) {
     // At each pixel the front-most layer covering it (nearest depth; ties: the later layer).
-    std::vector<const LayerGpu*> all;
-    for (const LayerGpu& g : m.layers) all.push_back(&g);
+    std::vector<std::size_t> all;
+    for (std::size_t i = 0; i < m.layers.size(); ++i) all.push_back(i);
     check_computed(all);
     const float none = options.view == View::Shadow ? 1.0f : 0.0f;  // where no layer covers
     std::vector<double> best(std::size_t(w) * std::size_t(h), -1e300);
     for (std::size_t i = 0; i < m.layers.size(); ++i) {
-      const Image v = layer_view(m.layers[i]);
+      const Image v = layer_view(i);
       const Image cov = read_texture(m.layers[i].g_aux, 1, Encoding::Data);
       const Image geo = read_texture(m.layers[i].g_geo, 4, Encoding::Data);
       const int disp = displacement_code(m.scene.layers[i], bool(m.layers[i].displacement));
@@ -436,10 +449,9 @@ Image Renderer::render(const RenderOptions& options) {
         }
     }
   }
-  const LayerGpu& last = m.layers.back();
   if (options.view != View::Composite && out.empty()) {
-    check_computed({&last});
-    out = layer_view(last);
+    check_computed({m.layers.size() - 1});
+    out = layer_view(m.layers.size() - 1);
   }
   switch (options.view) {
     default: break;

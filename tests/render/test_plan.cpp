@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mock3d/core/error.h"
 #include "mock3d/data/examples.h"
 #include "mock3d/render/plan.h"
 #include "mock3d/render/renderer.h"
@@ -250,6 +251,62 @@ TEST(Cache, ACompositingParameterReRunsOnlyCompositing) {
   r.render();
   EXPECT_EQ(r.stats().runs("shadow"), 1);
   EXPECT_EQ(r.stats().runs("ambient_occlusion"), 0);
+}
+
+// A pass turned off with set_parameters leaves its last targets behind: its view is then what a
+// fresh renderer gives (not computed), not the last result. And set_parameters refuses what the
+// uploads were prepared with (the blend space the images are premultiplied in; the map's blue
+// channel and displacement mode), naming set_scene, so that the studio sets the scene again.
+TEST(Cache, AViewOfAPassTurnedOffIsNotItsLastResultAndUploadSettingsNeedSetScene) {
+  Fixture f = make(true, true, false, false);
+  render::Renderer r(test::gl_context());
+  r.set_scene(f.scene, f.assets);
+  r.render({0, 0, std::nullopt, render::View::Shadow});
+  r.render({0, 0, std::nullopt, render::View::AmbientOcclusion});
+  f.scene.layers[0].shadow.enabled = false;
+  f.scene.layers[0].ao.enabled = false;
+  r.set_parameters(f.scene);
+  for (const render::View v : {render::View::Shadow, render::View::Height, render::View::AmbientOcclusion}) {
+    try {
+      r.render({0, 0, std::nullopt, v});
+      ADD_FAILURE() << "view " << int(v) << " of a pass turned off";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("is not computed"), std::string::npos) << e.what();
+    }
+  }
+  Scene linear = f.scene;
+  linear.blend = BlendSpace::Linear;
+  Scene blue = f.scene;
+  blue.layers[0].shape_options.blue = f.scene.layers[0].shape_options.blue == BlueChannel::Thickness ? BlueChannel::NormalZ : BlueChannel::Thickness;
+  for (const Scene* x : {&linear, &blue}) {
+    try {
+      r.set_parameters(*x);
+      ADD_FAILURE() << "set_parameters took a change of the uploads' settings";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("call set_scene"), std::string::npos) << e.what();
+    }
+  }
+  // In depth order, a card whose shadows were turned off shows c_S 1 where it is in front, as a
+  // fresh renderer does.
+  Fixture c = make(false, true, false, false);
+  Layer card = c.scene.layers[0];
+  Billboard b;
+  b.centre = {0.5, 0.5, 0.5};
+  b.size = {0.5, 0.5};
+  b.centre_given = b.size_given = true;
+  card.billboard = b;
+  c.scene.layers.push_back(card);
+  c.assets.layers.push_back(c.assets.layers[0]);
+  render::Renderer kept(test::gl_context());
+  kept.set_scene(c.scene, c.assets);
+  kept.render({0, 0, std::nullopt, render::View::Shadow});
+  c.scene.layers[1].shadow.enabled = false;
+  kept.set_parameters(c.scene);
+  render::Renderer fresh(test::gl_context());
+  fresh.set_scene(c.scene, c.assets);
+  EXPECT_EQ(test::max_abs_diff(kept.render({0, 0, std::nullopt, render::View::Shadow}),
+                               fresh.render({0, 0, std::nullopt, render::View::Shadow})),
+            0.0);
 }
 
 // An opaque layer skips its optics; lowering its alpha with set_parameters brings them back.
