@@ -167,6 +167,9 @@ struct LayerPassInput {
   bool target_holds_behind = false;
   const DepthOrder* order = nullptr;     ///< composite in a billboard scene: draw only at depth rank `rank`
   int rank = -1;
+  /// shadow: the render shows the height view, whose heights (t_detail) a shortcut that finds
+  /// c_S without marching would leave out.
+  bool heights_wanted = false;
   /// Every layer of the scene (the passes between layers read the others).
   const std::vector<Layer>* scene_layers = nullptr;
   std::vector<LayerGpu>* gpu_layers = nullptr;

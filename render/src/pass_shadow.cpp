@@ -269,6 +269,12 @@ class ShadowPass final : public LayerPass {
                              s.thickness_scale, s.film, s.gain, s.quantum, double(int(s.back)), s.back_mirror, s.thickness_lift};
     const std::vector<double> lv = light_values(lights);
     v.insert(v.end(), lv.begin(), lv.end());
+    // An empty shell (no thickness, no film, the back parallel to the front): the inside test
+    // (H + f - H')(H - f - s2 T - H') is never negative, so c_S is exactly 1 (a floor card that
+    // only receives shadows), and the march is skipped unless the height view wants its heights.
+    // A mirrored back (-k H) leaves a shell wherever H > 0.
+    const bool empty_shell = s.thickness_scale == 0.0 && s.film == 0.0 && s.back == BackSide::Parallel && !in.heights_wanted;
+    v.push_back(double(empty_shell));
     const std::string key = g.key_decode + key_of(v);
     if (key == g.key_shadow) return ctx.reused(name());
     if (!g.t_shadow) {
@@ -300,10 +306,7 @@ class ShadowPass final : public LayerPass {
       if (!constants || s.back == BackSide::Mirror) p.set("u_back_k", float(s.back_mirror));
     };
     ctx.timed(name(), [&] {
-      if (s.thickness_scale == 0.0 && s.film == 0.0 && s.back == BackSide::Parallel) {
-        // An empty shell (no thickness, no film, the back parallel to the front): the inside test
-        // (H + f - H')(H - f - s2 T - H') is never negative, so c_S is exactly 1 (a floor card
-        // that only receives shadows). A mirrored back (-k H) leaves a shell wherever H > 0.
+      if (empty_shell) {  // c_S 1; the heights and lengths (t_detail) 0, which nothing reads
         g.fb_shadow.bind();
         const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
         glClearBufferfv(GL_COLOR, 0, one);

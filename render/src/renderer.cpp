@@ -350,6 +350,7 @@ Image Renderer::render(const RenderOptions& options) {
     in.behind_fb = in_ping ? &m.fb_ping : &m.fb_pong;
     in.scene_layers = &m.scene.layers;
     in.gpu_layers = &m.layers;
+    in.heights_wanted = options.view == View::Height;
     const bool on_ping = in_ping;  // this pass reads ping (composite: writes pong)
     if (planned.name == "behind_mips" && on_ping && m.ping_holds == Impl::PingHolds::BackgroundMips) {
       m.ping.filter_trilinear();  // the last render built them; the composite may have set other filters

@@ -339,6 +339,35 @@ TEST(ClosedForm, RelativeDisplacementJumpsAreRoundedToTheQuantum) {
   }
 }
 
+// A layer without thickness or film has an empty shell: c_S is 1 without a march, but the height
+// view still shows its own heights, the integral of its slopes toward the light, which do not
+// depend on the shell (the same as a shell 1e-9 thick; a dome's rise near its lit side).
+TEST(ClosedForm, AnEmptyShellsHeightsAreStillTheIntegralOfItsSlopes) {
+  const Scene base = test::one_layer_scene(directional({-0.8, 0.2, 0.5}));
+  const SceneAssets a = test::assets_for(base, data::rasterise_shape(data::sphere(0.4), 64, 64, {0.5, 0.5}, 1));
+  auto heights = [&](double thickness) {
+    Scene s = base;
+    s.layers[0].shadow.enabled = true;
+    s.layers[0].shadow.film = 0.0;
+    s.layers[0].shadow.thickness_scale = thickness;
+    s.layers[0].shadow.step = 1.0 / 128;
+    return std::pair{render_view(s, a, render::View::Height), render_view(s, a, render::View::Shadow)};
+  };
+  const auto [empty, empty_cs] = heights(0.0);
+  const auto [thin, thin_cs] = heights(1e-9);
+  double worst = 0, highest = 0, darkest = 1;
+  for (int v = 0; v < 64; ++v)
+    for (int u = 0; u < 64; ++u) {
+      worst = std::max(worst, std::abs(double(empty.at(u, v, 0)) - double(thin.at(u, v, 0))));
+      highest = std::max(highest, double(empty.at(u, v, 0)));
+      darkest = std::min(darkest, double(empty_cs.at(u, v, 0)));
+    }
+  std::printf("empty shell: highest own height %.4f, largest difference from a shell 1e-9 thick %.2e\n", highest, worst);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(highest, 0.1) << "the dome rises toward the light";
+  EXPECT_EQ(darkest, 1.0) << "nothing in an empty shell shadows";
+}
+
 // A solid block of height H = 0.2 and width W = 12 px on a flat ground (absolute displacement),
 // lit from the left at elevation e: the ray from a ground pixel at distance d right of the block
 // runs inside it from where it meets the block's right face (at height d tan e < H) until it leaves
