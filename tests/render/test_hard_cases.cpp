@@ -353,5 +353,51 @@ TEST(HardCases, AMapShownLargerThanItsTexelsShadowsUpToItsDecodedSilhouette) {
   }
 }
 
+// Where a ray leaves the domain's box from inside the shell, its last step is the step out of the
+// domain, as at any silhouette: part of it (the margin interpolated to -1 outside) is inside. A
+// disc with a deep shell (s2 = 2, film 0.1) lit from below the horizon, marched in steps of 2.6
+// pixels: rays run inside the shell to the rim and step past the box's 1-pixel margin. A stray
+// texel in a far corner, which only widens the box, must change nothing on the disc.
+TEST(HardCases, ARayLeavingTheDomainsBoxInsideTheShellCountsItsLastStep) {
+  Light low;
+  low.type = LightType::Directional;
+  low.direction = {1.0, 0.0, -2.0};
+  auto disc = [](bool stray) {
+    Image m(128, 128, 4, 0.0f, Encoding::Data);
+    for (int v = 0; v < 128; ++v)
+      for (int u = 0; u < 128; ++u) {
+        const double dx = (u + 0.5 - 64) / 40, dy = (v + 0.5 - 64) / 40;
+        const bool in = dx * dx + dy * dy < 1;
+        m.at(u, v, 0) = m.at(u, v, 1) = 0.5f;
+        m.at(u, v, 2) = in ? 1.0f : 0.0f;
+        m.at(u, v, 3) = in || (stray && u == 126 && v == 2) ? 1.0f : 0.0f;
+      }
+    return m;
+  };
+  for (ShadowMethod method : {ShadowMethod::Lines, ShadowMethod::Rays}) {
+    SCOPED_TRACE(method == ShadowMethod::Lines ? "lines" : "rays");
+    Scene s = test::one_layer_scene(low);
+    Layer& l = s.layers[0];
+    l.shadow.enabled = true;
+    l.shadow.method = method;
+    l.shadow.step = 0.02;
+    l.shadow.thickness_scale = 2.0;
+    l.shadow.film = 0.1;
+    l.shadow.gain = 40;
+    auto shadow_of = [&](bool stray) {
+      render::Renderer r(test::gl_context());
+      r.set_scene(s, test::assets_for(s, disc(stray)));
+      return r.render({0, 0, std::nullopt, render::View::Shadow});
+    };
+    const Image alone = shadow_of(false), widened = shadow_of(true);
+    double worst = 0;
+    for (int v = 0; v < 128; ++v)
+      for (int u = 0; u < 128; ++u)
+        if ((u + 0.5 - 64) * (u + 0.5 - 64) + (v + 0.5 - 64) * (v + 0.5 - 64) < 39.5 * 39.5)
+          worst = std::max(worst, std::abs(double(alone.at(u, v, 0)) - double(widened.at(u, v, 0))));
+    EXPECT_LT(worst, 1e-5);
+  }
+}
+
 }  // namespace
 }  // namespace mock3d

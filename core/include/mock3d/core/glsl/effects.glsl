@@ -332,7 +332,12 @@ vec3 march_from(vec2 pos, LightRay ray, ShadowParams P, real h0, bool own_only) 
     real s = P.step * real(i);
     if (s > ray.dist) break;
     vec2 q = pos + step_px * real(i);
-    if (!in_grid(q) || !in_box(q, P.box)) break;  // beyond the domain's box nothing can occlude
+    if (!in_grid(q) || !in_box(q, P.box)) {
+      // Beyond the domain's box nothing can occlude: the step onto q leaves the domain, as onto
+      // any sample outside it (margin -1), and none after it adds anything.
+      add_step(margin_prev, -1.0, seg, own, l_own, l_cast);
+      break;
+    }
     real ray_h = h0 + s * rise;
     // Outside the domain (the nearest texel uncovered) one fetch decides: sample_surface would
     // fall back to that same texel and find coverage 0.

@@ -251,7 +251,13 @@ vec4 line_march(LineFrame F, ivec2 t, int type, vec3 v, ShadowParams P, int leve
     }
 #endif
     real s = P.step * real(next - t.x);
-    if (s > dist || interval_stops(iv)) break;  // past the light, or off the image or the domain's box
+    if (s > dist) break;  // past the light
+    if (interval_stops(iv)) {
+      // Off the image or the domain's box: the step leaves the domain, as onto any sample outside
+      // it (margin -1; march_from's stop at the box), and none after it adds anything.
+      add_step(margin_prev, -1.0, seg, own, l_own, l_cast);
+      break;
+    }
     real margin = line_margin(F, type, next, iv, q, S);
     add_step(margin_prev, margin, seg, own, l_own, l_cast);
     margin_prev = margin;
