@@ -183,8 +183,13 @@ void LineSweep::march(const LineGrid& G, const Light& light, const LayerTexels& 
 
 std::size_t LineGather::interpolate(const std::vector<LineGatherLight>& lights, const LayerTexels& layer,
                                     const LineSweepSettings& s, int w, int h, int threads) {
-  const std::size_t n = std::size_t(w) * std::size_t(h) * 4;
-  w_ = w;
+  // The pixels the domain's box touches (its margin holds every pixel inside the domain).
+  auto clampi = [](double v, int hi) { return int(std::clamp(v, 0.0, double(hi))); };
+  region_ = {clampi(std::floor(s.box[0]), w), clampi(std::floor(s.box[1]), h), clampi(std::ceil(s.box[2]) + 1.0, w),
+             clampi(std::ceil(s.box[3]) + 1.0, h)};
+  const int x0 = region_[0], y0 = region_[1], rw = std::max(0, region_[2] - x0), rh = std::max(0, region_[3] - y0);
+  rw_ = rw;
+  const std::size_t n = std::size_t(rw) * std::size_t(rh) * 4;
   shadow_.assign(n, 1.0f);
   detail_.assign(n, 0.0f);
   const glsl::ShadowParams P = glsl::params_of(s);
@@ -209,14 +214,16 @@ std::size_t LineGather::interpolate(const std::vector<LineGatherLight>& lights, 
   if (todo.empty()) return 0;
   const glsl::vec2 size(layer.w, layer.h);
   // Flattened: the shared functions a pixel calls inlined into its loop (7% of the gather).
-  parallel_rows(h, t, [&](int y) __attribute__((flatten)) {
+  parallel_rows(rh, t, [&](int row) __attribute__((flatten)) {
     glsl::SweepView& view = glsl::g_view;
     view = {};
     view.layer = &layer;
-    std::vector<Mark>& marks = marks_[std::size_t(y % t)];  // parallel_rows: thread y mod t
-    float* srow = shadow_.data() + std::size_t(y) * std::size_t(w) * 4;
-    float* drow = detail_.data() + std::size_t(y) * std::size_t(w) * 4;
-    for (int x = 0; x < w; ++x) {
+    std::vector<Mark>& marks = marks_[std::size_t(row % t)];  // parallel_rows: thread row mod t
+    const int y = y0 + row;
+    float* srow = shadow_.data() + std::size_t(row) * std::size_t(rw) * 4;
+    float* drow = detail_.data() + std::size_t(row) * std::size_t(rw) * 4;
+    for (int i = 0; i < rw; ++i) {
+      const int x = x0 + i;
       const glsl::vec2 px(x + 0.5, y + 0.5);
       if (!glsl::inside_at(px)) {  // lines_interpolate's l = 0: c_S 1, detail 0, as filled
         continue;
@@ -229,12 +236,12 @@ std::size_t LineGather::interpolate(const std::vector<LineGatherLight>& lights, 
         const int path = glsl::lines_interpolate(px, e.F, glsl::light_above(p, r.type, glsl::vec3(r.v[0], r.v[1], r.v[2])), P,
                                                  gain, glsl::kLinesEdge, l);
         if (path != 0) {
-          marks.push_back({y * w + x, e.k, path, l.y, l.z});
+          marks.push_back({row * rw + i, e.k, path, l.y, l.z});
           continue;
         }
-        srow[std::size_t(x) * 4 + std::size_t(e.k)] = float(glsl::shadow_term(glsl::vec2(l.x, l.y), P.film, gain));
+        srow[std::size_t(i) * 4 + std::size_t(e.k)] = float(glsl::shadow_term(glsl::vec2(l.x, l.y), P.film, gain));
         if (e.k == 0) {
-          float* d = drow + std::size_t(x) * 4;
+          float* d = drow + std::size_t(i) * 4;
           d[0] = float(l.z), d[1] = float(l.x), d[2] = float(l.y);
         }
       }
@@ -260,7 +267,7 @@ void LineGather::march(const LayerTexels& layer, const LineSweepSettings& s, int
     const std::size_t end = std::min(all.size(), std::size_t(c + 1) * kChunk);
     for (std::size_t q = std::size_t(c) * kChunk; q < end; ++q) {
       const Mark& m = *all[q];
-      const int x = m.pixel % w_, y = m.pixel / w_;
+      const int x = region_[0] + m.pixel % rw_, y = region_[1] + m.pixel / rw_;
       const glsl::vec2 px(x + 0.5, y + 0.5);
       const Ray& r = rays_[m.light];
       const glsl::LightRay ray = glsl::light_ray(glsl::pixel_to_scene(px, size), r.type, glsl::vec3(r.v[0], r.v[1], r.v[2]));

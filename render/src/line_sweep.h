@@ -76,9 +76,11 @@ struct LineGatherLight {
 
 /// Step 5 of the `lines` method (lines.glsl lines_shadow) on the CPU, for up to 4 lights over a
 /// w x h output, in the two halves the device runs as two passes: interpolate() everywhere, then
-/// march() the pixels it marked. Results: c_S of light k in channel k of `shadow`, light 0's
-/// (h0, L_own, L_cast, 0) in `detail` (RGBA floats, w x h, rows as OpenGL numbers them; `shadow`
-/// 1 and `detail` 0 where no light writes).
+/// march() the pixels it marked. Only the pixels of region() are computed: those the domain's box
+/// (LineSweepSettings::box) touches, outside which no pixel is in the domain, so that c_S is 1 and
+/// the detail 0 there. Results: c_S of light k in channel k of `shadow`, light 0's
+/// (h0, L_own, L_cast, 0) in `detail` (RGBA floats over region(), its rows as OpenGL numbers
+/// them; `shadow` 1 and `detail` 0 where no light writes).
 class LineGather {
  public:
   /// The interpolating half, over every pixel; returns how many pixels need an exact march.
@@ -89,6 +91,8 @@ class LineGather {
 
   const std::vector<float>& shadow() const { return shadow_; }
   const std::vector<float>& detail() const { return detail_; }
+  /// The pixels shadow() and detail() hold: (x0, y0, x1, y1), half-open, within the output.
+  const std::array<int, 4>& region() const { return region_; }
 
  private:
   struct Mark {
@@ -99,7 +103,8 @@ class LineGather {
     int type = 0;
     double v[3] = {};
   };
-  int w_ = 0;
+  std::array<int, 4> region_{};
+  int rw_ = 0;  ///< region_'s width: mark pixel p is (x0 + p % rw_, y0 + p / rw_)
   Ray rays_[4];
   std::vector<float> shadow_, detail_;
   std::vector<std::vector<Mark>> marks_;  ///< per thread of interpolate()

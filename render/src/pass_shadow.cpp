@@ -222,11 +222,18 @@ class ShadowPass final : public LayerPass {
     ctx.stage("shadow: gather on the CPU", [&] { gather.interpolate(each, t, settings, w, h); });
     ctx.stage("shadow: exact marches on the CPU", [&] { gather.march(t, settings); });
     ctx.stage("shadow: upload", [&] {
+      // c_S 1 and the detail 0 off the gather's region (the domain's box), its pixels over them.
+      g.fb_shadow.bind();
+      const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
+      glClearBufferfv(GL_COLOR, 0, one);
+      glClearBufferfv(GL_COLOR, 1, zero);
+      const auto [x0, y0, x1, y1] = gather.region();
       glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-      for (auto [tex, px] : {std::pair{&g.t_shadow, &gather.shadow()}, std::pair{&g.t_detail, &gather.detail()}}) {
-        glBindTexture(GL_TEXTURE_2D, tex->id());
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, px->data());
-      }
+      if (x1 > x0 && y1 > y0)
+        for (auto [tex, px] : {std::pair{&g.t_shadow, &gather.shadow()}, std::pair{&g.t_detail, &gather.detail()}}) {
+          glBindTexture(GL_TEXTURE_2D, tex->id());
+          glTexSubImage2D(GL_TEXTURE_2D, 0, x0, y0, x1 - x0, y1 - y0, GL_RGBA, GL_FLOAT, px->data());
+        }
       glBindTexture(GL_TEXTURE_2D, 0);
       check_gl("uploading the shadows");
     });
