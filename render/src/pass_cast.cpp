@@ -150,6 +150,9 @@ class CastShadowPass final : public LayerPass {
       g.t_cast = ctx.pool.target(in.w, in.h, GL_RGBA32F);
       g.fb_cast_length = Framebuffer::with({&g.t_cast_length});
       g.fb_cast = Framebuffer::with({&g.t_cast});
+      g.fb_cast.bind();  // c_S 1 off the tiles the layer covers, where nothing draws it
+      const float one[4] = {1, 1, 1, 1};
+      glClearBufferfv(GL_COLOR, 0, one);
     }
     Program& march = ctx.program(cast_march_program());
     Program& combine = ctx.program(cast_combine_program());
@@ -205,11 +208,13 @@ class CastShadowPass final : public LayerPass {
         glDisable(GL_SCISSOR_TEST);
       }
       glDisable(GL_BLEND);
+      // Over the tiles the layer covers, as the march (nothing reads c_S off them: the shade
+      // pass and the views read it where the layer covers).
       g.fb_cast.bind();
       combine.set("u_gain", float(s.gain));
       combine.texture("t_own", g.t_shadow.id());
       combine.texture("t_length", g.t_cast_length.id());
-      combine.draw();
+      rects.draw(combine, 1.0f, in.w, in.h);
     });
     g.key_cast = key;
     g.key_shade = "";

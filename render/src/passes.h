@@ -296,8 +296,8 @@ inline ProgramInterface cast_lifts_program() {
 }
 
 inline ProgramInterface cast_combine_program() {
-  return {"cast_combine", "fullscreen.vert", "cast_combine.frag",
-          {{"u_gain", GL_FLOAT}},
+  return {"cast_combine", "rects.vert", "cast_combine.frag",
+          rect_uniforms({{"u_gain", GL_FLOAT}}),
           {{"t_own", GL_SAMPLER_2D}, {"t_length", GL_SAMPLER_2D}},
           1,
           {}};
