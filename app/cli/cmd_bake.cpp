@@ -43,7 +43,7 @@ glm::dmat3 parse_rotation(const std::string& text) {
     try {
       std::size_t used = 0;
       degrees = std::stod(part.substr(2), &used);
-      if (used != part.size() - 2) throw std::invalid_argument(part);
+      if (used != part.size() - 2 || !std::isfinite(degrees)) throw std::invalid_argument(part);
     } catch (const std::exception&) {
       fail("--rotate", "\"" + part.substr(2) + "\" is not a number of degrees");
     }

@@ -120,8 +120,8 @@ void run_diagnose(const DiagnoseArgs& a) {
   if (a.max_iterations > 0) io.robust.max_rounds = a.max_iterations;
   if (!(a.tolerance > 0 && a.tolerance < 1)) fail("--tolerance", "must be in (0, 1)");
   if (a.max_iterations < 0) fail("--max-iterations", "must be >= 0 (0: the solver's default)");
-  if (!(a.region_threshold > 0)) fail("--region-threshold", "must be > 0");
-  if (!(a.robust_threshold > 0)) fail("--robust-threshold", "must be > 0");
+  if (!(a.region_threshold > 0 && std::isfinite(a.region_threshold))) fail("--region-threshold", "must be a finite number > 0");
+  if (!(a.robust_threshold > 0 && std::isfinite(a.robust_threshold))) fail("--robust-threshold", "must be a finite number > 0");
 
   ReadOptions ro;
   ro.role = ImageRole::Data;

@@ -126,7 +126,7 @@ void render_frames(const RenderArgs& a, const Scene& scene, render::RenderOption
     for (int f = path.first_frame(); f <= path.last_frame(); ++f) frames.push_back(f);
   else
     frames = parse_frame_list(a.frames, "-f");
-  (void)frame_file_name(a.output, frames.front(), "-o");  // the pattern has its '#'
+  check_image_target(frame_file_name(a.output, frames.front(), "-o"));  // the pattern has its '#'; its first frame can be written
   const SceneAssets assets = load_scene_assets(scene);
   auto context = render::create_headless_context();
   render::Renderer renderer(*context);
@@ -136,7 +136,8 @@ void render_frames(const RenderArgs& a, const Scene& scene, render::RenderOption
   int failed = 0, done = 0, skipped = 0;
   for (const int f : frames) {
     const std::string out = frame_file_name(a.output, f, "-o");
-    if (a.no_clobber && std::filesystem::exists(out)) {
+    std::error_code ec;
+    if (a.no_clobber && std::filesystem::exists(out, ec)) {
       ++skipped;
       continue;
     }
@@ -166,12 +167,7 @@ void render_frames(const RenderArgs& a, const Scene& scene, render::RenderOption
 /// Renders `scene_path` to `output`; prints the path written and, with `stats`, the pass times.
 void run_render(const RenderArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  {  // a missing output folder is found before the work, not after it
-    const std::filesystem::path out(a.output);
-    const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) fail(a.output, "directory " + dir.string() + " does not exist");
-  }
+  check_image_target(a.output);  // a missing folder or an unwritable format is found before the work
   const Scene scene = load_scene(a.scene);
   if (a.restrict_paths) check_paths_within_scene_folder(scene);  // before any image is opened
   render::RenderOptions opt;
@@ -323,6 +319,7 @@ void register_demo(CLI::App& app) {
   cmd->add_flag("--stats", *stats, "Print timings");
   cmd->callback([out, dir, stats] {
     const std::string scene = data::demo_scene_path(*dir);
+    check_image_target(*out);  // before the examples are written
     if (!std::filesystem::exists(scene)) write_all_examples(*dir);
     RenderArgs a;
     a.scene = scene;

@@ -283,6 +283,15 @@ std::vector<std::uint8_t> encode_png(const Image& image, int bits) {
   return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
 }
 
+void check_image_target(const std::string& path) {
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) fail(path, "directory " + dir.string() + " does not exist");
+  if (fs::is_directory(target, ec)) fail(path, "is a folder; name a file to write");
+  if (!OIIO::ImageOutput::create(path)) fail(path, "cannot write this format: " + one_line(OIIO::geterror()) + " (write .png, .tif or .exr)");
+}
+
 void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
   if (image.empty()) fail(path, "refusing to write an empty image");
   const fs::path target(path);
@@ -340,10 +349,11 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
     fs::remove(tmp, ec);
     fail(path, "write failed: " + (ok ? one_line(out->geterror()) : write_error));
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
+  std::error_code renamed;
+  fs::rename(tmp, target, renamed);
+  if (renamed) {
     fs::remove(tmp, ec);
-    fail(path, "cannot replace the file: " + ec.message());
+    fail(path, "cannot replace the file: " + renamed.message());
   }
 }
 

@@ -47,7 +47,7 @@ glm::dvec3 catmull_rom(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dv
 }
 
 int parse_int(const std::string& s, const std::string& option, const std::string& item) {
-  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos)
+  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos || std::stoi(s) > kMaxFrame)
     fail(option, "\"" + item + "\" is not a frame list item (N, A-B or A-BxS, frames 0 to 9999999)");
   return std::stoi(s);
 }

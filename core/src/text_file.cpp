@@ -14,15 +14,26 @@ namespace fs = std::filesystem;
 
 namespace mock3d {
 
-std::string read_text_file(const std::string& path) {
+std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   std::error_code ec;
   if (!fs::exists(path, ec)) fail(path, "no such file");
   if (fs::is_directory(path, ec)) fail(path, "is a directory");
+  auto too_large = [&](std::uintmax_t bytes) {
+    fail(path, "is " + std::to_string(bytes >> 20) + " MiB; a text file of mock3d's is at most " + std::to_string(max_bytes >> 20) +
+                   " MiB (refused before reading it)");
+  };
+  const std::uintmax_t size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+  if (!ec && size > max_bytes) too_large(size);
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // Read in blocks up to the limit: a device or a pipe has no size to check first.
+  std::string text;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, std::size_t(in.gcount()));
+    if (text.size() > max_bytes) too_large(text.size());
+  }
+  return text;
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
@@ -41,10 +52,11 @@ void write_text_file(const std::string& path, const std::string& text) {
       fail(path, "write failed (disk full?)");
     }
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
+  std::error_code renamed;
+  fs::rename(tmp, target, renamed);
+  if (renamed) {
     fs::remove(tmp, ec);
-    fail(path, "cannot replace the file: " + ec.message());
+    fail(path, "cannot replace the file: " + renamed.message());
   }
 }
 

@@ -330,6 +330,43 @@ TEST(Cli, ExistingOutputSurvivesAFailedRender) {
   EXPECT_EQ(files_in(dir + "/out").size(), files.size() + 1);
 }
 
+// What would stop a command at its end is found at its start: an output that is a folder or of a
+// format nothing writes is refused before the scene is even read (a scene with an error names
+// the output, not the scene), `demo` writes no example before its -o is known to be writable,
+// and a frame number beyond 9999999 is refused. A text file over 64 MiB is refused before it is
+// read. A failed rename says why (it said "Success"). Non-finite numbers are refused by name.
+TEST(Cli, WhatWouldStopACommandAtItsEndIsFoundAtItsStart) {
+  const std::string dir = test::temp_dir();
+  const std::string good = write_hand_scene(dir);
+  const std::string bad = dir + "/bad.json";
+  write_text_file(bad, R"({"format": "mock3d-scene/1", "layers": [{"shape": "ball.png", "alpah": 1}]})");
+  fs::create_directories(dir + "/folder.png/inside");
+  expect_one_line_failure(run_cli("render " + quote(bad) + " -o " + quote(dir + "/folder.png")), {"folder.png", "is a folder"});
+  expect_one_line_failure(run_cli("render " + quote(bad) + " -o " + quote(dir + "/out.nosuchformat")),
+                          {"out.nosuchformat", "cannot write this format"});
+  expect_one_line_failure(run_cli("demo --data " + quote(dir + "/examples") + " -o " + quote(dir + "/nodir/demo.png")), {"nodir"});
+  EXPECT_FALSE(fs::exists(dir + "/examples")) << "demo wrote its examples before finding -o unwritable";
+  write_text_file(dir + "/orbit.json", R"({"format": "mock3d-light-path/1", "keys": [
+    {"frame": 1, "light": {"type": "point", "position": [0.1, 0.9, 0.5]}}]})");
+  const std::string frames = "render " + quote(good) + " --light-path " + quote(dir + "/orbit.json") + " -o ";
+  expect_one_line_failure(run_cli(frames + quote(dir + "/shot_#.png") + " -f 123456789"), {"-f", "123456789"});
+  expect_one_line_failure(run_cli(frames + quote(dir + "/shot_#.nosuchformat")), {"shot_#.nosuchformat", "cannot write this format"});
+  // A sparse file of 100 MiB: refused by its size, not read.
+  {
+    std::ofstream(dir + "/huge.json") << "{";
+  }
+  fs::resize_file(dir + "/huge.json", std::uintmax_t(100) << 20);
+  expect_one_line_failure(run_cli("render " + quote(dir + "/huge.json") + " -o " + quote(dir + "/r.png")), {"huge.json", "at most 64 MiB"});
+  // A rename onto a folder that is not empty: the reason, not "Success".
+  const auto r = run_cli("make-mesh sphere -o " + quote(dir + "/folder.png"));
+  expect_one_line_failure(r, {"folder.png"});
+  EXPECT_EQ(r.err.find("Success"), std::string::npos) << r.err;
+  ASSERT_EQ(run_cli("make-mesh sphere -o " + quote(dir + "/ball.obj")).status, 0);
+  expect_one_line_failure(run_cli("bake " + quote(dir + "/ball.obj") + " -o " + quote(dir + "/baked.png") + " --size 32 --rotate x:inf"),
+                          {"--rotate", "inf"});
+  EXPECT_FALSE(fs::exists(dir + "/baked.png"));
+}
+
 // MOCK3D_SHADOW_LINES names where the `lines` shadows' grid steps run; a value it does not know
 // is refused in one line naming it, and the existing output is kept.
 TEST(Cli, AnUnknownShadowLinesPlacementIsRefused) {

@@ -86,6 +86,11 @@ struct WriteOptions {
 /// Samples are clamped to [0, 1] for integer formats; non-finite samples are written as 0.
 void write_image(const std::string& path, const Image& image, const WriteOptions& options = {});
 
+/// What write_image would refuse about `path` before it writes anything, checked up front so that
+/// a long job fails before its work: a missing folder, a folder where the file would go, a format
+/// the image library cannot write (by the extension). Error "<path>: ..." otherwise.
+void check_image_target(const std::string& path);
+
 /// The bytes of a PNG file of `image` with 8 or 16 bits per sample, samples clamped to [0, 1] and
 /// the colour metadata as write_image writes it.
 std::vector<std::uint8_t> encode_png(const Image& image, int bits);
