@@ -70,21 +70,13 @@ std::string sibling(const std::string& base, const std::string& suffix, const st
   return (p.parent_path() / (p.stem().string() + "-" + suffix + ext)).string();
 }
 
-void write_data_map(const std::string& path, const Image& image) {
-  const std::string ext = fs::path(path).extension().string();
-  WriteOptions w;
-  if (ext == ".exr" || ext == ".EXR") w.format = SampleFormat::Float;
-  else if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG") fail(path, "data maps need 16-bit PNG, TIFF or EXR, not JPEG");
-  else w.format = SampleFormat::U16;
-  write_image(path, image, w);
-}
-
-void render_scene(render::GLContext& context, const std::string& scene_path, const std::string& output) {
-  const Scene scene = load_scene(scene_path);
-  const SceneAssets assets = load_scene_assets(scene);
-  render::Renderer renderer(context);
-  renderer.set_scene(scene, assets);
-  write_image(output, renderer.render());
+/// Refuses, before any work, a data map that could not be written: JPEG (8 bits, lossy), a
+/// missing folder, a folder in its place, a format nothing writes.
+void check_data_map_target(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".jpg" || ext == ".jpeg") fail(path, "data maps need 16-bit PNG, TIFF or EXR, not JPEG");
+  check_image_target(path);
 }
 
 BakeOptions bake_options(const BakeArgs& a) {
@@ -150,7 +142,8 @@ std::vector<Mesh> load_meshes(const BakeArgs& a, const BakeOptions& opt, MeshFit
 }
 
 /// Bakes mesh `i` of the command line (already fitted) and writes its two maps; returns what the scene needs of them.
-modeling::BakedLayer bake_layer(render::MeshBaker& baker, const Mesh& mesh, const BakeOptions& opt, const BakeArgs& a, std::size_t i) {
+modeling::BakedLayer bake_layer(render::MeshBaker& baker, const Mesh& mesh, const BakeOptions& opt, const BakeArgs& a, std::size_t i,
+                                StagedOutputs& out) {
   const std::string ext = fs::path(a.output).extension().string();
   modeling::BakedLayer o;
   o.mesh = a.meshes[i];
@@ -168,9 +161,8 @@ modeling::BakedLayer bake_layer(render::MeshBaker& baker, const Mesh& mesh, cons
         found = 1;
         break;
       }
-  write_data_map(o.shape, maps.shape);
-  write_data_map(o.displacement, maps.displacement);
-  if (a.print_files) std::printf("%s\n%s\n", o.shape.c_str(), o.displacement.c_str());
+  out.data_map(o.shape, maps.shape);
+  out.data_map(o.displacement, maps.displacement);
   const render::BakeStats& st = baker.stats();
   if (a.stats)
     std::fprintf(stderr, "%s: %zu triangles, %dx%d, %d sample(s)/pixel: bake %.1f ms (passes %.1f, readback %.1f, finish %.1f)\n",
@@ -181,10 +173,24 @@ modeling::BakedLayer bake_layer(render::MeshBaker& baker, const Mesh& mesh, cons
 
 }  // namespace
 
-std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* fit_out) {
+std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* fit_out, StagedOutputs* into, Scene* scene_out) {
   if (a.output.empty()) fail("-o", "give the shape map to write, e.g. -o shape.png");
   if (a.meshes.size() > 1 && !a.displacement.empty())
     fail("--displacement", "with several meshes each layer's displacement map is named after its shape map");
+  // Every output is staged and renamed into place together at the end (nothing is replaced
+  // when any of them fails); what could stop them is checked before the work.
+  check_data_map_target(a.output);
+  if (!a.displacement.empty()) check_data_map_target(a.displacement);
+  const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
+  {
+    const fs::path sp(scene_path);
+    const fs::path dir = sp.has_parent_path() ? sp.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) fail(scene_path, "directory " + dir.string() + " does not exist");
+    if (fs::is_directory(sp, ec)) fail(scene_path, "is a folder; name the scene file to write");
+  }
+  StagedOutputs own;
+  StagedOutputs& out = into ? *into : own;
   const BakeOptions opt = bake_options(a);
   check_bake_memory(a, opt);
   MeshFit fit;
@@ -198,10 +204,9 @@ std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* 
     progress.show("bake: mesh " + std::to_string(i + 1) + " of " + std::to_string(meshes.size()) + " (" + a.meshes[i] + "), " +
                   std::to_string(opt.width) + "x" + std::to_string(opt.height) + ", " + std::to_string(opt.supersample) + "x" +
                   std::to_string(opt.supersample) + " samples");
-    outputs.push_back(bake_layer(baker, meshes[i], opt, a, i));
+    outputs.push_back(bake_layer(baker, meshes[i], opt, a, i, out));
   }
   progress.clear();
-  const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
   modeling::BakedSceneOptions so;
   so.width = opt.width;
   so.height = opt.height;
@@ -212,10 +217,22 @@ std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* 
       flat.pixels[p * 4 + 0] = flat.pixels[p * 4 + 1] = 0.5f;
       flat.pixels[p * 4 + 3] = 1.0f;
     }
-    write_data_map(so.floor_shape, flat);
-    if (a.print_files) std::printf("%s\n", so.floor_shape.c_str());
+    out.data_map(so.floor_shape, flat);
   }
-  save_scene(modeling::baked_scene(outputs, scene_path, so), scene_path);
+  Scene scene = modeling::baked_scene(outputs, scene_path, so);
+  save_scene(scene, out.stage(scene_path));
+  if (scene_out) {  // as load_scene would give it: its paths resolve beside the scene file
+    scene.source_path = scene_path;
+    const fs::path sp(scene_path);
+    scene.base_dir = sp.has_parent_path() ? sp.parent_path().string() : std::string(".");
+    *scene_out = scene;
+  }
+  if (!into) {
+    const std::vector<std::string> written = out.commit();
+    if (a.print_files)
+      for (const std::string& f : written)
+        if (f != scene_path) std::printf("%s\n", f.c_str());
+  }
   return scene_path;
 }
 
@@ -226,12 +243,17 @@ void run_bake(const BakeArgs& a) {
   const auto t0 = Clock::now();
   auto context = render::create_headless_context();
   MeshFit fit;
-  const std::string scene_path = bake_meshes(a, *context, &fit);
+  if (!a.render.empty()) check_image_target(a.render);
+  StagedOutputs out;  // the maps, the scene and the render, all or nothing
+  Scene scene;
+  const std::string scene_path = bake_meshes(a, *context, &fit, &out, &scene);
+  if (!a.render.empty()) out.render(scene, a.render);
+  const std::vector<std::string> written = out.commit();
+  if (a.print_files)
+    for (const std::string& f : written)
+      if (f != scene_path && f != a.render) std::printf("%s\n", f.c_str());
   std::printf("%s\n", scene_path.c_str());
-  if (!a.render.empty()) {
-    render_scene(*context, scene_path, a.render);
-    std::printf("%s\n", a.render.c_str());
-  }
+  if (!a.render.empty()) std::printf("%s\n", a.render.c_str());
   if (a.stats) {
     auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
     std::fprintf(stderr, "device: %s\nfit: scale %.6g, offset (%.4g, %.4g, %.4g)\n", context->description().c_str(), fit.scale,

@@ -11,6 +11,7 @@
 #include "mock3d/data/capture_examples.h"
 #include "mock3d/modeling/sketch.h"
 #include "mock3d/render/context.h"
+#include "staged_outputs.h"
 
 namespace mock3d::app {
 
@@ -51,8 +52,12 @@ struct BakeArgs {
 };
 
 /// Bakes the meshes into their maps and the scene that renders them with `context` (made
-/// current); returns the scene file. `fit`, when given, receives the fit to the unit cube.
-std::string bake_meshes(const BakeArgs& args, render::GLContext& context, MeshFit* fit = nullptr);
+/// current); returns the scene file. `fit`, when given, receives the fit to the unit cube. The
+/// files are written all or nothing: staged into `into` when given (the caller commits them, with
+/// whatever else it stages), else renamed into place before it returns. `scene`, when given,
+/// receives the scene as written.
+std::string bake_meshes(const BakeArgs& args, render::GLContext& context, MeshFit* fit = nullptr, StagedOutputs* into = nullptr,
+                        Scene* scene = nullptr);
 
 /// `mock3d capture`'s arguments (docs/capture.md); the studio fills them from its capture dialog.
 struct CaptureArgs {

@@ -32,6 +32,45 @@ Image read_data(const std::string& path) {
   return read_image(path, o);
 }
 
+std::string bytes_of(const std::string& path) { return read_text_file(path); }
+
+// A bake writes its maps, its scene and its render all or nothing: a run that fails (a scene or
+// render in a missing folder, a render format nothing writes, a JPEG data map, the scene over the
+// shape map) leaves an earlier bake's files as they were and no temporary behind, and names the
+// output in one line.
+TEST(BakeCli, AFailedBakeLeavesTheFilesOfAnEarlierOneAsTheyWere) {
+  const std::string dir = test::temp_dir();
+  ASSERT_EQ(test::run_cli("make-mesh sphere -o '" + dir + "/sphere.obj'").status, 0);
+  fs::create_directories(dir + "/b");
+  const std::string bake = "bake '" + dir + "/sphere.obj' -o '" + dir + "/b/shape.png' ";
+  ASSERT_EQ(test::run_cli(bake + "--size 48").status, 0);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir + "/b")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), 3u);  // shape, its displacement, the scene
+  std::vector<std::string> before;
+  for (const std::string& n : names) before.push_back(bytes_of(dir + "/b/" + n));
+  const std::pair<std::string, std::string> failing[] = {
+      {"--size 40 --scene '" + dir + "/nodir/s.json'", "nodir"},
+      {"--size 40 --render '" + dir + "/nodir/r.png'", "nodir"},
+      {"--size 40 --render '" + dir + "/b/r.xyz'", "r.xyz"},
+      {"--size 40 --displacement '" + dir + "/b/d.jpg'", "d.jpg"},
+      {"--size 40 --scene '" + dir + "/b/shape.png'", "shape.png"},
+  };
+  for (const auto& [args, named] : failing) {
+    SCOPED_TRACE(args);
+    const auto r = test::run_cli(bake + args);
+    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
+    std::vector<std::string> now;
+    for (const auto& e : fs::directory_iterator(dir + "/b")) now.push_back(e.path().filename().string());
+    std::sort(now.begin(), now.end());
+    EXPECT_EQ(now, names) << "a file was added or left behind";
+    for (std::size_t k = 0; k < names.size(); ++k) EXPECT_EQ(bytes_of(dir + "/b/" + names[k]), before[k]) << names[k] << " changed";
+  }
+}
+
 TEST(BakeCli, BakesAGeneratedMeshIntoFilesThatRenderAsTheLitMesh) {
   const std::string dir = test::temp_dir();
   ASSERT_EQ(test::run_cli("make-mesh sphere -o '" + dir + "/sphere.obj'").status, 0);
