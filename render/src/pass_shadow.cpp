@@ -24,8 +24,12 @@ class ShadowPass final : public LayerPass {
     for (std::string& k : grid.shell_key) k.clear();  // built from the old scene's shapes
     for (std::string& k : sweep_key) k.clear();
     texels.clear();
+    clean_outside.clear();
   }
-  void release_targets(TexturePool& pool) override { pool.give(std::move(shadow_depth)); }
+  void release_targets(TexturePool& pool) override {
+    pool.give(std::move(shadow_depth));
+    clean_outside.clear();
+  }
 
   // Grows the grid targets to at least w x h and makes sure light k has a result target.
   void ensure_grid(int w, int h, int k) {
@@ -222,12 +226,17 @@ class ShadowPass final : public LayerPass {
     ctx.stage("shadow: gather on the CPU", [&] { gather.interpolate(each, t, settings, w, h); });
     ctx.stage("shadow: exact marches on the CPU", [&] { gather.march(t, settings); });
     ctx.stage("shadow: upload", [&] {
-      // c_S 1 and the detail 0 off the gather's region (the domain's box), its pixels over them.
-      g.fb_shadow.bind();
-      const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
-      glClearBufferfv(GL_COLOR, 0, one);
-      glClearBufferfv(GL_COLOR, 1, zero);
+      // c_S 1 and the detail 0 off the gather's region (the domain's box), its pixels over them;
+      // the targets are cleared unless the last upload into them was of the same region.
       const auto [x0, y0, x1, y1] = gather.region();
+      const std::array<int, 5> upload = {int(g.t_shadow.id()), x0, y0, x1, y1};
+      if (clean_outside.size() <= layer) clean_outside.resize(layer + 1);
+      if (clean_outside[layer] != upload) {
+        g.fb_shadow.bind();
+        const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
+        glClearBufferfv(GL_COLOR, 0, one);
+        glClearBufferfv(GL_COLOR, 1, zero);
+      }
       glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
       if (x1 > x0 && y1 > y0)
         for (auto [tex, px] : {std::pair{&g.t_shadow, &gather.shadow()}, std::pair{&g.t_detail, &gather.detail()}}) {
@@ -236,6 +245,7 @@ class ShadowPass final : public LayerPass {
         }
       glBindTexture(GL_TEXTURE_2D, 0);
       check_gl("uploading the shadows");
+      clean_outside[layer] = upload;
     });
   }
 
@@ -313,7 +323,11 @@ class ShadowPass final : public LayerPass {
       if (!constants || s.back == BackSide::Mirror) p.set("u_back_k", float(s.back_mirror));
     };
     ctx.timed(name(), [&] {
-      if (empty_shell) {  // c_S 1; the heights and lengths (t_detail) 0, which nothing reads
+      if (clean_outside.size() <= i) clean_outside.resize(i + 1);
+      // Every way of writing the targets but the CPU gather's upload forgets what they hold.
+      auto device_writes = [&] { clean_outside[i] = {}; };
+      if (empty_shell) {
+        device_writes();  // c_S 1; the heights and lengths (t_detail) 0, which nothing reads
         g.fb_shadow.bind();
         const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
         glClearBufferfv(GL_COLOR, 0, one);
@@ -321,6 +335,7 @@ class ShadowPass final : public LayerPass {
         return;
       }
       if (s.method == ShadowMethod::Rays) {
+        device_writes();
         Program& shadow = ctx.program(shadow_program());
         ctx.stage("shadow: rays", [&] {
           g.fb_shadow.bind();
@@ -363,6 +378,7 @@ class ShadowPass final : public LayerPass {
       if (on_cpu) gather_on_cpu(ctx, i, grids, lights, s, disp, float(layer.shape_options.n2_min), box, g, w, h);
       g.fb_shadow.bind();
       if (!on_cpu) {
+        device_writes();
         const float one[4] = {1, 1, 1, 1}, zero[4] = {0, 0, 0, 0};
         glClearBufferfv(GL_COLOR, 0, one);
         glClearBufferfv(GL_COLOR, 1, zero);
@@ -371,6 +387,7 @@ class ShadowPass final : public LayerPass {
       for (std::size_t k = 0; k < lights.size(); ++k) {
         const LineGrid& G = grids[k];
         if (on_cpu && G.kind >= 0) continue;
+        device_writes();  // a light without a grid: the device's exact pass
         const Light& light = lights[k];
         const glm::dvec3 to_light = light.type == LightType::Point ? light.position : light.direction;
         const int type = light.type == LightType::Point ? 0 : 1;
@@ -443,6 +460,10 @@ class ShadowPass final : public LayerPass {
   std::vector<std::pair<std::string, LayerTexels>> texels;
 
   Texture shadow_depth;  ///< the `lines` gather's marks (which pixels march exactly), shared by the layers
+  /// Per layer, the target (its t_shadow's id) and the region of the CPU gather's last upload into
+  /// it: off that region it still holds c_S 1 and detail 0, so an upload of the same region need
+  /// not clear it again. Zero: not known to.
+  std::vector<std::array<int, 5>> clean_outside;
   RectBatch rects;  ///< the current light's grid rectangles, in texels
 };
 
