@@ -59,6 +59,7 @@ void check_outputs(const CaptureArgs& a) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) fail(*p, "directory " + dir.string() + " does not exist");
   }
+  if (!a.render.empty()) check_image_target(a.render);  // its format, before the capture's work
 }
 
 Image read_photo(const std::string& path) {

@@ -333,8 +333,8 @@ TEST(Cli, ExistingOutputSurvivesAFailedRender) {
 // What would stop a command at its end is found at its start: an output that is a folder or of a
 // format nothing writes is refused before the scene is even read (a scene with an error names
 // the output, not the scene), `demo` writes no example before its -o is known to be writable,
-// and a frame number beyond 9999999 is refused. A text file over 64 MiB is refused before it is
-// read. A failed rename says why (it said "Success"). Non-finite numbers are refused by name.
+// and a frame number beyond 9999999 is refused; diagnose finds its output folder impossible
+// before integrating. A text file over 64 MiB is refused before it is read. A failed rename says why (it said "Success"). Non-finite numbers are refused by name.
 TEST(Cli, WhatWouldStopACommandAtItsEndIsFoundAtItsStart) {
   const std::string dir = test::temp_dir();
   const std::string good = write_hand_scene(dir);
@@ -361,6 +361,9 @@ TEST(Cli, WhatWouldStopACommandAtItsEndIsFoundAtItsStart) {
   const auto r = run_cli("make-mesh sphere -o " + quote(dir + "/folder.png"));
   expect_one_line_failure(r, {"folder.png"});
   EXPECT_EQ(r.err.find("Success"), std::string::npos) << r.err;
+  // diagnose's output folder, made at its end, under a regular file.
+  std::ofstream(dir + "/afile") << "mine";
+  expect_one_line_failure(run_cli("diagnose " + quote(dir + "/ball.png") + " -o " + quote(dir + "/afile/sub")), {"afile", "is a file"});
   ASSERT_EQ(run_cli("make-mesh sphere -o " + quote(dir + "/ball.obj")).status, 0);
   expect_one_line_failure(run_cli("bake " + quote(dir + "/ball.obj") + " -o " + quote(dir + "/baked.png") + " --size 32 --rotate x:inf"),
                           {"--rotate", "inf"});
