@@ -80,6 +80,11 @@ void check_data_map_target(const std::string& path) {
 }
 
 BakeOptions bake_options(const BakeArgs& a) {
+  // The options by their own names, before any mesh is read (the library's checks name its labels).
+  if (!(a.margin >= 0.0 && a.margin < 0.5)) fail("--margin", "must be in [0, 0.5) scene units");
+  if (!(a.crease >= 0.0 && a.crease <= 175.0)) fail("--crease", "must be in [0, 175] degrees");
+  if (a.supersample < 1 || a.supersample > 16) fail("--supersample", "must be 1 to 16 (samples per pixel per axis)");
+  if (!(a.thickness_scale > 0.0 && std::isfinite(a.thickness_scale))) fail("--thickness-scale", "must be a finite number > 0");
   BakeOptions opt;
   parse_bake_size(a.size, opt.width, opt.height);
   opt.supersample = a.supersample;

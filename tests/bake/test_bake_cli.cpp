@@ -57,6 +57,13 @@ TEST(BakeCli, AFailedBakeLeavesTheFilesOfAnEarlierOneAsTheyWere) {
       {"--size 40 --displacement '" + dir + "/b/d.jpg'", "d.jpg"},
       {"--size 40 --scene '" + dir + "/b/shape.png'", "shape.png"},
   };
+  // Out-of-range options, refused by their own names before any mesh is read.
+  for (const char* option : {"--margin nan", "--crease nan", "--supersample 0", "--thickness-scale -1"}) {
+    const auto r = test::run_cli(bake + option);
+    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.err.find(std::string(option).substr(0, std::string(option).find(' ')) + ":"), std::string("mock3d: error: ").size())
+        << r.err;
+  }
   for (const auto& [args, named] : failing) {
     SCOPED_TRACE(args);
     const auto r = test::run_cli(bake + args);
