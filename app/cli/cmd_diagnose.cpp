@@ -105,17 +105,7 @@ std::string merge_objects(const std::string& a, const std::string& b) {
 }
 
 void run_diagnose(const DiagnoseArgs& a) {
-  {  // the output folder, made at the end, is found impossible before the work
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    for (fs::path p = fs::path(a.out_dir); !p.empty(); p = p.parent_path()) {
-      if (fs::exists(p, ec)) {
-        if (!fs::is_directory(p, ec)) fail(a.out_dir, p.string() + " is a file, not a folder");
-        break;
-      }
-      if (p == p.parent_path()) break;
-    }
-  }
+  check_folder_target(a.out_dir);  // the output folder, made at the end, is found impossible before the work
   ShapeMapOptions so;
   so.flip_x = a.flip_x;
   so.flip_y = a.flip_y;

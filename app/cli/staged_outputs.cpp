@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "mock3d/core/error.h"
 #include "mock3d/core/image_io.h"
 #include "mock3d/core/scene_assets.h"
 #include "mock3d/render/renderer.h"
@@ -9,6 +10,17 @@
 namespace fs = std::filesystem;
 
 namespace mock3d::app {
+
+void check_folder_target(const std::string& dir) {
+  std::error_code ec;
+  for (fs::path p = fs::path(dir); !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p, ec)) {
+      if (!fs::is_directory(p, ec)) fail(dir, p.string() + " is a file, not a folder");
+      return;
+    }
+    if (p == p.parent_path()) return;
+  }
+}
 
 std::string StagedOutputs::stage(const std::string& target) {
   const std::string tmp = files_.stage(target);

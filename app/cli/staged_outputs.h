@@ -11,6 +11,10 @@
 
 namespace mock3d::app {
 
+/// Refuses, before any work, a folder a command is to create or fill that cannot be: a regular
+/// file in its place or in its path. Error "<dir>: <that file> is a file, not a folder".
+void check_folder_target(const std::string& dir);
+
 class StagedOutputs {
  public:
   /// The temporary path to write `target` to now.

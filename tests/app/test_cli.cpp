@@ -364,6 +364,9 @@ TEST(Cli, WhatWouldStopACommandAtItsEndIsFoundAtItsStart) {
   // diagnose's output folder, made at its end, under a regular file.
   std::ofstream(dir + "/afile") << "mine";
   expect_one_line_failure(run_cli("diagnose " + quote(dir + "/ball.png") + " -o " + quote(dir + "/afile/sub")), {"afile", "is a file"});
+  const auto made = run_cli("make-examples " + quote(dir + "/afile/examples"));
+  expect_one_line_failure(made, {"afile", "is a file"});
+  EXPECT_EQ(made.status, 2) << "an error of the input, not an internal one";
   ASSERT_EQ(run_cli("make-mesh sphere -o " + quote(dir + "/ball.obj")).status, 0);
   expect_one_line_failure(run_cli("bake " + quote(dir + "/ball.obj") + " -o " + quote(dir + "/baked.png") + " --size 32 --rotate x:inf"),
                           {"--rotate", "inf"});
