@@ -28,12 +28,30 @@ std::string StagedOutputs::stage(const std::string& target) {
   return tmp;
 }
 
+namespace {
+
+// Writes through `write` to the temporary file `tmp` of `target`; an error names the target (the
+// file the user asked for), not the temporary.
+template <typename F>
+void written_as(const std::string& target, const std::string& tmp, F&& write) {
+  try {
+    write();
+  } catch (const Error& e) {
+    std::string m = e.what();
+    for (std::size_t at = m.find(tmp); at != std::string::npos; at = m.find(tmp, at + target.size())) m.replace(at, tmp.size(), target);
+    throw Error(m);
+  }
+}
+
+}  // namespace
+
 void StagedOutputs::data_map(const std::string& target, const Image& image) {
   std::string ext = fs::path(target).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   WriteOptions w;
   w.format = ext == ".exr" ? SampleFormat::Float : SampleFormat::U16;
-  write_image(stage(target), image, w);
+  const std::string tmp = stage(target);
+  written_as(target, tmp, [&] { write_image(tmp, image, w); });
 }
 
 void StagedOutputs::render(const Scene& scene, const std::string& target) {
@@ -54,7 +72,8 @@ void StagedOutputs::render(const Scene& scene, const std::string& target) {
   auto context = render::create_headless_context();
   render::Renderer renderer(*context);
   renderer.set_scene(s, assets);
-  write_image(stage(target), renderer.render());
+  const std::string tmp = stage(target);
+  written_as(target, tmp, [&] { write_image(tmp, renderer.render()); });
 }
 
 std::vector<std::string> StagedOutputs::commit() {
