@@ -187,15 +187,9 @@ std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* 
   check_data_map_target(a.output);
   if (!a.displacement.empty()) check_data_map_target(a.displacement);
   const std::string scene_path = a.scene.empty() ? sibling(a.output, "scene", ".json") : a.scene;
-  {
-    const fs::path sp(scene_path);
-    const fs::path dir = sp.has_parent_path() ? sp.parent_path() : fs::path(".");
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) fail(scene_path, "directory " + dir.string() + " does not exist");
-    if (fs::is_directory(sp, ec)) fail(scene_path, "is a folder; name the scene file to write");
-  }
   StagedOutputs own;
   StagedOutputs& out = into ? *into : own;
+  const std::string scene_tmp = out.stage(scene_path);  // staged first: its folder is checked now
   const BakeOptions opt = bake_options(a);
   check_bake_memory(a, opt);
   MeshFit fit;
@@ -225,7 +219,7 @@ std::string bake_meshes(const BakeArgs& a, render::GLContext& context, MeshFit* 
     out.data_map(so.floor_shape, flat);
   }
   Scene scene = modeling::baked_scene(outputs, scene_path, so);
-  save_scene(scene, out.stage(scene_path));
+  save_scene(scene, scene_tmp);
   if (scene_out) {  // as load_scene would give it: its paths resolve beside the scene file
     scene.source_path = scene_path;
     const fs::path sp(scene_path);

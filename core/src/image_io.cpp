@@ -283,21 +283,31 @@ std::vector<std::uint8_t> encode_png(const Image& image, int bits) {
   return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
 }
 
-void check_image_target(const std::string& path) {
+namespace {
+
+// The folder `path` goes in exists; returns it.
+fs::path existing_folder_of(const std::string& path) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) fail(path, "directory " + dir.string() + " does not exist");
-  if (fs::is_directory(target, ec)) fail(path, "is a folder; name a file to write");
+  return dir;
+}
+
+}  // namespace
+
+void check_image_target(const std::string& path) {
+  existing_folder_of(path);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) fail(path, "is a folder; name a file to write");
   if (!OIIO::ImageOutput::create(path)) fail(path, "cannot write this format: " + one_line(OIIO::geterror()) + " (write .png, .tif or .exr)");
 }
 
 void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
   if (image.empty()) fail(path, "refusing to write an empty image");
   const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path dir = existing_folder_of(path);
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) fail(path, "directory " + dir.string() + " does not exist");
 
   auto out = OIIO::ImageOutput::create(path);
   if (!out) fail(path, "cannot write this format: " + one_line(OIIO::geterror()));

@@ -272,12 +272,7 @@ Sketch parse_sketch(const std::string& text, const std::string& source) {
   return s;
 }
 
-Sketch load_sketch(const std::string& path) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > (64u << 20)) fail(path, "is " + std::to_string(size >> 20) + " MiB; a sketch file is at most 64 MiB");
-  return parse_sketch(read_text_file(path), path);
-}
+Sketch load_sketch(const std::string& path) { return parse_sketch(read_text_file(path), path); }  // at most 64 MiB
 
 std::string sketch_to_json(const Sketch& s) {
   json doc;
